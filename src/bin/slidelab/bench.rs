@@ -1,0 +1,52 @@
+//! `slidelab bench`: run time, ns per node-step and peak memory for the paper case and a 6000 m
+//! well, one run at a time on one core.
+
+use slidelab::case::paper_case;
+use slidelab::dynamics::Simulation;
+use std::time::Instant;
+
+fn peak_rss_mb() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb / 1024.0)
+}
+
+pub fn run(repeat: usize) {
+    let mut cases = vec![("paper case, 3000 m", paper_case())];
+    let mut deep = paper_case();
+    deep.name = "6000 m well".into();
+    deep.well.td_md_m = 6000.0;
+    deep.hole[0].bottom_md_m = 6000.0;
+    deep.string[0].length_m = 6000.0;
+    cases.push(("6000 m well", deep));
+    println!(
+        "{:<22} {:>7} {:>9} {:>11} {:>10} {:>14}",
+        "case", "nodes", "steps", "median s", "min s", "ns/node-step"
+    );
+    for (label, case) in cases {
+        let mut times = Vec::with_capacity(repeat);
+        let mut nodes = 0;
+        let mut steps = 0;
+        for _ in 0..repeat.max(1) {
+            let start = Instant::now();
+            let sim = Simulation::new(&case);
+            nodes = sim.model().n_nodes();
+            steps = sim.total_steps();
+            let out = sim.run().expect("benchmark case runs");
+            std::hint::black_box(&out);
+            times.push(start.elapsed().as_secs_f64());
+        }
+        times.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        let median = times[times.len() / 2];
+        let ns = median * 1e9 / (nodes as f64 * steps as f64);
+        println!(
+            "{label:<22} {nodes:>7} {steps:>9} {median:>11.4} {:>10.4} {ns:>14.2}",
+            times[0]
+        );
+    }
+    match peak_rss_mb() {
+        Some(mb) => println!("peak memory (resident, whole process): {mb:.1} MB"),
+        None => println!("peak memory: not available on this system"),
+    }
+}

@@ -1,0 +1,113 @@
+//! CSV export of every series of a run pair.
+
+use slidelab::dynamics::RunOutput;
+use slidelab::study::PairOutput;
+use std::fmt::Write as _;
+use std::path::Path;
+
+fn columns(header: &[&str], cols: &[&[f64]]) -> String {
+    let mut s = header.join(",");
+    s.push('\n');
+    let rows = cols.iter().map(|c| c.len()).max().unwrap_or(0);
+    for r in 0..rows {
+        for (k, c) in cols.iter().enumerate() {
+            if k > 0 {
+                s.push(',');
+            }
+            if let Some(v) = c.get(r) {
+                let _ = write!(s, "{v}");
+            }
+        }
+        s.push('\n');
+    }
+    s
+}
+
+fn write_run(dir: &Path, tag: &str, run: &RunOutput) -> std::io::Result<()> {
+    std::fs::write(
+        dir.join(format!("hook_load_{tag}.csv")),
+        columns(
+            &["time_s", "hook_load_n", "wob_n"],
+            &[&run.time_s, &run.hook_load_n, &run.wob_n],
+        ),
+    )?;
+    for p in &run.probes {
+        std::fs::write(
+            dir.join(format!("probe_{:.0}m_{tag}.csv", p.md_m)),
+            columns(
+                &[
+                    "time_s",
+                    "displacement_m",
+                    "velocity_m_s",
+                    "friction_coefficient",
+                    "axial_force_n",
+                ],
+                &[
+                    &run.time_s,
+                    &p.displacement_m,
+                    &p.velocity_m_s,
+                    &p.friction_coefficient,
+                    &p.axial_force_n,
+                ],
+            ),
+        )?;
+    }
+    for s in &run.snapshots {
+        std::fs::write(
+            dir.join(format!("snapshot_{:.3}s_{tag}.csv", s.time_s)),
+            columns(
+                &[
+                    "md_m",
+                    "axial_force_n",
+                    "contact_force_n_per_m",
+                    "displacement_m",
+                    "velocity_m_s",
+                    "friction_coefficient",
+                ],
+                &[
+                    &run.md_m,
+                    &s.axial_force_n,
+                    &s.contact_force_n_per_m,
+                    &s.displacement_m,
+                    &s.velocity_m_s,
+                    &s.friction_coefficient,
+                ],
+            ),
+        )?;
+    }
+    std::fs::write(
+        dir.join(format!("along_md_{tag}.csv")),
+        columns(
+            &[
+                "md_m",
+                "mean_friction_n_per_m",
+                "mean_contact_n_per_m",
+                "avg_friction_coefficient",
+                "axial_force_min_n",
+                "axial_force_max_n",
+                "static_axial_force_n",
+                "static_contact_n_per_m",
+            ],
+            &[
+                &run.md_m,
+                &run.mean_friction_n_per_m,
+                &run.mean_contact_n_per_m,
+                &run.avg_friction_coefficient,
+                &run.axial_force_min_n,
+                &run.axial_force_max_n,
+                &run.static_axial_force_n,
+                &run.static_contact_n_per_m,
+            ],
+        ),
+    )
+}
+
+pub fn write_csv_dir(dir: &Path, pair: &PairOutput) -> std::io::Result<()> {
+    std::fs::create_dir_all(dir)?;
+    write_run(dir, "with_osc", &pair.with)?;
+    write_run(dir, "no_osc", &pair.without)?;
+    std::fs::write(
+        dir.join("summary.json"),
+        serde_json::to_string_pretty(&pair.summary).unwrap_or_default(),
+    )
+}

@@ -1,0 +1,136 @@
+//! Presets. The paper case lives here and only here (see paper-case.md for each value's source).
+
+use super::*;
+
+const STEEL_E_PA: f64 = 206e9;
+const STEEL_DENSITY_KG_M3: f64 = 7850.0;
+/// 5-1/2" drill pipe, 28.03 kg/m; ID from the steel area 28.03 / 7850 m².
+const PIPE_OD_M: f64 = 0.1397;
+const PIPE_LINEAR_MASS_KG_M: f64 = 28.03;
+
+fn pipe_id_m() -> f64 {
+    let steel_area_m2 = PIPE_LINEAR_MASS_KG_M / STEEL_DENSITY_KG_M3;
+    (PIPE_OD_M * PIPE_OD_M - 4.0 * steel_area_m2 / std::f64::consts::PI).sqrt()
+}
+
+fn sine_tool(name: &str, md_m: f64) -> Oscillator {
+    Oscillator {
+        name: name.to_string(),
+        md_m,
+        amplitude_n: 30e3,
+        frequency_hz: 5.0,
+        start_time_s: 0.0,
+        waveform: Waveform::Sine,
+    }
+}
+
+/// The paper's case, completed with the stated assumptions of paper-case.md.
+pub fn paper_case() -> Case {
+    Case {
+        schema_version: SCHEMA_VERSION,
+        name: "Paper case: 3000 m horizontal well, 4 oscillators".into(),
+        notes: String::new(),
+        well: Well {
+            td_md_m: 3000.0,
+            trajectory: Trajectory::BuildAndHold {
+                kop_md_m: 500.0,
+                build_rate_deg_per_m: 0.1,
+                final_inclination_deg: 90.0,
+                azimuth_deg: 0.0,
+            },
+        },
+        hole: vec![HoleSection {
+            name: "Open hole 8-1/2\"".into(),
+            bottom_md_m: 3000.0,
+            diameter_m: 0.2159,
+            cased: false,
+            mu_static: None,
+            mu_dynamic: None,
+        }],
+        string: vec![StringSection {
+            name: "Drill pipe 5-1/2\"".into(),
+            outer_diameter_m: PIPE_OD_M,
+            inner_diameter_m: pipe_id_m(),
+            linear_mass_kg_per_m: PIPE_LINEAR_MASS_KG_M,
+            youngs_modulus_pa: STEEL_E_PA,
+            density_kg_m3: STEEL_DENSITY_KG_M3,
+            length_m: 3000.0,
+        }],
+        fluid: Fluid {
+            density_kg_m3: 1200.0,
+            viscosity_pa_s: 0.2,
+            eccentricity_coefficient: 3.0,
+            flow_rate_m3_per_s: 0.0,
+        },
+        friction: Friction {
+            mu_static: 0.25,
+            mu_dynamic: 0.20,
+            transition: FrictionTransition::Parabolic {
+                critical_velocity_m_s: 0.05,
+            },
+            slip_displacement_m: 1e-4,
+            normal_force: NormalForceModel::SoftString,
+        },
+        operation: Operation {
+            hook: HookMotion::ConstantSpeed {
+                speed_m_per_s: 15.0 / 3600.0,
+            },
+            wob: WobSchedule::Constant { force_n: 40e3 },
+        },
+        oscillators: vec![
+            sine_tool("Oscillator 1", 800.0),
+            sine_tool("Oscillator 2", 1430.0),
+            sine_tool("Oscillator 3", 2070.0),
+            sine_tool("Oscillator 4", 2700.0),
+        ],
+        numerics: Numerics {
+            ds_m: 3.0,
+            dt: TimeStep::Seconds(4e-4),
+            dt_safety: 0.8,
+            duration_s: 30.0,
+            analysis_start_s: None,
+            analysis_end_s: None,
+            probe_md_m: vec![600.0, 1430.0, 2500.0],
+            snapshot_times_s: vec![8.0, 15.0, 30.0],
+            record_interval_s: 2e-3,
+        },
+    }
+}
+
+/// Names of the teaching presets, in the order the page lists them.
+pub fn preset_names() -> &'static [(&'static str, &'static str)] {
+    &[
+        ("paper", "Paper case: 3000 m, 4 oscillators"),
+        ("no_oscillators", "Paper well without oscillators"),
+        ("one_tool_near_bit", "One oscillator near the bit"),
+        ("long_lateral", "4000 m lateral: cannot slide without tools"),
+    ]
+}
+
+/// A preset by name, or `None`.
+pub fn preset(name: &str) -> Option<Case> {
+    let mut case = paper_case();
+    match name {
+        "paper" => {}
+        "no_oscillators" => {
+            case.name = "Paper well without oscillators".into();
+            case.oscillators.clear();
+        }
+        "one_tool_near_bit" => {
+            case.name = "One oscillator 300 m above the bit".into();
+            case.oscillators = vec![sine_tool("Oscillator", 2700.0)];
+        }
+        "long_lateral" => {
+            case.name = "5400 m well, 4000 m lateral, 6 oscillators".into();
+            case.well.td_md_m = 5400.0;
+            case.hole[0].bottom_md_m = 5400.0;
+            case.string[0].length_m = 5400.0;
+            case.oscillators = (0..6)
+                .map(|k| sine_tool(&format!("Oscillator {}", k + 1), 1400.0 + 650.0 * k as f64))
+                .collect();
+            case.numerics.probe_md_m = vec![600.0, 1430.0, 4000.0];
+        }
+        _ => return None,
+    }
+    Some(case)
+}

@@ -1,0 +1,80 @@
+//! Friction coefficient against sliding speed, μ(v), between μ_s at rest and μ_d when sliding.
+
+use crate::case::FrictionTransition;
+
+/// A static-to-dynamic transition law. The solver is generic over it so that the time loop
+/// carries no branch on the law.
+pub trait TransitionLaw: Copy {
+    fn mu(self, mu_static: f64, mu_dynamic: f64, speed_m_s: f64) -> f64;
+}
+
+/// μ = μ_d + (μ_s − μ_d)(1 − |v|/v_c)² for |v| < v_c, μ_d above (paper-case.md).
+#[derive(Clone, Copy, Debug)]
+pub struct Parabolic {
+    pub inv_critical_velocity: f64,
+}
+
+impl TransitionLaw for Parabolic {
+    #[inline(always)]
+    fn mu(self, mu_static: f64, mu_dynamic: f64, speed_m_s: f64) -> f64 {
+        let r = 1.0 - (speed_m_s * self.inv_critical_velocity).min(1.0);
+        mu_dynamic + (mu_static - mu_dynamic) * r * r
+    }
+}
+
+/// Stribeck's exponential decay μ = μ_d + (μ_s − μ_d)·exp(−|v|/v_c).
+#[derive(Clone, Copy, Debug)]
+pub struct Exponential {
+    pub inv_critical_velocity: f64,
+}
+
+impl TransitionLaw for Exponential {
+    #[inline(always)]
+    fn mu(self, mu_static: f64, mu_dynamic: f64, speed_m_s: f64) -> f64 {
+        mu_dynamic + (mu_static - mu_dynamic) * (-speed_m_s * self.inv_critical_velocity).exp()
+    }
+}
+
+/// μ(v) for a case's transition, outside the time loop.
+pub fn mu_at(transition: &FrictionTransition, mu_static: f64, mu_dynamic: f64, speed: f64) -> f64 {
+    match *transition {
+        FrictionTransition::Parabolic {
+            critical_velocity_m_s,
+        } => Parabolic {
+            inv_critical_velocity: 1.0 / critical_velocity_m_s,
+        }
+        .mu(mu_static, mu_dynamic, speed),
+        FrictionTransition::Exponential {
+            critical_velocity_m_s,
+        } => Exponential {
+            inv_critical_velocity: 1.0 / critical_velocity_m_s,
+        }
+        .mu(mu_static, mu_dynamic, speed),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parabolic_runs_from_static_to_dynamic_and_stays() {
+        let law = Parabolic {
+            inv_critical_velocity: 1.0 / 0.05,
+        };
+        assert_eq!(law.mu(0.25, 0.2, 0.0), 0.25);
+        assert!((law.mu(0.25, 0.2, 0.025) - (0.2 + 0.05 * 0.25)).abs() < 1e-15);
+        assert_eq!(law.mu(0.25, 0.2, 0.05), 0.2);
+        assert_eq!(law.mu(0.25, 0.2, 3.0), 0.2);
+    }
+
+    #[test]
+    fn exponential_decays_by_e_at_critical_speed() {
+        let law = Exponential {
+            inv_critical_velocity: 1.0 / 0.05,
+        };
+        assert_eq!(law.mu(0.25, 0.2, 0.0), 0.25);
+        let expected = 0.2 + 0.05 * (-1f64).exp();
+        assert!((law.mu(0.25, 0.2, 0.05) - expected).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,424 @@
+//! The explicit finite-difference solver of Eq. 9 with Iwan friction (Eq. 7), the hook boundary
+//! (Eq. 12), oscillator point forces (Eq. 13) and the WOB at the bit (Eq. 14).
+//!
+//! Central differences in time written in their staggered (leapfrog) form: velocities live at
+//! half steps, v^{j+1/2} = v^{j−1/2} + Δt·a^j, u^{j+1} = u^j + Δt·v^{j+1/2}, which is the same
+//! scheme as Eq. 9. The viscous term uses the new velocity (as Eq. 9 does with U^{j+1}), which
+//! keeps it unconditionally stable.
+
+pub mod friction;
+mod recorder;
+
+pub use recorder::{ProbeSeries, RunDigest, RunOutput, Snapshot};
+
+use crate::case::{Case, FrictionTransition, HookMotion, TimeStep, Waveform, WobSchedule};
+use crate::statics::{self, Motion, StaticState};
+use crate::string::StringModel;
+use friction::{Exponential, Parabolic, TransitionLaw};
+use recorder::Recorder;
+
+/// Margin on the static contact force when bounding the friction springs' stiffness for the
+/// stability limit: the contact force may grow while the string vibrates.
+pub const CONTACT_FORCE_MARGIN: f64 = 2.0;
+
+/// One oscillator as the solver drives it.
+#[derive(Clone, Debug)]
+struct Drive {
+    node: usize,
+    amplitude_n: f64,
+    frequency_hz: f64,
+    start_time_s: f64,
+    waveform: Waveform,
+}
+
+impl Drive {
+    fn force_n(&self, t_s: f64) -> f64 {
+        if t_s < self.start_time_s || self.amplitude_n == 0.0 {
+            return 0.0;
+        }
+        let cycles = (t_s - self.start_time_s) * self.frequency_hz;
+        self.amplitude_n * self.waveform.fraction_at(cycles - cycles.floor())
+    }
+}
+
+/// The time step the case asks for and the stability limit it is checked against.
+#[derive(Clone, Copy, Debug)]
+pub struct StepChoice {
+    pub dt_s: f64,
+    pub limit_s: f64,
+    pub n_steps: u64,
+}
+
+/// Friction-spring stiffness k_s = μ_s·N/x_s of each node for the stability bound.
+fn friction_stiffness(model: &StringModel, normal_n: &[f64], slip_m: f64) -> Vec<f64> {
+    normal_n
+        .iter()
+        .zip(&model.mu_static)
+        .map(|(n, mu)| mu * n * CONTACT_FORCE_MARGIN / slip_m)
+        .collect()
+}
+
+/// Resolve Δt ("auto" or seconds) against the stability limit.
+pub fn choose_time_step(case: &Case, model: &StringModel, initial: &StaticState) -> StepChoice {
+    let ks = friction_stiffness(
+        model,
+        &initial.normal_force_n,
+        case.friction.slip_displacement_m,
+    );
+    let limit_s = model.stable_time_step_s(&ks);
+    let dt_s = match case.numerics.dt {
+        TimeStep::Seconds(dt) => dt,
+        TimeStep::Keyword(_) => case.numerics.dt_safety * limit_s,
+    };
+    let n_steps = (case.numerics.duration_s / dt_s).round().max(1.0) as u64;
+    StepChoice {
+        dt_s,
+        limit_s,
+        n_steps,
+    }
+}
+
+/// The static state the run starts from: at the verge of sliding down with μ_s.
+pub fn initial_state(case: &Case, model: &StringModel) -> StaticState {
+    let wob = case.operation.wob.force_n(0.0);
+    statics::solve(model, wob, &model.mu_static, Motion::Down)
+}
+
+/// A run in progress. `advance` moves it on by a number of steps so that a caller (the web
+/// worker) can report progress and see a cancel between chunks.
+pub struct Simulation {
+    model: StringModel,
+    transition: FrictionTransition,
+    inv_slip_m: f64,
+    hook: HookMotion,
+    wob: WobSchedule,
+    drives: Vec<Drive>,
+    dt_s: f64,
+    n_steps: u64,
+    step: u64,
+    window_steps: (u64, u64),
+    // State: displacement at step j, velocity at j − 1/2, friction at j − 1.
+    displacement_m: Vec<f64>,
+    velocity_m_s: Vec<f64>,
+    friction_n: Vec<f64>,
+    segment_force_n: Vec<f64>,
+    // Precomputed per node: 1/(m + c·Δt) for the semi-implicit viscous update.
+    inv_mass_damped: Vec<f64>,
+    // Constant forces per node: weight along the hole minus the flow's steady drag.
+    steady_force_n: Vec<f64>,
+    recorder: Recorder,
+    initial: StaticState,
+    diverged_at_s: Option<f64>,
+}
+
+/// Why a run stopped early.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RunError {
+    Diverged { time_s: f64 },
+}
+
+impl std::fmt::Display for RunError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RunError::Diverged { time_s } => write!(
+                f,
+                "the solution became non-finite at t = {time_s:.4} s: reduce the time step (numerics.dt)"
+            ),
+        }
+    }
+}
+
+impl Simulation {
+    /// Set up a run from a validated case.
+    pub fn new(case: &Case) -> Simulation {
+        let model = StringModel::new(case);
+        let initial = initial_state(case, &model);
+        let choice = choose_time_step(case, &model, &initial);
+        Self::with_state(case, model, initial, choice)
+    }
+
+    fn with_state(
+        case: &Case,
+        model: StringModel,
+        initial: StaticState,
+        choice: StepChoice,
+    ) -> Simulation {
+        let n = model.n_nodes();
+        let dt = choice.dt_s;
+        let inv_mass_damped = (0..n)
+            .map(|i| 1.0 / (model.mass_kg[i] + model.viscous_n_s_per_m[i] * dt))
+            .collect();
+        let steady_force_n = (0..n)
+            .map(|i| {
+                model.axial_weight_n[i] - model.viscous_n_s_per_m[i] * model.annular_velocity_m_s[i]
+            })
+            .collect();
+        let drives = case
+            .oscillators
+            .iter()
+            .map(|o| Drive {
+                node: model.node_at(o.md_m),
+                amplitude_n: o.amplitude_n,
+                frequency_hz: o.frequency_hz,
+                start_time_s: o.start_time_s,
+                waveform: o.waveform.clone(),
+            })
+            .collect();
+        let (w0, w1) = case.analysis_window_s();
+        let window_steps = ((w0 / dt).round() as u64, (w1 / dt).round() as u64);
+        let probe_nodes: Vec<usize> = case
+            .numerics
+            .probe_md_m
+            .iter()
+            .map(|&md| model.node_at(md))
+            .collect();
+        let snapshot_steps: Vec<u64> = case
+            .numerics
+            .snapshot_times_s
+            .iter()
+            .map(|&t| ((t / dt).round() as u64).min(choice.n_steps))
+            .collect();
+        let record_every = ((case.numerics.record_interval_s / dt).round() as u64).max(1);
+        let recorder = Recorder::new(
+            n,
+            dt,
+            choice.n_steps,
+            (w0, w1.min(choice.n_steps as f64 * dt)),
+            record_every,
+            probe_nodes,
+            snapshot_steps,
+        );
+        Simulation {
+            transition: case.friction.transition,
+            inv_slip_m: 1.0 / case.friction.slip_displacement_m,
+            hook: case.operation.hook.clone(),
+            wob: case.operation.wob.clone(),
+            drives,
+            dt_s: dt,
+            n_steps: choice.n_steps,
+            step: 0,
+            window_steps,
+            displacement_m: initial.displacement_m.clone(),
+            velocity_m_s: vec![0.0; n],
+            friction_n: initial.friction_n.clone(),
+            segment_force_n: initial.segment_force_n.clone(),
+            inv_mass_damped,
+            steady_force_n,
+            recorder,
+            diverged_at_s: None,
+            initial,
+            model,
+        }
+    }
+
+    pub fn model(&self) -> &StringModel {
+        &self.model
+    }
+    pub fn initial(&self) -> &StaticState {
+        &self.initial
+    }
+    pub fn dt_s(&self) -> f64 {
+        self.dt_s
+    }
+    pub fn total_steps(&self) -> u64 {
+        self.n_steps
+    }
+    pub fn steps_done(&self) -> u64 {
+        self.step
+    }
+    pub fn is_done(&self) -> bool {
+        self.step >= self.n_steps || self.diverged_at_s.is_some()
+    }
+    pub fn error(&self) -> Option<RunError> {
+        self.diverged_at_s
+            .map(|time_s| RunError::Diverged { time_s })
+    }
+
+    /// Run up to `max_steps` more steps; returns true when the run is complete.
+    pub fn advance(&mut self, max_steps: u64) -> bool {
+        let end = (self.step + max_steps).min(self.n_steps);
+        match self.transition {
+            FrictionTransition::Parabolic {
+                critical_velocity_m_s,
+            } => self.run_until(
+                end,
+                Parabolic {
+                    inv_critical_velocity: 1.0 / critical_velocity_m_s,
+                },
+            ),
+            FrictionTransition::Exponential {
+                critical_velocity_m_s,
+            } => self.run_until(
+                end,
+                Exponential {
+                    inv_critical_velocity: 1.0 / critical_velocity_m_s,
+                },
+            ),
+        }
+        self.is_done()
+    }
+
+    /// Run to the end.
+    pub fn run(mut self) -> Result<RunOutput, RunError> {
+        while !self.advance(u64::MAX) {}
+        self.finish()
+    }
+
+    /// The recorded results of a completed run.
+    pub fn finish(self) -> Result<RunOutput, RunError> {
+        if let Some(e) = self.error() {
+            return Err(e);
+        }
+        Ok(self
+            .recorder
+            .finish(&self.model, &self.initial, self.n_steps))
+    }
+
+    fn run_until<L: TransitionLaw>(&mut self, end: u64, law: L) {
+        while self.step < end && self.diverged_at_s.is_none() {
+            let in_window = self.step >= self.window_steps.0 && self.step < self.window_steps.1;
+            if in_window {
+                self.step_once::<L, true>(law);
+            } else {
+                self.step_once::<L, false>(law);
+            }
+        }
+    }
+
+    /// One step j → j+1. `ACCUMULATE` adds this step to the window averages.
+    #[inline(never)]
+    fn step_once<L: TransitionLaw, const ACCUMULATE: bool>(&mut self, law: L) {
+        let dt = self.dt_s;
+        let t = self.step as f64 * dt;
+        let n = self.model.n_nodes();
+        let bit = n - 1;
+        let m = &self.model;
+        let wob = self.wob.force_n(t);
+        if self.step == self.window_steps.0 {
+            self.recorder.note_window_start(self.displacement_m[bit]);
+        }
+
+        // Segment forces from u^j.
+        {
+            let u = &self.displacement_m[..n];
+            let k = &m.segment_stiffness_n_per_m[..n - 1];
+            let seg = &mut self.segment_force_n[..n - 1];
+            for s in 0..n - 1 {
+                seg[s] = k[s] * (u[s + 1] - u[s]);
+            }
+        }
+
+        // Hook boundary (Eq. 12): node 0 follows the hook; its reaction is the hook load.
+        let u0_next = self.hook.position_m(t + dt);
+        let v0_next = (u0_next - self.displacement_m[0]) / dt;
+        let hook_load_n = {
+            let v0 = self.velocity_m_s[0];
+            let tn = self.segment_force_n[0];
+            let normal = m.normal_force_n(0, tn);
+            let mu = law.mu(m.mu_static[0], m.mu_dynamic[0], v0.abs());
+            let fs = mu * normal;
+            let ks = m.mu_static[0] * normal * self.inv_slip_m;
+            let f = (self.friction_n[0] + ks * dt * v0).clamp(-fs, fs);
+            self.friction_n[0] = f;
+            let accel = (v0_next - v0) / dt;
+            self.segment_force_n[0] + self.steady_force_n[0]
+                - f
+                - m.viscous_n_s_per_m[0] * v0_next
+                - m.mass_kg[0] * accel
+        };
+
+        let recording = self.recorder.wants(self.step);
+        if recording {
+            self.recorder.record(
+                self.step,
+                hook_load_n,
+                wob,
+                m,
+                &self.displacement_m,
+                &self.velocity_m_s,
+                &self.friction_n,
+                &self.segment_force_n,
+            );
+            if !hook_load_n.is_finite() {
+                self.diverged_at_s = Some(t);
+                return;
+            }
+        }
+
+        // Interior nodes and the bit: Iwan friction (Eq. 7), then the velocity/position update.
+        {
+            let inv_slip = self.inv_slip_m;
+            let u = &mut self.displacement_m[..n];
+            let v = &mut self.velocity_m_s[..n];
+            let fr = &mut self.friction_n[..n];
+            let seg = &self.segment_force_n[..n - 1];
+            let lat = &m.lateral_weight_n[..n];
+            let build = &m.build_factor[..n];
+            let walk = &m.walk_factor[..n];
+            let mu_s = &m.mu_static[..n];
+            let mu_d = &m.mu_dynamic[..n];
+            let mass = &m.mass_kg[..n];
+            let inv_md = &self.inv_mass_damped[..n];
+            let steady = &self.steady_force_n[..n];
+            let acc = &mut self.recorder.window;
+            for i in 1..n {
+                let above = seg[i - 1];
+                let below = if i < bit { seg[i] } else { -wob };
+                let tn = 0.5 * (above + below);
+                let a = tn * walk[i];
+                let b = lat[i] - tn * build[i];
+                let normal = (a * a + b * b).sqrt();
+                let vi = v[i];
+                let mu = law.mu(mu_s[i], mu_d[i], vi.abs());
+                let fs = mu * normal;
+                let ks = mu_s[i] * normal * inv_slip;
+                let f = (fr[i] + ks * dt * vi).clamp(-fs, fs);
+                fr[i] = f;
+                let force = below - above + steady[i] - f;
+                let v_new = (mass[i] * vi + dt * force) * inv_md[i];
+                v[i] = v_new;
+                u[i] += dt * v_new;
+                if ACCUMULATE {
+                    acc.friction_sum_n[i] += f;
+                    acc.normal_sum_n[i] += normal;
+                    acc.axial_min_n[i] = acc.axial_min_n[i].min(tn);
+                    acc.axial_max_n[i] = acc.axial_max_n[i].max(tn);
+                    acc.friction_work_j[i] += f * v_new * dt;
+                }
+            }
+        }
+
+        // Oscillators (Eq. 13): a point force at the tool's node. The update is linear in the
+        // force, so adding its share after the sweep equals including it in the sweep.
+        for d in &self.drives {
+            let ff = d.force_n(t);
+            if ff != 0.0 {
+                let dv = dt * ff * self.inv_mass_damped[d.node];
+                self.velocity_m_s[d.node] += dv;
+                self.displacement_m[d.node] += dt * dv;
+                if ACCUMULATE {
+                    self.recorder.window.oscillator_work_j += ff * self.velocity_m_s[d.node] * dt;
+                }
+            }
+        }
+
+        self.displacement_m[0] = u0_next;
+        self.velocity_m_s[0] = v0_next;
+        if ACCUMULATE {
+            self.recorder.window.steps += 1;
+            let w = &mut self.recorder.window;
+            w.hook_load_sum_n += hook_load_n;
+            w.hook_load_min_n = w.hook_load_min_n.min(hook_load_n);
+            w.hook_load_max_n = w.hook_load_max_n.max(hook_load_n);
+        }
+        self.step += 1;
+        if self.step == self.n_steps {
+            self.recorder.final_state(
+                m,
+                &self.displacement_m,
+                &self.velocity_m_s,
+                &self.friction_n,
+            );
+        }
+    }
+}

@@ -1,0 +1,377 @@
+//! Bounded-memory recording: decimated time series at the hook and probe depths, snapshots along
+//! MD at chosen times, and per-node sums over the analysis window. Never every node every step.
+
+use crate::statics::StaticState;
+use crate::string::StringModel;
+use serde::Serialize;
+
+#[derive(Clone, Debug, Serialize)]
+pub struct ProbeSeries {
+    pub md_m: f64,
+    /// Displacement since the start of the run, positive down.
+    pub displacement_m: Vec<f64>,
+    pub velocity_m_s: Vec<f64>,
+    /// Mobilised friction coefficient F_f/N (signed: positive when friction acts up).
+    pub friction_coefficient: Vec<f64>,
+    pub axial_force_n: Vec<f64>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Snapshot {
+    pub time_s: f64,
+    pub axial_force_n: Vec<f64>,
+    pub contact_force_n_per_m: Vec<f64>,
+    pub displacement_m: Vec<f64>,
+    pub velocity_m_s: Vec<f64>,
+    pub friction_coefficient: Vec<f64>,
+}
+
+/// Sums over the analysis window, filled by the time loop.
+#[derive(Clone, Debug)]
+pub struct WindowSums {
+    pub steps: u64,
+    pub hook_load_sum_n: f64,
+    pub hook_load_min_n: f64,
+    pub hook_load_max_n: f64,
+    pub friction_sum_n: Vec<f64>,
+    pub normal_sum_n: Vec<f64>,
+    pub axial_min_n: Vec<f64>,
+    pub axial_max_n: Vec<f64>,
+    pub friction_work_j: Vec<f64>,
+    pub oscillator_work_j: f64,
+}
+
+/// The scalar results of a run: what a summary and its warnings need, small enough to pass
+/// between workers.
+#[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
+pub struct RunDigest {
+    pub dt_s: f64,
+    pub n_steps: u64,
+    pub n_nodes: usize,
+    pub analysis_window_s: (f64, f64),
+    pub static_hook_load_n: f64,
+    pub mean_hook_load_n: f64,
+    pub min_hook_load_n: f64,
+    pub max_hook_load_n: f64,
+    /// ∫ F̄_f ds over the string.
+    pub string_friction_n: f64,
+    /// ∫ N̄ ds over the string.
+    pub string_contact_n: f64,
+    pub string_avg_friction_coefficient: f64,
+    /// Work of friction and of the oscillators over the window.
+    pub friction_work_j: f64,
+    pub oscillator_work_j: f64,
+    pub bit_advance_m: f64,
+    /// Largest static compression where the hole is curved, as (MD, force), if any.
+    pub build_compression: Option<(f64, f64)>,
+    /// Largest alternating axial force amplitude (max − min)/2 over the window, and where.
+    pub peak_alternating_force_n: f64,
+    pub peak_alternating_md_m: f64,
+}
+
+/// Everything a run produces.
+#[derive(Clone, Debug, Serialize)]
+pub struct RunOutput {
+    pub digest: RunDigest,
+    pub time_s: Vec<f64>,
+    pub hook_load_n: Vec<f64>,
+    pub wob_n: Vec<f64>,
+    pub probes: Vec<ProbeSeries>,
+    pub snapshots: Vec<Snapshot>,
+    pub md_m: Vec<f64>,
+    /// Window time-averages per node, per metre of string.
+    pub mean_friction_n_per_m: Vec<f64>,
+    pub mean_contact_n_per_m: Vec<f64>,
+    /// F̄_f / N̄ per node (Fig. 14).
+    pub avg_friction_coefficient: Vec<f64>,
+    pub axial_force_min_n: Vec<f64>,
+    pub axial_force_max_n: Vec<f64>,
+    pub static_axial_force_n: Vec<f64>,
+    pub static_contact_n_per_m: Vec<f64>,
+}
+
+pub struct Recorder {
+    n_nodes: usize,
+    dt_s: f64,
+    record_every: u64,
+    window_s: (f64, f64),
+    probe_nodes: Vec<usize>,
+    /// Snapshot steps still to take, in increasing order.
+    snapshot_steps: Vec<u64>,
+    next_snapshot: usize,
+    time_s: Vec<f64>,
+    hook_load_n: Vec<f64>,
+    wob_n: Vec<f64>,
+    probes: Vec<ProbeSeries>,
+    snapshots: Vec<Snapshot>,
+    initial_displacement_m: Vec<f64>,
+    window_bit_start_m: Option<f64>,
+    bit_end_m: f64,
+    pub window: WindowSums,
+}
+
+impl Recorder {
+    pub fn new(
+        n_nodes: usize,
+        dt_s: f64,
+        n_steps: u64,
+        window_s: (f64, f64),
+        record_every: u64,
+        probe_nodes: Vec<usize>,
+        mut snapshot_steps: Vec<u64>,
+    ) -> Recorder {
+        snapshot_steps.sort_unstable();
+        snapshot_steps.dedup();
+        let samples = (n_steps / record_every + 1) as usize;
+        let series = || Vec::with_capacity(samples);
+        Recorder {
+            n_nodes,
+            dt_s,
+            record_every,
+            window_s,
+            probes: probe_nodes
+                .iter()
+                .map(|_| ProbeSeries {
+                    md_m: 0.0,
+                    displacement_m: series(),
+                    velocity_m_s: series(),
+                    friction_coefficient: series(),
+                    axial_force_n: series(),
+                })
+                .collect(),
+            probe_nodes,
+            snapshots: Vec::with_capacity(snapshot_steps.len()),
+            snapshot_steps,
+            next_snapshot: 0,
+            time_s: series(),
+            hook_load_n: series(),
+            wob_n: series(),
+            initial_displacement_m: Vec::new(),
+            window_bit_start_m: None,
+            bit_end_m: 0.0,
+            window: WindowSums {
+                steps: 0,
+                hook_load_sum_n: 0.0,
+                hook_load_min_n: f64::INFINITY,
+                hook_load_max_n: f64::NEG_INFINITY,
+                friction_sum_n: vec![0.0; n_nodes],
+                normal_sum_n: vec![0.0; n_nodes],
+                axial_min_n: vec![f64::INFINITY; n_nodes],
+                axial_max_n: vec![f64::NEG_INFINITY; n_nodes],
+                friction_work_j: vec![0.0; n_nodes],
+                oscillator_work_j: 0.0,
+            },
+        }
+    }
+
+    #[inline]
+    pub fn wants(&self, step: u64) -> bool {
+        step % self.record_every == 0 || self.snapshot_steps.get(self.next_snapshot) == Some(&step)
+    }
+
+    /// Record the state at the start of step `step`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn record(
+        &mut self,
+        step: u64,
+        hook_load_n: f64,
+        wob_n: f64,
+        model: &StringModel,
+        u: &[f64],
+        v: &[f64],
+        friction: &[f64],
+        segment_force: &[f64],
+    ) {
+        if self.initial_displacement_m.is_empty() {
+            self.initial_displacement_m = u.to_vec();
+        }
+        if step % self.record_every == 0 {
+            self.time_s.push(step as f64 * self.dt_s);
+            self.hook_load_n.push(hook_load_n);
+            self.wob_n.push(wob_n);
+            for (p, &node) in self.probes.iter_mut().zip(&self.probe_nodes) {
+                let tn = node_force(segment_force, node, wob_n);
+                let normal = model.normal_force_n(node, tn);
+                p.md_m = model.md_m[node];
+                p.displacement_m
+                    .push(u[node] - self.initial_displacement_m[node]);
+                p.velocity_m_s.push(v[node]);
+                p.friction_coefficient.push(ratio(friction[node], normal));
+                p.axial_force_n.push(tn);
+            }
+        }
+        if self.snapshot_steps.get(self.next_snapshot) == Some(&step) {
+            self.next_snapshot += 1;
+            self.snapshots.push(self.snapshot(
+                step as f64 * self.dt_s,
+                model,
+                u,
+                v,
+                friction,
+                segment_force,
+                wob_n,
+            ));
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn snapshot(
+        &self,
+        time_s: f64,
+        model: &StringModel,
+        u: &[f64],
+        v: &[f64],
+        friction: &[f64],
+        segment_force: &[f64],
+        wob_n: f64,
+    ) -> Snapshot {
+        let n = self.n_nodes;
+        let mut s = Snapshot {
+            time_s,
+            axial_force_n: Vec::with_capacity(n),
+            contact_force_n_per_m: Vec::with_capacity(n),
+            displacement_m: Vec::with_capacity(n),
+            velocity_m_s: Vec::with_capacity(n),
+            friction_coefficient: Vec::with_capacity(n),
+        };
+        for i in 0..n {
+            let tn = node_force(segment_force, i, wob_n);
+            let normal = model.normal_force_n(i, tn);
+            s.axial_force_n.push(tn);
+            s.contact_force_n_per_m.push(normal / model.tributary_m[i]);
+            s.displacement_m
+                .push(u[i] - self.initial_displacement_m.get(i).copied().unwrap_or(0.0));
+            s.velocity_m_s.push(v[i]);
+            s.friction_coefficient.push(ratio(friction[i], normal));
+        }
+        s
+    }
+
+    /// Called once after the last step, with the final state.
+    pub fn final_state(&mut self, model: &StringModel, u: &[f64], v: &[f64], friction: &[f64]) {
+        let n = self.n_nodes;
+        self.bit_end_m = u[n - 1];
+        let step = self.snapshot_steps.get(self.next_snapshot).copied();
+        if let Some(step) = step {
+            let seg: Vec<f64> = (0..n - 1)
+                .map(|k| model.segment_stiffness_n_per_m[k] * (u[k + 1] - u[k]))
+                .collect();
+            let wob = self.wob_n.last().copied().unwrap_or(0.0);
+            let snap = self.snapshot(step as f64 * self.dt_s, model, u, v, friction, &seg, wob);
+            self.snapshots.push(snap);
+            self.next_snapshot = self.snapshot_steps.len();
+        }
+    }
+
+    pub fn note_window_start(&mut self, bit_m: f64) {
+        if self.window_bit_start_m.is_none() {
+            self.window_bit_start_m = Some(bit_m);
+        }
+    }
+
+    pub fn finish(self, model: &StringModel, initial: &StaticState, n_steps: u64) -> RunOutput {
+        let w = &self.window;
+        let steps = w.steps.max(1) as f64;
+        let n = self.n_nodes;
+        let mut mean_friction = Vec::with_capacity(n);
+        let mut mean_contact = Vec::with_capacity(n);
+        let mut avg_mu = Vec::with_capacity(n);
+        let (mut string_friction, mut string_contact) = (0.0, 0.0);
+        for i in 0..n {
+            let f = w.friction_sum_n[i] / steps;
+            let c = w.normal_sum_n[i] / steps;
+            string_friction += f;
+            string_contact += c;
+            mean_friction.push(f / model.tributary_m[i]);
+            mean_contact.push(c / model.tributary_m[i]);
+            avg_mu.push(ratio(f, c));
+        }
+        let mut peak_alternating_force_n = 0.0;
+        let mut peak_alternating_md_m = 0.0;
+        for i in 0..n {
+            let amp = 0.5 * (w.axial_max_n[i] - w.axial_min_n[i]);
+            if amp.is_finite() && amp > peak_alternating_force_n {
+                peak_alternating_force_n = amp;
+                peak_alternating_md_m = model.md_m[i];
+            }
+        }
+        let mut build_compression: Option<(f64, f64)> = None;
+        for i in 0..n {
+            let tn = initial.node_force_n[i];
+            let curved = model.build_factor[i] != 0.0 || model.walk_factor[i] != 0.0;
+            if curved && tn < 0.0 && build_compression.map_or(true, |(_, f)| tn < f) {
+                build_compression = Some((model.md_m[i], tn));
+            }
+        }
+        let digest = RunDigest {
+            dt_s: self.dt_s,
+            n_steps,
+            n_nodes: n,
+            analysis_window_s: self.window_s,
+            static_hook_load_n: initial.hook_load_n,
+            mean_hook_load_n: w.hook_load_sum_n / steps,
+            min_hook_load_n: w.hook_load_min_n,
+            max_hook_load_n: w.hook_load_max_n,
+            string_friction_n: string_friction,
+            string_contact_n: string_contact,
+            string_avg_friction_coefficient: ratio(string_friction, string_contact),
+            friction_work_j: w.friction_work_j.iter().sum(),
+            oscillator_work_j: w.oscillator_work_j,
+            bit_advance_m: self.bit_end_m - self.window_bit_start_m.unwrap_or(0.0),
+            build_compression,
+            peak_alternating_force_n,
+            peak_alternating_md_m,
+        };
+        RunOutput {
+            digest,
+            time_s: self.time_s,
+            hook_load_n: self.hook_load_n,
+            wob_n: self.wob_n,
+            probes: self.probes,
+            snapshots: self.snapshots,
+            md_m: model.md_m.clone(),
+            mean_friction_n_per_m: mean_friction,
+            mean_contact_n_per_m: mean_contact,
+            avg_friction_coefficient: avg_mu,
+            axial_force_min_n: w.axial_min_n.clone(),
+            axial_force_max_n: w.axial_max_n.clone(),
+            static_axial_force_n: initial.node_force_n.clone(),
+            static_contact_n_per_m: initial
+                .normal_force_n
+                .iter()
+                .zip(&model.tributary_m)
+                .map(|(nf, l)| nf / l)
+                .collect(),
+        }
+    }
+}
+
+/// Axial force at a node: the mean of the segments either side (−WOB below the bit).
+#[inline]
+pub fn node_force(segment_force: &[f64], node: usize, wob_n: f64) -> f64 {
+    let n_seg = segment_force.len();
+    let above = if node > 0 {
+        segment_force[node - 1]
+    } else {
+        segment_force[0]
+    };
+    let below = if node < n_seg {
+        segment_force[node]
+    } else {
+        -wob_n
+    };
+    if node == 0 {
+        below
+    } else {
+        0.5 * (above + below)
+    }
+}
+
+#[inline]
+fn ratio(a: f64, b: f64) -> f64 {
+    if b.abs() > 1e-12 {
+        a / b
+    } else {
+        0.0
+    }
+}

@@ -1,0 +1,18 @@
+//! SlideLab: axial dynamics of a sliding drillstring with drag reduction oscillators.
+//!
+//! The layout follows the computation: a [`case`] describes the well, string, fluid, friction,
+//! oscillators and numerics; [`well`] and [`string`] turn it into a grid; [`statics`] gives the
+//! soft-string initial state; [`dynamics`] integrates the wave equation with Iwan friction;
+//! [`study`] runs what users ask (with/without comparison, sweeps, limits); [`plot`] draws charts
+//! on any plotters backend. Only `wasm.rs` knows about the browser.
+
+pub mod case;
+pub mod dynamics;
+pub mod plot;
+pub mod statics;
+pub mod string;
+pub mod study;
+pub mod well;
+
+#[cfg(target_arch = "wasm32")]
+mod wasm;

@@ -1,0 +1,411 @@
+//! Charts drawn with plotters on any backend: a canvas in the page, SVG in tests and exports.
+//!
+//! A [`LineChart`] is a description (title, axes, series, markers); [`LineChart::draw`] renders
+//! it and returns a [`ChartView`] that maps pixels back to data for hover read-outs. Long series
+//! are reduced to a min/max pair per pixel column before drawing (for display only).
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+#[derive(Clone, Debug)]
+pub struct Series {
+    pub name: String,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub color: RGBColor,
+    pub dashed: bool,
+}
+
+#[derive(Clone, Debug)]
+pub struct Marker {
+    pub x: f64,
+    pub label: String,
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct LineChart {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub series: Vec<Series>,
+    /// Vertical lines with a label (oscillator positions, the snapshot time).
+    pub markers: Vec<Marker>,
+    /// Draw y growing downward (TVD in a vertical section).
+    pub y_reversed: bool,
+    /// Equal scales on both axes (a vertical section drawn to scale).
+    pub equal_aspect: bool,
+}
+
+/// The mapping between pixels and data of a drawn chart.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ChartView {
+    pub plot_left_px: f64,
+    pub plot_top_px: f64,
+    pub plot_width_px: f64,
+    pub plot_height_px: f64,
+    pub x_min: f64,
+    pub x_max: f64,
+    pub y_min: f64,
+    pub y_max: f64,
+    pub y_reversed: bool,
+}
+
+impl ChartView {
+    /// Data coordinates under a pixel, or None outside the plot area.
+    pub fn to_data(&self, px: f64, py: f64) -> Option<(f64, f64)> {
+        let fx = (px - self.plot_left_px) / self.plot_width_px;
+        let fy = (py - self.plot_top_px) / self.plot_height_px;
+        if !(0.0..=1.0).contains(&fx) || !(0.0..=1.0).contains(&fy) {
+            return None;
+        }
+        let x = self.x_min + fx * (self.x_max - self.x_min);
+        let y = if self.y_reversed {
+            self.y_min + fy * (self.y_max - self.y_min)
+        } else {
+            self.y_max - fy * (self.y_max - self.y_min)
+        };
+        Some((x, y))
+    }
+}
+
+/// The palette the page uses: with oscillators, without, and others.
+pub const PALETTE: [RGBColor; 6] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(86, 180, 233),
+    RGBColor(230, 159, 0),
+];
+
+pub fn parse_color(hex: &str) -> Option<RGBColor> {
+    let h = hex.trim_start_matches('#');
+    if h.len() != 6 {
+        return None;
+    }
+    let v = u32::from_str_radix(h, 16).ok()?;
+    Some(RGBColor((v >> 16) as u8, (v >> 8) as u8, v as u8))
+}
+
+/// Reduce a series to at most two points per pixel column (min and max, in order), keeping
+/// the first and last points. Input x must be non-decreasing for the reduction to apply.
+pub fn decimate(x: &[f64], y: &[f64], columns: usize) -> (Vec<f64>, Vec<f64>) {
+    let n = x.len().min(y.len());
+    if n <= 2 * columns.max(1) || !x.windows(2).all(|w| w[0] <= w[1]) {
+        return (x[..n].to_vec(), y[..n].to_vec());
+    }
+    let (x0, x1) = (x[0], x[n - 1]);
+    let width = (x1 - x0) / columns as f64;
+    let mut ox = Vec::with_capacity(2 * columns + 2);
+    let mut oy = Vec::with_capacity(2 * columns + 2);
+    let mut i = 0;
+    while i < n {
+        let col = if width > 0.0 {
+            (((x[i] - x0) / width) as usize).min(columns - 1)
+        } else {
+            0
+        };
+        let mut j = i;
+        let (mut kmin, mut kmax) = (i, i);
+        while j < n {
+            let c = if width > 0.0 {
+                (((x[j] - x0) / width) as usize).min(columns - 1)
+            } else {
+                0
+            };
+            if c != col {
+                break;
+            }
+            if y[j] < y[kmin] {
+                kmin = j;
+            }
+            if y[j] > y[kmax] {
+                kmax = j;
+            }
+            j += 1;
+        }
+        let (a, b) = if kmin <= kmax {
+            (kmin, kmax)
+        } else {
+            (kmax, kmin)
+        };
+        ox.push(x[a]);
+        oy.push(y[a]);
+        if b != a {
+            ox.push(x[b]);
+            oy.push(y[b]);
+        }
+        i = j;
+    }
+    if ox.last() != Some(&x[n - 1]) {
+        ox.push(x[n - 1]);
+        oy.push(y[n - 1]);
+    }
+    (ox, oy)
+}
+
+fn finite_range<'a>(values: impl Iterator<Item = &'a f64>) -> Option<(f64, f64)> {
+    let mut r: Option<(f64, f64)> = None;
+    for &v in values {
+        if v.is_finite() {
+            r = Some(match r {
+                None => (v, v),
+                Some((a, b)) => (a.min(v), b.max(v)),
+            });
+        }
+    }
+    r
+}
+
+/// Pad a range by a fraction of its span, and give a flat range some height.
+fn padded((lo, hi): (f64, f64), frac: f64) -> (f64, f64) {
+    let span = hi - lo;
+    if span <= 1e-12 * (lo.abs() + hi.abs()).max(1e-300) {
+        let d = if lo.abs() > 0.0 { 0.05 * lo.abs() } else { 1.0 };
+        (lo - d, hi + d)
+    } else {
+        (lo - frac * span, hi + frac * span)
+    }
+}
+
+impl LineChart {
+    pub fn new(title: &str, x_label: &str, y_label: &str) -> LineChart {
+        LineChart {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            ..Default::default()
+        }
+    }
+
+    pub fn add_series(
+        &mut self,
+        name: &str,
+        x: Vec<f64>,
+        y: Vec<f64>,
+        color: RGBColor,
+        dashed: bool,
+    ) {
+        self.series.push(Series {
+            name: name.into(),
+            x,
+            y,
+            color,
+            dashed,
+        });
+    }
+
+    fn ranges(&self) -> ((f64, f64), (f64, f64)) {
+        let xr = finite_range(self.series.iter().flat_map(|s| s.x.iter())).unwrap_or((0.0, 1.0));
+        let yr = finite_range(self.series.iter().flat_map(|s| s.y.iter())).unwrap_or((0.0, 1.0));
+        let xr = if xr.1 > xr.0 { xr } else { padded(xr, 0.0) };
+        (xr, padded(yr, 0.05))
+    }
+
+    /// Draw on a plotters drawing area; returns the pixel/data mapping.
+    pub fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> Result<ChartView, String> {
+        let err = |e: DrawingAreaErrorKind<DB::ErrorType>| format!("drawing failed: {e:?}");
+        root.fill(&WHITE).map_err(err)?;
+        let ((mut x0, mut x1), (mut y0, mut y1)) = self.ranges();
+        let (w, h) = root.dim_in_pixel();
+        if self.equal_aspect {
+            // Grow the shorter span so one metre is the same length on both axes.
+            let plot_w = (w as f64 - 90.0).max(10.0);
+            let plot_h = (h as f64 - 80.0).max(10.0);
+            let per_px = ((x1 - x0) / plot_w).max((y1 - y0) / plot_h);
+            let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+            x0 = cx - 0.5 * per_px * plot_w;
+            x1 = cx + 0.5 * per_px * plot_w;
+            y0 = cy - 0.5 * per_px * plot_h;
+            y1 = cy + 0.5 * per_px * plot_h;
+        }
+        let y_axis = if self.y_reversed { y1..y0 } else { y0..y1 };
+        let mut chart = ChartBuilder::on(root)
+            .caption(&self.title, ("sans-serif", 17))
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(72)
+            .build_cartesian_2d(x0..x1, y_axis)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc(&self.x_label)
+            .y_desc(&self.y_label)
+            .label_style(("sans-serif", 12))
+            .axis_desc_style(("sans-serif", 13))
+            .light_line_style(RGBColor(235, 235, 235))
+            .x_label_formatter(&|v| tick(*v))
+            .y_label_formatter(&|v| tick(*v))
+            .draw()
+            .map_err(err)?;
+        let (px_range, py_range) = chart.plotting_area().get_pixel_range();
+        let columns = ((px_range.end - px_range.start).max(1)) as usize;
+        for m in &self.markers {
+            if !(x0..=x1).contains(&m.x) {
+                continue;
+            }
+            let style = ShapeStyle::from(RGBColor(150, 150, 150)).stroke_width(1);
+            chart
+                .draw_series(LineSeries::new(vec![(m.x, y0), (m.x, y1)], style))
+                .map_err(err)?;
+            let top = if self.y_reversed { y0 } else { y1 };
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    m.label.clone(),
+                    (m.x, top),
+                    ("sans-serif", 11)
+                        .into_font()
+                        .color(&RGBColor(90, 90, 90))
+                        .pos(Pos::new(HPos::Left, VPos::Top)),
+                )))
+                .map_err(err)?;
+        }
+        for s in &self.series {
+            let (dx, dy) = decimate(&s.x, &s.y, columns);
+            let pts: Vec<(f64, f64)> = dx
+                .into_iter()
+                .zip(dy)
+                .filter(|(a, b)| a.is_finite() && b.is_finite())
+                .collect();
+            let style = ShapeStyle::from(s.color).stroke_width(if s.dashed { 1 } else { 2 });
+            let anno = if s.dashed {
+                chart
+                    .draw_series(DashedLineSeries::new(pts, 6, 4, style))
+                    .map_err(err)?
+            } else {
+                chart
+                    .draw_series(LineSeries::new(pts, style))
+                    .map_err(err)?
+            };
+            let color = s.color;
+            anno.label(s.name.clone()).legend(move |(x, y)| {
+                PathElement::new(
+                    vec![(x, y), (x + 18, y)],
+                    ShapeStyle::from(color).stroke_width(2),
+                )
+            });
+        }
+        if self.series.len() > 1 || self.series.iter().any(|s| !s.name.is_empty()) {
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(RGBColor(200, 200, 200))
+                .label_font(("sans-serif", 12))
+                .position(SeriesLabelPosition::UpperRight)
+                .draw()
+                .map_err(err)?;
+        }
+        root.present().map_err(err)?;
+        Ok(ChartView {
+            plot_left_px: px_range.start as f64,
+            plot_top_px: py_range.start as f64,
+            plot_width_px: (px_range.end - px_range.start) as f64,
+            plot_height_px: (py_range.end - py_range.start) as f64,
+            x_min: x0,
+            x_max: x1,
+            y_min: y0,
+            y_max: y1,
+            y_reversed: self.y_reversed,
+        })
+    }
+
+    /// The chart as an SVG document.
+    pub fn to_svg(&self, width: u32, height: u32) -> Result<String, String> {
+        let mut out = String::new();
+        {
+            let root = SVGBackend::with_string(&mut out, (width, height)).into_drawing_area();
+            self.draw(&root)?;
+        }
+        Ok(out)
+    }
+}
+
+/// Compact tick labels: 1.2e5 reads worse than 120000 on a hook-load axis, so keep plain
+/// numbers up to a million and trim trailing zeros.
+fn tick(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && !(1e-3..1e6).contains(&a) {
+        return format!("{v:.1e}");
+    }
+    let s = if a >= 100.0 {
+        format!("{v:.0}")
+    } else if a >= 1.0 {
+        format!("{v:.2}")
+    } else {
+        format!("{v:.4}")
+    };
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decimation_keeps_extremes_and_bounds_points() {
+        let x: Vec<f64> = (0..75_000).map(|i| i as f64 * 4e-4).collect();
+        let y: Vec<f64> = x
+            .iter()
+            .map(|t| (2.0 * std::f64::consts::PI * 5.0 * t).sin())
+            .collect();
+        let (dx, dy) = decimate(&x, &y, 600);
+        assert!(dx.len() <= 2 * 600 + 2, "{} points", dx.len());
+        let max = dy.iter().cloned().fold(f64::MIN, f64::max);
+        let min = dy.iter().cloned().fold(f64::MAX, f64::min);
+        assert!(max > 0.999 && min < -0.999);
+        assert_eq!(dx[0], 0.0);
+        assert_eq!(*dx.last().unwrap(), *x.last().unwrap());
+    }
+
+    #[test]
+    fn svg_has_title_labels_and_series() {
+        let mut c = LineChart::new("Hook load", "time (s)", "hook load (kN)");
+        c.add_series(
+            "with oscillators",
+            vec![0.0, 1.0, 2.0],
+            vec![10.0, 20.0, 15.0],
+            PALETTE[0],
+            false,
+        );
+        c.add_series(
+            "without",
+            vec![0.0, 1.0, 2.0],
+            vec![5.0, 6.0, 7.0],
+            PALETTE[1],
+            true,
+        );
+        let svg = c.to_svg(640, 360).unwrap();
+        assert!(svg.contains("Hook load"));
+        assert!(svg.contains("time (s)"));
+        assert!(svg.contains("with oscillators"));
+        assert!(svg.contains("<polyline") || svg.contains("<path"));
+    }
+
+    #[test]
+    fn view_maps_pixels_back_to_data() {
+        let mut c = LineChart::new("t", "x", "y");
+        c.add_series("", vec![0.0, 10.0], vec![0.0, 100.0], PALETTE[0], false);
+        let mut s = String::new();
+        let view = {
+            let root = SVGBackend::with_string(&mut s, (500, 300)).into_drawing_area();
+            c.draw(&root).unwrap()
+        };
+        let (x, y) = view
+            .to_data(
+                view.plot_left_px + view.plot_width_px / 2.0,
+                view.plot_top_px + view.plot_height_px,
+            )
+            .unwrap();
+        assert!((x - 0.5 * (view.x_min + view.x_max)).abs() < 1e-9);
+        assert!((y - view.y_min).abs() < 1e-9);
+        assert!(view.to_data(0.0, 0.0).is_none());
+    }
+}

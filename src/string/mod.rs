@@ -1,0 +1,264 @@
+//! The string discretised along MD: per-segment stiffness and per-node (lumped) properties.
+//!
+//! Nodes run from the hook (node 0, MD 0) to the bit (node n, MD = TD) on a uniform grid.
+//! Segment k joins nodes k and k+1 and carries the properties of the string section at its
+//! midpoint, so continuity of displacement and force at section joints (Eq. 15) holds by
+//! construction. Each node carries half of each adjacent segment (mass, weight, contact).
+
+use crate::case::{Case, NormalForceModel};
+use crate::well::WellPath;
+use std::f64::consts::PI;
+
+pub const GRAVITY_M_S2: f64 = 9.80665;
+
+/// Properties of the discretised string, structure-of-arrays for the time loop.
+#[derive(Clone, Debug)]
+pub struct StringModel {
+    pub ds_m: f64,
+    /// MD of each node.
+    pub md_m: Vec<f64>,
+    /// Tributary length of each node (Δs, halved at both ends).
+    pub tributary_m: Vec<f64>,
+    /// EA/Δs of each segment.
+    pub segment_stiffness_n_per_m: Vec<f64>,
+    /// Axial wave speed √(E/ρ_s) of each segment.
+    pub segment_wave_speed_m_s: Vec<f64>,
+    /// String section index of each segment (0 = the bottom section).
+    pub segment_section: Vec<usize>,
+    pub mass_kg: Vec<f64>,
+    /// Buoyed weight along the hole axis, q_e·cos θ·ℓ (positive down).
+    pub axial_weight_n: Vec<f64>,
+    /// The weight part of the contact force, q_e·sin θ·ℓ (or the paper's ρ_s A_s g sin θ·ℓ).
+    pub lateral_weight_n: Vec<f64>,
+    /// Multipliers of the node's axial force in the contact force: dθ/ds·ℓ and sin θ·dφ/ds·ℓ.
+    pub build_factor: Vec<f64>,
+    pub walk_factor: Vec<f64>,
+    /// Viscous drag coefficient π·D_o·C·ℓ of Eq. 6 (N per m/s).
+    pub viscous_n_s_per_m: Vec<f64>,
+    /// Upward speed of the annular return flow at the node.
+    pub annular_velocity_m_s: Vec<f64>,
+    pub mu_static: Vec<f64>,
+    pub mu_dynamic: Vec<f64>,
+    pub inclination_rad: Vec<f64>,
+    pub hole_diameter_m: Vec<f64>,
+    pub outer_diameter_m: Vec<f64>,
+    /// Steel cross-section of each node's section (for stress), m².
+    pub steel_area_m2: Vec<f64>,
+    pub path: WellPath,
+}
+
+/// Segment count for a string of `length_m` at a requested step; the step is then length/count.
+pub fn segment_count(length_m: f64, ds_m: f64) -> usize {
+    ((length_m / ds_m).round() as usize).max(2)
+}
+
+/// Per-metre properties of one string section in its hole and fluid.
+struct SectionProps {
+    ea_n: f64,
+    linear_mass_kg_m: f64,
+    wave_speed_m_s: f64,
+    buoyed_weight_n_m: f64,
+    air_weight_n_m: f64,
+    od_m: f64,
+    steel_area_m2: f64,
+}
+
+impl StringModel {
+    /// Build the grid. Expects a validated case.
+    pub fn new(case: &Case) -> StringModel {
+        let td = case.well.td_md_m;
+        let n_seg = segment_count(td, case.numerics.ds_m);
+        let ds = td / n_seg as f64;
+        let n_nodes = n_seg + 1;
+        let path = WellPath::from_well(&case.well);
+        let fluid = &case.fluid;
+
+        let sections: Vec<SectionProps> = case
+            .string
+            .iter()
+            .map(|s| {
+                let steel_area_m2 = s.linear_mass_kg_per_m / s.density_kg_m3;
+                let a_in = PI / 4.0 * s.inner_diameter_m.powi(2);
+                let a_out = PI / 4.0 * s.outer_diameter_m.powi(2);
+                // Eq. 3 with the same mud inside and outside.
+                let q_e =
+                    (s.linear_mass_kg_per_m + fluid.density_kg_m3 * (a_in - a_out)) * GRAVITY_M_S2;
+                SectionProps {
+                    ea_n: s.youngs_modulus_pa * steel_area_m2,
+                    linear_mass_kg_m: s.linear_mass_kg_per_m,
+                    wave_speed_m_s: (s.youngs_modulus_pa / s.density_kg_m3).sqrt(),
+                    buoyed_weight_n_m: q_e,
+                    air_weight_n_m: s.linear_mass_kg_per_m * GRAVITY_M_S2,
+                    od_m: s.outer_diameter_m,
+                    steel_area_m2,
+                }
+            })
+            .collect();
+        // Section boundaries measured up from the bit: section k spans [bottom_k, top_k) of
+        // distance-from-bit; the top section runs to the surface.
+        let mut section_top_from_bit = Vec::with_capacity(sections.len());
+        let mut acc = 0.0;
+        for (k, s) in case.string.iter().enumerate() {
+            acc += if k + 1 == case.string.len() {
+                f64::INFINITY
+            } else {
+                s.length_m
+            };
+            section_top_from_bit.push(acc);
+        }
+        let section_at = |md: f64| -> usize {
+            let from_bit = td - md;
+            section_top_from_bit
+                .partition_point(|&top| top <= from_bit)
+                .min(sections.len() - 1)
+        };
+
+        let md_m: Vec<f64> = (0..n_nodes).map(|i| i as f64 * ds).collect();
+        let segment_section: Vec<usize> = (0..n_seg)
+            .map(|k| section_at((k as f64 + 0.5) * ds))
+            .collect();
+        let segment_stiffness_n_per_m = segment_section
+            .iter()
+            .map(|&s| sections[s].ea_n / ds)
+            .collect();
+        let segment_wave_speed_m_s = segment_section
+            .iter()
+            .map(|&s| sections[s].wave_speed_m_s)
+            .collect();
+
+        let mut m = StringModel {
+            ds_m: ds,
+            tributary_m: vec![0.0; n_nodes],
+            segment_stiffness_n_per_m,
+            segment_wave_speed_m_s,
+            segment_section: segment_section.clone(),
+            mass_kg: vec![0.0; n_nodes],
+            axial_weight_n: vec![0.0; n_nodes],
+            lateral_weight_n: vec![0.0; n_nodes],
+            build_factor: vec![0.0; n_nodes],
+            walk_factor: vec![0.0; n_nodes],
+            viscous_n_s_per_m: vec![0.0; n_nodes],
+            annular_velocity_m_s: vec![0.0; n_nodes],
+            mu_static: vec![0.0; n_nodes],
+            mu_dynamic: vec![0.0; n_nodes],
+            inclination_rad: vec![0.0; n_nodes],
+            hole_diameter_m: vec![0.0; n_nodes],
+            outer_diameter_m: vec![0.0; n_nodes],
+            steel_area_m2: vec![0.0; n_nodes],
+            md_m,
+            path,
+        };
+
+        for i in 0..n_nodes {
+            let md = m.md_m[i];
+            let p = m.path.at(md);
+            let hole = hole_section_at(case, md);
+            let d_hole = hole.diameter_m;
+            let mu_s = hole.mu_static.unwrap_or(case.friction.mu_static);
+            let mu_d = hole.mu_dynamic.unwrap_or(case.friction.mu_dynamic);
+            // The two half segments either side of the node.
+            let halves: [Option<usize>; 2] = [
+                if i > 0 {
+                    Some(segment_section[i - 1])
+                } else {
+                    None
+                },
+                if i < n_seg {
+                    Some(segment_section[i])
+                } else {
+                    None
+                },
+            ];
+            let (mut len, mut mass, mut q_e, mut q_air, mut visc, mut od_len) =
+                (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+            for s in halves.iter().flatten() {
+                let sp = &sections[*s];
+                let h = 0.5 * ds;
+                len += h;
+                mass += sp.linear_mass_kg_m * h;
+                q_e += sp.buoyed_weight_n_m * h;
+                q_air += sp.air_weight_n_m * h;
+                od_len += sp.od_m * h;
+                // Eq. 6: C = 2ζλ / (D_o ln(D_w/D_o)); drag per length π D_o C (u̇ + v).
+                let c = 2.0 * case.fluid.viscosity_pa_s * case.fluid.eccentricity_coefficient
+                    / (sp.od_m * (d_hole / sp.od_m).ln());
+                visc += PI * sp.od_m * c * h;
+            }
+            let od = od_len / len;
+            let sec = &sections[section_at(md.min(td - 1e-9))];
+            let (sin_t, cos_t) = p.inclination_rad.sin_cos();
+            m.tributary_m[i] = len;
+            m.mass_kg[i] = mass;
+            m.axial_weight_n[i] = q_e * cos_t;
+            match case.friction.normal_force {
+                NormalForceModel::SoftString => {
+                    m.lateral_weight_n[i] = q_e * sin_t;
+                    m.build_factor[i] = p.build_rate_rad_per_m * len;
+                    m.walk_factor[i] = p.walk_rate_rad_per_m * len;
+                }
+                NormalForceModel::Paper => {
+                    m.lateral_weight_n[i] = q_air * sin_t;
+                }
+            }
+            m.viscous_n_s_per_m[i] = visc;
+            let annulus_m2 = PI / 4.0 * (d_hole * d_hole - od * od);
+            m.annular_velocity_m_s[i] = case.fluid.flow_rate_m3_per_s / annulus_m2;
+            m.mu_static[i] = mu_s;
+            m.mu_dynamic[i] = mu_d;
+            m.inclination_rad[i] = p.inclination_rad;
+            m.hole_diameter_m[i] = d_hole;
+            m.outer_diameter_m[i] = od;
+            m.steel_area_m2[i] = sec.steel_area_m2;
+        }
+        m
+    }
+
+    pub fn n_nodes(&self) -> usize {
+        self.md_m.len()
+    }
+
+    /// Node nearest a measured depth.
+    pub fn node_at(&self, md_m: f64) -> usize {
+        ((md_m / self.ds_m).round().max(0.0) as usize).min(self.n_nodes() - 1)
+    }
+
+    /// Contact force on node i at node axial force `tension_n` (soft-string, Johancsik).
+    #[inline(always)]
+    pub fn normal_force_n(&self, i: usize, tension_n: f64) -> f64 {
+        normal_force(
+            self.lateral_weight_n[i],
+            self.build_factor[i],
+            self.walk_factor[i],
+            tension_n,
+        )
+    }
+
+    /// Stable explicit time step: 2/ω_max with ω_max² bounded by Gershgorin's row sums of
+    /// M⁻¹K, including the friction springs' stiffness at `friction_stiffness_n_per_m`.
+    pub fn stable_time_step_s(&self, friction_stiffness_n_per_m: &[f64]) -> f64 {
+        let n = self.n_nodes();
+        let k = &self.segment_stiffness_n_per_m;
+        let mut omega2_max: f64 = 0.0;
+        for i in 1..n {
+            let above = k[i - 1];
+            let below = if i < n - 1 { k[i] } else { 0.0 };
+            let row = 2.0 * (above + below) + friction_stiffness_n_per_m[i];
+            omega2_max = omega2_max.max(row / self.mass_kg[i]);
+        }
+        2.0 / omega2_max.sqrt()
+    }
+}
+
+/// N = √((T·walk)² + (W_lat − T·build)²): tension in a build lifts the pipe off the low side,
+/// compression presses it down.
+#[inline(always)]
+pub fn normal_force(lateral_weight_n: f64, build: f64, walk: f64, tension_n: f64) -> f64 {
+    let a = tension_n * walk;
+    let b = lateral_weight_n - tension_n * build;
+    (a * a + b * b).sqrt()
+}
+
+fn hole_section_at(case: &Case, md_m: f64) -> &crate::case::HoleSection {
+    let k = case.hole.partition_point(|h| h.bottom_md_m < md_m);
+    &case.hole[k.min(case.hole.len() - 1)]
+}

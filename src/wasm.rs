@@ -1,0 +1,305 @@
+//! The browser binding: the only file that knows about JavaScript.
+//!
+//! Solver side (used in the Web Worker): `presetCase`, `validateCase`, `Run` with
+//! `advance(steps)` for progress and cancel between chunks, `summarise`.
+//! Drawing side (used on the main thread, since plotters measures text through `window()`):
+//! `LineChartJs` and the `ChartView` it returns for hover read-outs.
+
+use crate::case::{self, Case, FieldError};
+use crate::dynamics::{RunDigest, RunOutput, Simulation};
+use crate::plot::{self, LineChart, Marker};
+use js_sys::{Array, Float64Array, Object, Reflect};
+use plotters::prelude::IntoDrawingArea;
+use plotters_canvas::CanvasBackend;
+use wasm_bindgen::prelude::*;
+
+/// Report panics to the console and as an error value, so a page never goes silent.
+#[wasm_bindgen(start)]
+pub fn start() {
+    std::panic::set_hook(Box::new(|info| {
+        web_sys::console::error_1(&JsValue::from_str(&format!("SlideLab panicked: {info}")));
+    }));
+}
+
+fn to_js<T: serde::Serialize>(value: &T) -> JsValue {
+    let ser = serde_wasm_bindgen::Serializer::json_compatible();
+    value.serialize(&ser).unwrap_or(JsValue::NULL)
+}
+
+fn errors_to_js(errors: &[FieldError]) -> JsValue {
+    to_js(&errors)
+}
+
+/// Decode a case object coming from JavaScript (older schema versions are migrated).
+fn case_from_js(value: JsValue) -> Result<Case, Vec<FieldError>> {
+    let json: serde_json::Value = serde_wasm_bindgen::from_value(value)
+        .map_err(|e| vec![FieldError::new("", format!("not a case object: {e}"))])?;
+    case::from_value(json)
+}
+
+/// A preset case by name ("paper", "no_oscillators", "one_tool_near_bit", "long_lateral").
+#[wasm_bindgen(js_name = presetCase)]
+pub fn preset_case(name: &str) -> Result<JsValue, JsValue> {
+    case::preset(name)
+        .map(|c| to_js(&c))
+        .ok_or_else(|| JsValue::from_str(&format!("no preset named {name}")))
+}
+
+/// The presets as `[[id, label], …]`.
+#[wasm_bindgen(js_name = presetList)]
+pub fn preset_list() -> JsValue {
+    to_js(&case::preset_names())
+}
+
+/// Every problem of a case as `[{field, message}]`; empty when the case will run.
+#[wasm_bindgen(js_name = validateCase)]
+pub fn validate_case(value: JsValue) -> JsValue {
+    match case_from_js(value) {
+        Ok(c) => errors_to_js(&case::validate(&c)),
+        Err(errors) => errors_to_js(&errors),
+    }
+}
+
+/// A run of one case. Drive it with `advance` until it returns true, then take `result()`.
+#[wasm_bindgen]
+pub struct Run {
+    sim: Option<Simulation>,
+    output: Option<RunOutput>,
+}
+
+#[wasm_bindgen]
+impl Run {
+    /// Set up a run; throws the list of `{field, message}` problems if the case is invalid.
+    #[wasm_bindgen(constructor)]
+    pub fn new(value: JsValue) -> Result<Run, JsValue> {
+        let c = case_from_js(value).map_err(|e| errors_to_js(&e))?;
+        let errors = case::validate(&c);
+        if !errors.is_empty() {
+            return Err(errors_to_js(&errors));
+        }
+        Ok(Run {
+            sim: Some(Simulation::new(&c)),
+            output: None,
+        })
+    }
+
+    /// Total number of time steps of the run.
+    #[wasm_bindgen(js_name = totalSteps)]
+    pub fn total_steps(&self) -> f64 {
+        self.sim.as_ref().map_or(0.0, |s| s.total_steps() as f64)
+    }
+
+    /// Steps done so far.
+    #[wasm_bindgen(js_name = stepsDone)]
+    pub fn steps_done(&self) -> f64 {
+        self.sim.as_ref().map_or(0.0, |s| s.steps_done() as f64)
+    }
+
+    /// Run up to `steps` more steps; true when the run is complete. Throws if it diverged.
+    pub fn advance(&mut self, steps: u32) -> Result<bool, JsValue> {
+        let Some(sim) = self.sim.as_mut() else {
+            return Ok(true);
+        };
+        if !sim.advance(steps as u64) {
+            return Ok(false);
+        }
+        let sim = self.sim.take().expect("present");
+        let out = sim
+            .finish()
+            .map_err(|e| JsValue::from_str(&e.to_string()))?;
+        self.output = Some(out);
+        Ok(true)
+    }
+
+    /// The results of a completed run: `{digest, md_m, time_s, hook_load_n, …}` with every
+    /// series as a fresh Float64Array (transferable), probes and snapshots as arrays of such
+    /// objects.
+    pub fn result(&self) -> Result<JsValue, JsValue> {
+        let out = self
+            .output
+            .as_ref()
+            .ok_or_else(|| JsValue::from_str("the run has not finished"))?;
+        let o = Object::new();
+        let set = |obj: &Object, k: &str, v: &JsValue| {
+            Reflect::set(obj, &JsValue::from_str(k), v).map(|_| ())
+        };
+        let arr = |v: &[f64]| -> JsValue { Float64Array::from(v).into() };
+        set(&o, "digest", &to_js(&out.digest))?;
+        set(&o, "time_s", &arr(&out.time_s))?;
+        set(&o, "hook_load_n", &arr(&out.hook_load_n))?;
+        set(&o, "wob_n", &arr(&out.wob_n))?;
+        set(&o, "md_m", &arr(&out.md_m))?;
+        set(
+            &o,
+            "mean_friction_n_per_m",
+            &arr(&out.mean_friction_n_per_m),
+        )?;
+        set(&o, "mean_contact_n_per_m", &arr(&out.mean_contact_n_per_m))?;
+        set(
+            &o,
+            "avg_friction_coefficient",
+            &arr(&out.avg_friction_coefficient),
+        )?;
+        set(&o, "axial_force_min_n", &arr(&out.axial_force_min_n))?;
+        set(&o, "axial_force_max_n", &arr(&out.axial_force_max_n))?;
+        set(&o, "static_axial_force_n", &arr(&out.static_axial_force_n))?;
+        set(
+            &o,
+            "static_contact_n_per_m",
+            &arr(&out.static_contact_n_per_m),
+        )?;
+        let probes = Array::new();
+        for p in &out.probes {
+            let po = Object::new();
+            set(&po, "md_m", &JsValue::from_f64(p.md_m))?;
+            set(&po, "displacement_m", &arr(&p.displacement_m))?;
+            set(&po, "velocity_m_s", &arr(&p.velocity_m_s))?;
+            set(&po, "friction_coefficient", &arr(&p.friction_coefficient))?;
+            set(&po, "axial_force_n", &arr(&p.axial_force_n))?;
+            probes.push(&po);
+        }
+        set(&o, "probes", &probes)?;
+        let snaps = Array::new();
+        for s in &out.snapshots {
+            let so = Object::new();
+            set(&so, "time_s", &JsValue::from_f64(s.time_s))?;
+            set(&so, "axial_force_n", &arr(&s.axial_force_n))?;
+            set(&so, "contact_force_n_per_m", &arr(&s.contact_force_n_per_m))?;
+            set(&so, "displacement_m", &arr(&s.displacement_m))?;
+            set(&so, "velocity_m_s", &arr(&s.velocity_m_s))?;
+            set(&so, "friction_coefficient", &arr(&s.friction_coefficient))?;
+            snaps.push(&so);
+        }
+        set(&o, "snapshots", &snaps)?;
+        Ok(o.into())
+    }
+}
+
+/// The summary of a case from the digests of its run and its zero-amplitude twin.
+#[wasm_bindgen]
+pub fn summarise(case_value: JsValue, with: JsValue, without: JsValue) -> Result<JsValue, JsValue> {
+    let c = case_from_js(case_value).map_err(|e| errors_to_js(&e))?;
+    let with: RunDigest = serde_wasm_bindgen::from_value(with)?;
+    let without: RunDigest = serde_wasm_bindgen::from_value(without)?;
+    Ok(to_js(&crate::study::summarise(&c, &with, &without)))
+}
+
+/// Trajectory for the vertical-section chart: `{md_m, departure_m, tvd_m}` every `step_m`.
+#[wasm_bindgen(js_name = wellProfile)]
+pub fn well_profile(case_value: JsValue, step_m: f64) -> Result<JsValue, JsValue> {
+    let c = case_from_js(case_value).map_err(|e| errors_to_js(&e))?;
+    let path = crate::well::WellPath::from_well(&c.well);
+    let step = if step_m > 0.0 { step_m } else { 10.0 };
+    let n = ((c.well.td_md_m / step).ceil() as usize).clamp(1, 100_000);
+    let (mut md, mut dep, mut tvd) = (Vec::new(), Vec::new(), Vec::new());
+    for k in 0..=n {
+        let s = (k as f64 * step).min(c.well.td_md_m);
+        let (d, z) = path.vertical_section(s);
+        md.push(s);
+        dep.push(d);
+        tvd.push(z);
+    }
+    let o = Object::new();
+    Reflect::set(&o, &"md_m".into(), &Float64Array::from(&md[..]))?;
+    Reflect::set(&o, &"departure_m".into(), &Float64Array::from(&dep[..]))?;
+    Reflect::set(&o, &"tvd_m".into(), &Float64Array::from(&tvd[..]))?;
+    Ok(o.into())
+}
+
+/// A line chart to draw on a canvas (main thread) or export as SVG.
+#[wasm_bindgen(js_name = LineChart)]
+pub struct LineChartJs {
+    chart: LineChart,
+}
+
+#[wasm_bindgen(js_class = LineChart)]
+impl LineChartJs {
+    #[wasm_bindgen(constructor)]
+    pub fn new(title: &str, x_label: &str, y_label: &str) -> LineChartJs {
+        LineChartJs {
+            chart: LineChart::new(title, x_label, y_label),
+        }
+    }
+
+    /// Add a series; `color` is "#rrggbb" (a palette colour if it does not parse).
+    #[wasm_bindgen(js_name = addSeries)]
+    pub fn add_series(&mut self, name: &str, x: &[f64], y: &[f64], color: &str, dashed: bool) {
+        let c = plot::parse_color(color)
+            .unwrap_or(plot::PALETTE[self.chart.series.len() % plot::PALETTE.len()]);
+        self.chart
+            .add_series(name, x.to_vec(), y.to_vec(), c, dashed);
+    }
+
+    /// A labelled vertical line at x.
+    #[wasm_bindgen(js_name = addMarker)]
+    pub fn add_marker(&mut self, x: f64, label: &str) {
+        self.chart.markers.push(Marker {
+            x,
+            label: label.into(),
+        });
+    }
+
+    #[wasm_bindgen(js_name = setYReversed)]
+    pub fn set_y_reversed(&mut self, reversed: bool) {
+        self.chart.y_reversed = reversed;
+    }
+
+    #[wasm_bindgen(js_name = setEqualAspect)]
+    pub fn set_equal_aspect(&mut self, equal: bool) {
+        self.chart.equal_aspect = equal;
+    }
+
+    /// Draw on a canvas element; returns the view for hover read-outs.
+    pub fn draw(&self, canvas: web_sys::HtmlCanvasElement) -> Result<ChartViewJs, JsValue> {
+        let backend = CanvasBackend::with_canvas_object(canvas)
+            .ok_or_else(|| JsValue::from_str("no 2D context on the canvas"))?;
+        let root = backend.into_drawing_area();
+        let view = self.chart.draw(&root).map_err(|e| JsValue::from_str(&e))?;
+        Ok(ChartViewJs { view })
+    }
+
+    /// The chart as an SVG document.
+    #[wasm_bindgen(js_name = toSvg)]
+    pub fn to_svg(&self, width: u32, height: u32) -> Result<String, JsValue> {
+        self.chart
+            .to_svg(width, height)
+            .map_err(|e| JsValue::from_str(&e))
+    }
+}
+
+/// Pixel ↔ data mapping of a drawn chart.
+#[wasm_bindgen(js_name = ChartView)]
+pub struct ChartViewJs {
+    view: plot::ChartView,
+}
+
+#[wasm_bindgen(js_class = ChartView)]
+impl ChartViewJs {
+    /// `[x, y]` in data units under the canvas pixel (px, py), or undefined outside the plot.
+    #[wasm_bindgen(js_name = toData)]
+    pub fn to_data(&self, px: f64, py: f64) -> Option<Box<[f64]>> {
+        self.view
+            .to_data(px, py)
+            .map(|(x, y)| vec![x, y].into_boxed_slice())
+    }
+
+    /// `[left, top, width, height]` of the plot area in canvas pixels.
+    #[wasm_bindgen(js_name = plotArea)]
+    pub fn plot_area(&self) -> Box<[f64]> {
+        let v = &self.view;
+        vec![
+            v.plot_left_px,
+            v.plot_top_px,
+            v.plot_width_px,
+            v.plot_height_px,
+        ]
+        .into_boxed_slice()
+    }
+
+    /// `[x_min, x_max, y_min, y_max]` of the axes.
+    #[wasm_bindgen(js_name = dataRange)]
+    pub fn data_range(&self) -> Box<[f64]> {
+        let v = &self.view;
+        vec![v.x_min, v.x_max, v.y_min, v.y_max].into_boxed_slice()
+    }
+}
