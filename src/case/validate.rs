@@ -498,13 +498,9 @@ pub fn validate(case: &Case) -> Vec<FieldError> {
         c.range(&format!("numerics.probe_md_m[{k}]"), *p, 0.0, td, "m");
     }
     for (k, t) in n.snapshot_times_s.iter().enumerate() {
-        c.range(
-            &format!("numerics.snapshot_times_s[{k}]"),
-            *t,
-            0.0,
-            n.duration_s,
-            "s",
-        );
+        // Times after the end are skipped (the end state is always kept), so that shortening
+        // a run does not turn its snapshot list into errors.
+        c.non_negative(&format!("numerics.snapshot_times_s[{k}]"), *t, "s");
     }
     if n.probe_md_m.len() > 50 {
         c.err("numerics.probe_md_m", "at most 50 probe depths");

@@ -172,11 +172,14 @@ impl Simulation {
             .iter()
             .map(|&md| model.node_at(md))
             .collect();
+        // The chosen times within the run, and always the end state.
         let snapshot_steps: Vec<u64> = case
             .numerics
             .snapshot_times_s
             .iter()
-            .map(|&t| ((t / dt).round() as u64).min(choice.n_steps))
+            .map(|&t| (t / dt).round() as u64)
+            .filter(|&s| s <= choice.n_steps)
+            .chain(std::iter::once(choice.n_steps))
             .collect();
         let record_every = ((case.numerics.record_interval_s / dt).round() as u64).max(1);
         let recorder = Recorder::new(
@@ -229,6 +232,24 @@ impl Simulation {
     pub fn is_done(&self) -> bool {
         self.step >= self.n_steps || self.diverged_at_s.is_some()
     }
+    /// Displacement at the current step j and velocity at j − 1/2 of every node.
+    pub fn state(&self) -> (&[f64], &[f64]) {
+        (&self.displacement_m, &self.velocity_m_s)
+    }
+
+    /// Friction force of every node (positive up) after the last step.
+    pub fn friction_n(&self) -> &[f64] {
+        &self.friction_n
+    }
+
+    /// Strain energy of the segments at displacement `u`.
+    pub fn strain_energy_j(&self, u: &[f64]) -> f64 {
+        let k = &self.model.segment_stiffness_n_per_m;
+        (0..k.len())
+            .map(|s| 0.5 * k[s] * (u[s + 1] - u[s]).powi(2))
+            .sum()
+    }
+
     pub fn error(&self) -> Option<RunError> {
         self.diverged_at_s
             .map(|time_s| RunError::Diverged { time_s })

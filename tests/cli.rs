@@ -1,0 +1,97 @@
+//! The `slidelab` command line contract.
+
+use std::io::Write;
+use std::process::{Command, Stdio};
+
+fn slidelab() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_slidelab"))
+}
+
+#[test]
+fn preset_then_run_from_stdin_prints_the_summary() {
+    let preset = slidelab().args(["preset", "paper"]).output().unwrap();
+    assert!(preset.status.success());
+    let mut case: serde_json::Value = serde_json::from_slice(&preset.stdout).unwrap();
+    // A shorter run keeps the test quick; the contract is the same.
+    case["numerics"]["duration_s"] = serde_json::json!(4.0);
+    let dir = std::env::temp_dir().join(format!("slidelab-cli-{}", std::process::id()));
+    let mut child = slidelab()
+        .args(["run", "-", "--out", dir.to_str().unwrap()])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(case.to_string().as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success());
+    let s: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in [
+        "friction_reduction",
+        "mean_hook_load_n",
+        "mean_hook_load_no_osc_n",
+        "string_friction_n",
+        "string_friction_no_osc_n",
+        "string_avg_friction_coefficient",
+        "string_avg_friction_coefficient_no_osc",
+        "min_hook_load_n",
+        "max_hook_load_n",
+    ] {
+        assert!(s[key].is_f64(), "{key} missing: {s}");
+    }
+    assert!(s["warnings"].is_array());
+    let hook = std::fs::read_to_string(dir.join("hook_load_with_osc.csv")).unwrap();
+    assert!(hook.starts_with("time_s,hook_load_n,wob_n\n"));
+    assert!(hook.lines().count() > 1000);
+    assert!(dir.join("along_md_no_osc.csv").exists());
+    std::fs::remove_dir_all(dir).ok();
+}
+
+#[test]
+fn an_invalid_case_exits_2_with_its_problems_on_stderr() {
+    let preset = slidelab().args(["preset"]).output().unwrap();
+    let mut case: serde_json::Value = serde_json::from_slice(&preset.stdout).unwrap();
+    case["string"][0]["length_m"] = serde_json::json!(-10.0);
+    case["string"][0]["inner_diameter_m"] = serde_json::json!(0.5);
+    let mut child = slidelab()
+        .args(["run", "-"])
+        .stdin(Stdio::piped())
+        .stderr(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(case.to_string().as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("string[0].inner_diameter_m"), "{err}");
+    assert!(out.stdout.is_empty());
+}
+
+#[test]
+fn garbage_input_is_a_message_not_a_crash() {
+    let mut child = slidelab()
+        .args(["run", "-"])
+        .stdin(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(b"\x00\xffnot a case")
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(!out.stderr.is_empty());
+}

@@ -1,0 +1,210 @@
+//! The explicit solver against analytic results and conservation laws.
+
+mod common;
+use common::*;
+use slidelab::case::*;
+use slidelab::dynamics::Simulation;
+use slidelab::statics::{solve, Motion};
+use slidelab::study::{run_case, run_pair};
+use std::f64::consts::PI;
+
+/// Frictionless, undamped vertical rod, fixed at the hook and free at the bit, set ringing by a
+/// step in the bit force at t = Δt.
+fn ringing_rod() -> Case {
+    let mut c = simple_case(300.0, vec![(0.0, 0.0)], 0.0, 1.0);
+    c.operation.wob = WobSchedule::Table {
+        time_s: vec![0.0, 1e-9],
+        force_n: vec![0.0, 20e3],
+    };
+    c.numerics.dt = TimeStep::Keyword("auto".into());
+    c.numerics.dt_safety = 0.8;
+    c
+}
+
+#[test]
+fn first_natural_frequency_is_c_over_4l() {
+    let mut case = ringing_rod();
+    let mut sim = Simulation::new(&case);
+    let dt = sim.dt_s();
+    case.numerics.duration_s = 10_000.0 * dt;
+    case.numerics.record_interval_s = dt;
+    assert!(validate(&case).is_empty(), "{:?}", validate(&case));
+    sim = Simulation::new(&case);
+    let out = sim.run().unwrap();
+    let u = &out.probes[0].displacement_m;
+    let mean = u.iter().sum::<f64>() / u.len() as f64;
+    // Upward zero crossings of the bit displacement about its mean, linearly interpolated.
+    let mut crossings = Vec::new();
+    for k in 1..u.len() {
+        let (a, b) = (u[k - 1] - mean, u[k] - mean);
+        if a < 0.0 && b >= 0.0 {
+            crossings.push(out.time_s[k - 1] + dt * a / (a - b));
+        }
+    }
+    assert!(crossings.len() >= 5, "only {} periods", crossings.len());
+    let period = (crossings.last().unwrap() - crossings[0]) / (crossings.len() - 1) as f64;
+    let s = &case.string[0];
+    let c = (s.youngs_modulus_pa / s.density_kg_m3).sqrt();
+    let expected = c / (4.0 * 300.0);
+    assert!(
+        rel(1.0 / period, expected) < 0.01,
+        "f = {} Hz, c/4L = {expected} Hz",
+        1.0 / period
+    );
+}
+
+#[test]
+fn energy_of_the_free_rod_is_conserved_over_10000_steps() {
+    let case = ringing_rod();
+    let mut sim = Simulation::new(&case);
+    let model = sim.model().clone();
+    let wob = 20e3;
+    // Potential of the constant loads: weight along the hole and the WOB at the bit.
+    let potential = |u: &[f64]| -> f64 {
+        -u.iter()
+            .zip(&model.axial_weight_n)
+            .map(|(u, w)| u * w)
+            .sum::<f64>()
+            + wob * u[u.len() - 1]
+    };
+    // Energy above the loaded equilibrium, so that the tolerance is on the vibration itself.
+    let eq = solve(&model, wob, &model.mu_static, Motion::None);
+    let e_eq = sim.strain_energy_j(&eq.displacement_m) + potential(&eq.displacement_m);
+    sim.advance(1); // the step load is applied from the first step on
+    let mut energies = Vec::new();
+    for _ in 0..10_000 {
+        let (u, v_before) = sim.state();
+        let u = u.to_vec();
+        let v_before = v_before.to_vec();
+        sim.advance(1);
+        let (_, v_after) = sim.state();
+        // Kinetic energy at integer time j from the mean of the half-step velocities.
+        let kinetic: f64 = (0..u.len())
+            .map(|i| 0.5 * model.mass_kg[i] * (0.5 * (v_before[i] + v_after[i])).powi(2))
+            .sum();
+        energies.push(kinetic + sim.strain_energy_j(&u) + potential(&u) - e_eq);
+    }
+    let e0 = energies[0];
+    assert!(e0 > 0.0);
+    let worst = energies.iter().map(|e| (e - e0).abs()).fold(0.0, f64::max);
+    assert!(
+        worst / e0 < 0.005,
+        "energy drifts by {:.3} % of the vibration energy",
+        100.0 * worst / e0
+    );
+}
+
+#[test]
+fn oscillating_slide_mean_friction_follows_the_arcsine_law() {
+    // 30 m of pipe lying in a horizontal hole, the hook driving it at V0 + Vω·sin ωt.
+    let (v0, vw, f_hz) = (0.1, 0.2, 5.0);
+    let omega = 2.0 * PI * f_hz;
+    let mu = 0.3;
+    let mut case = simple_case(30.0, vec![(0.0, 90.0)], mu, 1.0);
+    case.friction.slip_displacement_m = 1e-6;
+    let duration = 2.0;
+    let n = 8000;
+    let time_s: Vec<f64> = (0..=n).map(|k| duration * k as f64 / n as f64).collect();
+    let position_m = time_s
+        .iter()
+        .map(|t| v0 * t + vw / omega * (1.0 - (omega * t).cos()))
+        .collect();
+    case.operation.hook = HookMotion::Table { time_s, position_m };
+    case.numerics.duration_s = duration;
+    case.numerics.analysis_start_s = Some(0.4); // eight whole cycles to the end
+    case.numerics.record_interval_s = 1e-3;
+    let errors = validate(&case);
+    assert!(errors.is_empty(), "{errors:?}");
+    let out = run_case(&case).unwrap();
+    let model = slidelab::string::StringModel::new(&case);
+    let total_normal: f64 = model.lateral_weight_n.iter().sum();
+    let expected = mu * total_normal * 2.0 / PI * (v0 / vw).asin();
+    let got = out.digest.string_friction_n;
+    assert!(
+        rel(got, expected) < 0.05,
+        "mean friction {got} N, arcsine law {expected} N"
+    );
+}
+
+#[test]
+fn paper_case_oscillators_cut_friction_and_raise_the_hook_load() {
+    let pair = run_pair(&paper_case()).unwrap();
+    let s = &pair.summary;
+    assert!(
+        (0.60..=0.99).contains(&s.friction_reduction),
+        "friction reduction {}",
+        s.friction_reduction
+    );
+    assert!(s.mean_hook_load_n > s.mean_hook_load_no_osc_n);
+    assert!(s.string_avg_friction_coefficient < s.string_avg_friction_coefficient_no_osc);
+    // Without oscillators the string slides at close to μ(ROP) ≈ 0.242: the average
+    // coefficient stays between μ_d and μ_s.
+    assert!((0.20..=0.25).contains(&s.string_avg_friction_coefficient_no_osc));
+}
+
+fn string_friction_at(amplitudes_n: &[f64], normal_force: NormalForceModel) -> Vec<f64> {
+    amplitudes_n
+        .iter()
+        .map(|&a| {
+            let mut c = paper_case();
+            c.friction.normal_force = normal_force;
+            c.oscillators.iter_mut().for_each(|o| o.amplitude_n = a);
+            run_case(&c).unwrap().digest.string_friction_n
+        })
+        .collect()
+}
+
+#[test]
+fn more_amplitude_gives_less_friction() {
+    // Soft-string contact force, amplitudes up to the paper's 30 kN and a little beyond. Past
+    // about 40 kN the friction rises again in this model: the contact force in the build
+    // follows the axial force, which swings in phase with the velocity, and that rectifies
+    // into a net drag. With the paper's tension-free contact force it keeps falling (below).
+    let frictions = string_friction_at(
+        &[10e3, 17.5e3, 25e3, 32.5e3, 40e3],
+        NormalForceModel::SoftString,
+    );
+    for w in frictions.windows(2) {
+        assert!(
+            w[1] < w[0],
+            "string friction not falling with amplitude: {frictions:?}"
+        );
+    }
+}
+
+#[test]
+fn more_amplitude_gives_less_friction_with_the_papers_contact_force() {
+    let frictions = string_friction_at(&[10e3, 30e3, 50e3, 65e3, 80e3], NormalForceModel::Paper);
+    for w in frictions.windows(2) {
+        assert!(
+            w[1] < w[0],
+            "string friction not falling with amplitude: {frictions:?}"
+        );
+    }
+}
+
+#[test]
+fn runs_are_bit_for_bit_repeatable() {
+    let a = run_case(&paper_case()).unwrap();
+    let b = run_case(&paper_case()).unwrap();
+    assert_eq!(a.hook_load_n, b.hook_load_n);
+    assert_eq!(a.avg_friction_coefficient, b.avg_friction_coefficient);
+    assert_eq!(a.digest, b.digest);
+}
+
+#[test]
+fn halving_the_grid_changes_the_mean_hook_load_by_less_than_2_percent() {
+    let coarse = run_case(&paper_case()).unwrap();
+    let mut fine_case = paper_case();
+    fine_case.numerics.ds_m = 1.5;
+    fine_case.numerics.dt = TimeStep::Seconds(2e-4);
+    let fine = run_case(&fine_case).unwrap();
+    let change = rel(coarse.digest.mean_hook_load_n, fine.digest.mean_hook_load_n);
+    assert!(
+        change < 0.02,
+        "mean hook load {} vs {} N ({:.2} %)",
+        coarse.digest.mean_hook_load_n,
+        fine.digest.mean_hook_load_n,
+        100.0 * change
+    );
+}

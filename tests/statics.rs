@@ -1,0 +1,95 @@
+//! Soft-string statics against closed-form results.
+
+mod common;
+use common::*;
+use slidelab::statics::{solve, Motion};
+use slidelab::string::{StringModel, GRAVITY_M_S2};
+use std::f64::consts::PI;
+
+#[test]
+fn vertical_frictionless_hook_load_is_buoyed_weight_minus_wob() {
+    let mut case = simple_case(2000.0, vec![(0.0, 0.0)], 0.0, 4.0);
+    case.operation.wob = slidelab::case::WobSchedule::Constant { force_n: 50e3 };
+    let model = StringModel::new(&case);
+    let s = &case.string[0];
+    let area_in = PI / 4.0 * s.inner_diameter_m.powi(2);
+    let area_out = PI / 4.0 * s.outer_diameter_m.powi(2);
+    let q_e =
+        (s.linear_mass_kg_per_m + case.fluid.density_kg_m3 * (area_in - area_out)) * GRAVITY_M_S2;
+    let buoyed_weight = q_e * 2000.0;
+    let st = solve(&model, 50e3, &model.mu_static, Motion::Down);
+    assert!(
+        rel(st.hook_load_n, buoyed_weight - 50e3) < 1e-9,
+        "{} vs {}",
+        st.hook_load_n,
+        buoyed_weight - 50e3
+    );
+    // The dynamic run starts from that state: its first recorded hook load is the same.
+    let run = slidelab::study::run_case(&case).unwrap();
+    assert!(rel(run.hook_load_n[0], buoyed_weight - 50e3) < 1e-9);
+}
+
+#[test]
+fn capstan_weightless_string_through_a_90_degree_bend() {
+    let mu = 0.3;
+    // Vertical 100 m, 90° build at 1°/m, then 110 m horizontal.
+    let case = simple_case(
+        300.0,
+        vec![(0.0, 0.0), (100.0, 0.0), (190.0, 90.0)],
+        mu,
+        0.5,
+    );
+    let mut model = StringModel::new(&case);
+    model.axial_weight_n.iter_mut().for_each(|w| *w = 0.0);
+    model.lateral_weight_n.iter_mut().for_each(|w| *w = 0.0);
+    let pull_at_bit = 10e3;
+    // Picking up: the bit end is pulled with T1 (a negative WOB), friction acts down.
+    let st = solve(&model, -pull_at_bit, &model.mu_static, Motion::Up);
+    let expected = (mu * PI / 2.0).exp();
+    let ratio = st.hook_load_n / pull_at_bit;
+    assert!(
+        rel(ratio, expected) < 0.005,
+        "T2/T1 = {ratio}, capstan {expected}"
+    );
+    // Pushing through the same bend: compression grows by the same factor.
+    let st = solve(&model, pull_at_bit, &model.mu_static, Motion::Down);
+    let ratio = -st.hook_load_n / pull_at_bit;
+    assert!(rel(ratio, expected) < 0.005, "push ratio {ratio}");
+}
+
+#[test]
+fn pushing_a_horizontal_string_takes_mu_times_weight_times_length() {
+    let mu = 0.25;
+    let length = 1200.0;
+    let case = simple_case(length, vec![(0.0, 90.0)], mu, 3.0);
+    let model = StringModel::new(&case);
+    let q_e: f64 = model.lateral_weight_n.iter().sum::<f64>() / length;
+    let st = solve(&model, 0.0, &model.mu_static, Motion::Down);
+    let expected = mu * q_e * length;
+    assert!(
+        rel(-st.hook_load_n, expected) < 1e-9,
+        "{} vs {expected}",
+        -st.hook_load_n
+    );
+    // Pulling out takes the same force in tension.
+    let st = solve(&model, 0.0, &model.mu_static, Motion::Up);
+    assert!(rel(st.hook_load_n, expected) < 1e-9);
+}
+
+#[test]
+fn tension_in_a_build_lifts_the_string_off_the_low_side() {
+    // N = |q_e sin θ − T dθ/ds|: with enough tension the contact force changes sign through zero.
+    let case = simple_case(
+        1500.0,
+        vec![(0.0, 0.0), (500.0, 0.0), (1400.0, 90.0)],
+        0.0,
+        3.0,
+    );
+    let model = StringModel::new(&case);
+    let i = model.node_at(950.0);
+    let q_lat = model.lateral_weight_n[i];
+    let lift = q_lat / model.build_factor[i];
+    assert!(model.normal_force_n(i, lift).abs() < 1e-6 * q_lat);
+    assert!(model.normal_force_n(i, 0.0) > 0.99 * q_lat);
+    assert!(model.normal_force_n(i, -lift) > 1.99 * q_lat);
+}

@@ -1,0 +1,124 @@
+//! Bad input: every problem at once, each naming its field and the reason.
+
+use slidelab::case::*;
+
+fn fields(errors: &[FieldError]) -> Vec<&str> {
+    errors.iter().map(|e| e.field.as_str()).collect()
+}
+
+fn find<'a>(errors: &'a [FieldError], field: &str) -> &'a FieldError {
+    errors
+        .iter()
+        .find(|e| e.field == field)
+        .unwrap_or_else(|| panic!("no error for {field}: {errors:?}"))
+}
+
+#[test]
+fn the_presets_are_valid() {
+    for (name, _) in preset_names() {
+        let c = preset(name).unwrap();
+        assert_eq!(validate(&c), vec![], "preset {name}");
+    }
+}
+
+#[test]
+fn every_problem_is_reported_at_once_with_its_field() {
+    let mut c = paper_case();
+    c.string[0].inner_diameter_m = 0.2; // ID ≥ OD
+    c.hole[0].diameter_m = 0.1; // OD ≥ hole
+    c.friction.mu_dynamic = 0.3; // μ_d > μ_s
+    c.oscillators[2].md_m = 3500.0; // outside the string
+    c.well.td_md_m = -5.0;
+    c.fluid.viscosity_pa_s = f64::NAN;
+    let errors = validate(&c);
+    let f = fields(&errors);
+    for expected in [
+        "string[0].inner_diameter_m",
+        "string[0].outer_diameter_m",
+        "friction.mu_dynamic",
+        "oscillators[2].md_m",
+        "well.td_md_m",
+        "fluid.viscosity_pa_s",
+    ] {
+        assert!(f.contains(&expected), "{expected} missing from {f:?}");
+    }
+    assert!(find(&errors, "well.td_md_m")
+        .message
+        .contains("greater than 0"));
+    assert!(find(&errors, "fluid.viscosity_pa_s")
+        .message
+        .contains("finite"));
+    assert!(find(&errors, "oscillators[2].md_m")
+        .message
+        .contains("outside the string"));
+}
+
+#[test]
+fn a_time_step_past_the_stability_limit_names_the_limit() {
+    let mut c = paper_case();
+    c.numerics.dt = TimeStep::Seconds(1e-3);
+    let errors = validate(&c);
+    let e = find(&errors, "numerics.dt");
+    assert!(e.message.contains("stability limit"), "{}", e.message);
+    // Δs/c = 3 m / 5123 m/s = 5.86e-4 s: the friction springs lower it a little.
+    assert!(e.message.contains("5.8"), "{}", e.message);
+    // "auto" takes a safe fraction of that limit and validates.
+    c.numerics.dt = TimeStep::Keyword("auto".into());
+    assert_eq!(validate(&c), vec![]);
+    c.numerics.dt = TimeStep::Keyword("fast".into());
+    assert!(find(&validate(&c), "numerics.dt").message.contains("auto"));
+}
+
+#[test]
+fn a_run_too_large_says_its_size() {
+    let mut c = paper_case();
+    c.numerics.ds_m = 0.05;
+    c.numerics.dt = TimeStep::Keyword("auto".into());
+    c.numerics.duration_s = 3000.0;
+    let errors = validate(&c);
+    let e = find(&errors, "numerics.duration_s");
+    assert!(e.message.contains("node-steps"), "{}", e.message);
+    let mut c = paper_case();
+    c.numerics.record_interval_s = 4e-4;
+    c.numerics.snapshot_times_s = (0..200).map(|k| k as f64 * 0.15).collect();
+    c.numerics.probe_md_m = (0..50).map(|k| k as f64 * 60.0).collect();
+    c.numerics.duration_s = 3000.0;
+    c.numerics.ds_m = 3.0;
+    let errors = validate(&c);
+    assert!(
+        errors.iter().any(|e| e.message.contains("MB")),
+        "{errors:?}"
+    );
+}
+
+#[test]
+fn decoding_names_the_field_with_the_wrong_type() {
+    let mut v = serde_json::to_value(paper_case()).unwrap();
+    v["oscillators"][1]["frequency_hz"] = serde_json::json!("five");
+    let errors = from_value(v).unwrap_err();
+    assert_eq!(errors[0].field, "oscillators[1].frequency_hz");
+    let mut v = serde_json::to_value(paper_case()).unwrap();
+    v["fluid"]["densty_kg_m3"] = serde_json::json!(1200);
+    let errors = from_value(v).unwrap_err();
+    assert!(errors[0].message.contains("densty_kg_m3"), "{errors:?}");
+    let errors = from_json("{ not json").unwrap_err();
+    assert!(!errors[0].message.is_empty());
+}
+
+#[test]
+fn unknown_schema_versions_are_refused_with_a_reason() {
+    let mut v = serde_json::to_value(paper_case()).unwrap();
+    v["schema_version"] = serde_json::json!(99);
+    let errors = from_value(v).unwrap_err();
+    assert_eq!(errors[0].field, "schema_version");
+    assert!(errors[0].message.contains("99"));
+}
+
+#[test]
+fn json_round_trip_is_exact() {
+    for (name, _) in preset_names() {
+        let c = preset(name).unwrap();
+        let text = serde_json::to_string(&c).unwrap();
+        assert_eq!(from_json(&text).unwrap(), c);
+    }
+}
