@@ -102,10 +102,11 @@ pub struct Simulation {
     velocity_m_s: Vec<f64>,
     friction_n: Vec<f64>,
     segment_force_n: Vec<f64>,
-    // Precomputed per node: 1/(m + c·Δt) for the semi-implicit viscous update.
-    inv_mass_damped: Vec<f64>,
-    // Constant forces per node: weight along the hole minus the flow's steady drag.
-    steady_force_n: Vec<f64>,
+    coefficients: NodeCoefficients,
+    /// The well has no walk anywhere, so the contact force needs no square root.
+    planar: bool,
+    /// The CPU runs AVX2: the sweep is compiled for it as well (same results, wider vectors).
+    wide_simd: bool,
     recorder: Recorder,
     initial: StaticState,
     diverged_at_s: Option<f64>,
@@ -145,14 +146,8 @@ impl Simulation {
     ) -> Simulation {
         let n = model.n_nodes();
         let dt = choice.dt_s;
-        let inv_mass_damped = (0..n)
-            .map(|i| 1.0 / (model.mass_kg[i] + model.viscous_n_s_per_m[i] * dt))
-            .collect();
-        let steady_force_n = (0..n)
-            .map(|i| {
-                model.axial_weight_n[i] - model.viscous_n_s_per_m[i] * model.annular_velocity_m_s[i]
-            })
-            .collect();
+        let coefficients = NodeCoefficients::new(&model, dt, case.friction.slip_displacement_m);
+        let planar = model.walk_factor.iter().all(|&w| w == 0.0);
         let drives = case
             .oscillators
             .iter()
@@ -205,8 +200,9 @@ impl Simulation {
             velocity_m_s: vec![0.0; n],
             friction_n: initial.friction_n.clone(),
             segment_force_n: initial.segment_force_n.clone(),
-            inv_mass_damped,
-            steady_force_n,
+            coefficients,
+            planar,
+            wide_simd: wide_simd_available(),
             recorder,
             diverged_at_s: None,
             initial,
@@ -342,7 +338,7 @@ impl Simulation {
             let f = (self.friction_n[0] + ks * dt * v0).clamp(-fs, fs);
             self.friction_n[0] = f;
             let accel = (v0_next - v0) / dt;
-            self.segment_force_n[0] + self.steady_force_n[0]
+            self.segment_force_n[0] + self.coefficients.steady_force_n[0]
                 - f
                 - m.viscous_n_s_per_m[0] * v0_next
                 - m.mass_kg[0] * accel
@@ -366,46 +362,42 @@ impl Simulation {
             }
         }
 
-        // Interior nodes and the bit: Iwan friction (Eq. 7), then the velocity/position update.
+        // Interior nodes, then the bit: Iwan friction (Eq. 7) and the velocity/position update.
         {
-            let inv_slip = self.inv_slip_m;
-            let u = &mut self.displacement_m[..n];
-            let v = &mut self.velocity_m_s[..n];
-            let fr = &mut self.friction_n[..n];
+            let c = &self.coefficients;
             let seg = &self.segment_force_n[..n - 1];
-            let lat = &m.lateral_weight_n[..n];
-            let build = &m.build_factor[..n];
-            let walk = &m.walk_factor[..n];
-            let mu_s = &m.mu_static[..n];
-            let mu_d = &m.mu_dynamic[..n];
-            let mass = &m.mass_kg[..n];
-            let inv_md = &self.inv_mass_damped[..n];
-            let steady = &self.steady_force_n[..n];
-            let acc = &mut self.recorder.window;
-            for i in 1..n {
-                let above = seg[i - 1];
-                let below = if i < bit { seg[i] } else { -wob };
-                let tn = 0.5 * (above + below);
-                let a = tn * walk[i];
-                let b = lat[i] - tn * build[i];
-                let normal = (a * a + b * b).sqrt();
-                let vi = v[i];
-                let mu = law.mu(mu_s[i], mu_d[i], vi.abs());
-                let fs = mu * normal;
-                let ks = mu_s[i] * normal * inv_slip;
-                let f = (fr[i] + ks * dt * vi).clamp(-fs, fs);
-                fr[i] = f;
-                let force = below - above + steady[i] - f;
-                let v_new = (mass[i] * vi + dt * force) * inv_md[i];
-                v[i] = v_new;
-                u[i] += dt * v_new;
-                if ACCUMULATE {
-                    acc.friction_sum_n[i] += f;
-                    acc.normal_sum_n[i] += normal;
-                    acc.axial_min_n[i] = acc.axial_min_n[i].min(tn);
-                    acc.axial_max_n[i] = acc.axial_max_n[i].max(tn);
-                    acc.friction_work_j[i] += f * v_new * dt;
-                }
+            let below_bit = [-wob];
+            let interior = 1..bit;
+            let sweeps: [(std::ops::Range<usize>, &[f64], &[f64]); 2] = [
+                (interior.clone(), &seg[..bit - 1], &seg[1..bit]),
+                (bit..n, &seg[bit - 1..bit], &below_bit[..]),
+            ];
+            for (range, above, below) in sweeps {
+                let r = range.clone();
+                let w = &mut self.recorder.window;
+                let slices = Sweep {
+                    above,
+                    below,
+                    lateral_weight_n: &m.lateral_weight_n[r.clone()],
+                    build: &m.build_factor[r.clone()],
+                    walk: &m.walk_factor[r.clone()],
+                    mu_static: &m.mu_static[r.clone()],
+                    mu_dynamic: &m.mu_dynamic[r.clone()],
+                    spring_per_normal: &c.spring_per_normal[r.clone()],
+                    keep: &c.keep[r.clone()],
+                    gain: &c.gain[r.clone()],
+                    steady_force_n: &c.steady_force_n[r.clone()],
+                    dt,
+                    u: &mut self.displacement_m[r.clone()],
+                    v: &mut self.velocity_m_s[r.clone()],
+                    friction: &mut self.friction_n[r.clone()],
+                    friction_sum: &mut w.friction_sum_n[r.clone()],
+                    normal_sum: &mut w.normal_sum_n[r.clone()],
+                    axial_min: &mut w.axial_min_n[r.clone()],
+                    axial_max: &mut w.axial_max_n[r.clone()],
+                    friction_work: &mut w.friction_work_j[r],
+                };
+                sweep_dispatch::<L, ACCUMULATE>(law, self.planar, self.wide_simd, slices);
             }
         }
 
@@ -414,7 +406,7 @@ impl Simulation {
         for d in &self.drives {
             let ff = d.force_n(t);
             if ff != 0.0 {
-                let dv = dt * ff * self.inv_mass_damped[d.node];
+                let dv = ff * self.coefficients.gain[d.node];
                 self.velocity_m_s[d.node] += dv;
                 self.displacement_m[d.node] += dt * dv;
                 if ACCUMULATE {
@@ -440,6 +432,152 @@ impl Simulation {
                 &self.velocity_m_s,
                 &self.friction_n,
             );
+        }
+    }
+}
+
+/// Per-node constants of the update, folded once so the sweep multiplies instead of divides.
+#[derive(Clone, Debug)]
+struct NodeCoefficients {
+    /// μ_s·Δt/x_s: times N and v gives the friction spring's increment k_s·Δu.
+    spring_per_normal: Vec<f64>,
+    /// m/(m + c·Δt) and Δt/(m + c·Δt): v^{j+1/2} = keep·v^{j−1/2} + gain·force, with the
+    /// viscous drag taken at the new velocity.
+    keep: Vec<f64>,
+    gain: Vec<f64>,
+    /// Weight along the hole minus the return flow's steady drag.
+    steady_force_n: Vec<f64>,
+}
+
+impl NodeCoefficients {
+    fn new(m: &StringModel, dt: f64, slip_m: f64) -> NodeCoefficients {
+        let n = m.n_nodes();
+        let damped = |i: usize| m.mass_kg[i] + m.viscous_n_s_per_m[i] * dt;
+        NodeCoefficients {
+            spring_per_normal: (0..n).map(|i| m.mu_static[i] * dt / slip_m).collect(),
+            keep: (0..n).map(|i| m.mass_kg[i] / damped(i)).collect(),
+            gain: (0..n).map(|i| dt / damped(i)).collect(),
+            steady_force_n: (0..n)
+                .map(|i| m.axial_weight_n[i] - m.viscous_n_s_per_m[i] * m.annular_velocity_m_s[i])
+                .collect(),
+        }
+    }
+}
+
+/// The slices one sweep over a run of nodes works on, all of the same length.
+struct Sweep<'a> {
+    above: &'a [f64],
+    below: &'a [f64],
+    lateral_weight_n: &'a [f64],
+    build: &'a [f64],
+    walk: &'a [f64],
+    mu_static: &'a [f64],
+    mu_dynamic: &'a [f64],
+    spring_per_normal: &'a [f64],
+    keep: &'a [f64],
+    gain: &'a [f64],
+    steady_force_n: &'a [f64],
+    dt: f64,
+    u: &'a mut [f64],
+    v: &'a mut [f64],
+    friction: &'a mut [f64],
+    friction_sum: &'a mut [f64],
+    normal_sum: &'a mut [f64],
+    axial_min: &'a mut [f64],
+    axial_max: &'a mut [f64],
+    friction_work: &'a mut [f64],
+}
+
+fn wide_simd_available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+#[inline(always)]
+fn sweep_dispatch<L: TransitionLaw, const ACCUMULATE: bool>(
+    law: L,
+    planar: bool,
+    wide: bool,
+    s: Sweep,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if wide {
+        // SAFETY: AVX2 support was checked at run time (`wide_simd_available`).
+        unsafe {
+            if planar {
+                sweep_avx2::<L, ACCUMULATE, true>(law, s)
+            } else {
+                sweep_avx2::<L, ACCUMULATE, false>(law, s)
+            }
+        }
+        return;
+    }
+    let _ = wide;
+    if planar {
+        sweep::<L, ACCUMULATE, true>(law, s)
+    } else {
+        sweep::<L, ACCUMULATE, false>(law, s)
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn sweep_avx2<L: TransitionLaw, const ACCUMULATE: bool, const PLANAR: bool>(
+    law: L,
+    s: Sweep,
+) {
+    sweep::<L, ACCUMULATE, PLANAR>(law, s)
+}
+
+/// The inner loop: contact force from the node's axial force, μ(v), the Iwan element clipped
+/// to ±μN, then the leapfrog update. Branch-free so that it vectorises; no floating-point
+/// contraction, so every instruction set gives the same bits.
+#[inline(always)]
+fn sweep<L: TransitionLaw, const ACCUMULATE: bool, const PLANAR: bool>(law: L, s: Sweep) {
+    let len = s.u.len();
+    let (above, below) = (&s.above[..len], &s.below[..len]);
+    let (lat, build, walk) = (&s.lateral_weight_n[..len], &s.build[..len], &s.walk[..len]);
+    let (mu_s, mu_d) = (&s.mu_static[..len], &s.mu_dynamic[..len]);
+    let (kpn, keep, gain) = (&s.spring_per_normal[..len], &s.keep[..len], &s.gain[..len]);
+    let steady = &s.steady_force_n[..len];
+    let (v, fr) = (&mut s.v[..len], &mut s.friction[..len]);
+    let (fsum, nsum) = (&mut s.friction_sum[..len], &mut s.normal_sum[..len]);
+    let (amin, amax, work) = (
+        &mut s.axial_min[..len],
+        &mut s.axial_max[..len],
+        &mut s.friction_work[..len],
+    );
+    let u = s.u;
+    let dt = s.dt;
+    for i in 0..len {
+        let tn = 0.5 * (above[i] + below[i]);
+        let b = lat[i] - tn * build[i];
+        let normal = if PLANAR {
+            b.abs()
+        } else {
+            let a = tn * walk[i];
+            (a * a + b * b).sqrt()
+        };
+        let vi = v[i];
+        let fs = law.mu(mu_s[i], mu_d[i], vi.abs()) * normal;
+        let f = (fr[i] + kpn[i] * normal * vi).max(-fs).min(fs);
+        fr[i] = f;
+        let force = below[i] - above[i] + steady[i] - f;
+        let v_new = keep[i] * vi + gain[i] * force;
+        v[i] = v_new;
+        u[i] += dt * v_new;
+        if ACCUMULATE {
+            fsum[i] += f;
+            nsum[i] += normal;
+            amin[i] = amin[i].min(tn);
+            amax[i] = amax[i].max(tn);
+            work[i] += f * v_new * dt;
         }
     }
 }

@@ -166,7 +166,8 @@ impl Recorder {
 
     #[inline]
     pub fn wants(&self, step: u64) -> bool {
-        step % self.record_every == 0 || self.snapshot_steps.get(self.next_snapshot) == Some(&step)
+        step.is_multiple_of(self.record_every)
+            || self.snapshot_steps.get(self.next_snapshot) == Some(&step)
     }
 
     /// Record the state at the start of step `step`.
@@ -185,7 +186,7 @@ impl Recorder {
         if self.initial_displacement_m.is_empty() {
             self.initial_displacement_m = u.to_vec();
         }
-        if step % self.record_every == 0 {
+        if step.is_multiple_of(self.record_every) {
             self.time_s.push(step as f64 * self.dt_s);
             self.hook_load_n.push(hook_load_n);
             self.wob_n.push(wob_n);
@@ -299,7 +300,7 @@ impl Recorder {
         for i in 0..n {
             let tn = initial.node_force_n[i];
             let curved = model.build_factor[i] != 0.0 || model.walk_factor[i] != 0.0;
-            if curved && tn < 0.0 && build_compression.map_or(true, |(_, f)| tn < f) {
+            if curved && tn < 0.0 && build_compression.is_none_or(|(_, f)| tn < f) {
                 build_compression = Some((model.md_m[i], tn));
             }
         }

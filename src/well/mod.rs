@@ -138,7 +138,7 @@ impl WellPath {
             }
             Trajectory::Survey { stations } => {
                 let mut s = Vec::with_capacity(stations.len() + 1);
-                if stations.first().map_or(true, |st| st.md_m > 0.0) {
+                if stations.first().is_none_or(|st| st.md_m > 0.0) {
                     s.push(SurveyStation {
                         md_m: 0.0,
                         inclination_deg: 0.0,
