@@ -67,6 +67,8 @@ pub struct RunDigest {
     /// Largest alternating axial force amplitude (max − min)/2 over the window, and where.
     pub peak_alternating_force_n: f64,
     pub peak_alternating_md_m: f64,
+    /// Largest alternating axial stress amplitude over the window (force amplitude / steel area).
+    pub peak_alternating_stress_pa: f64,
 }
 
 /// Everything a run produces.
@@ -289,11 +291,16 @@ impl Recorder {
         }
         let mut peak_alternating_force_n = 0.0;
         let mut peak_alternating_md_m = 0.0;
+        let mut peak_alternating_stress_pa: f64 = 0.0;
         for i in 0..n {
             let amp = 0.5 * (w.axial_max_n[i] - w.axial_min_n[i]);
             if amp.is_finite() && amp > peak_alternating_force_n {
                 peak_alternating_force_n = amp;
                 peak_alternating_md_m = model.md_m[i];
+            }
+            if amp.is_finite() {
+                peak_alternating_stress_pa =
+                    peak_alternating_stress_pa.max(amp / model.steel_area_m2[i]);
             }
         }
         let mut build_compression: Option<(f64, f64)> = None;
@@ -322,6 +329,7 @@ impl Recorder {
             build_compression,
             peak_alternating_force_n,
             peak_alternating_md_m,
+            peak_alternating_stress_pa,
         };
         RunOutput {
             digest,

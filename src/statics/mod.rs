@@ -4,6 +4,8 @@
 //! T_i − T_{i−1} + W_i − F_i = 0, with T_n = −WOB below the bit and F_i = dir·μ_i·N_i(T),
 //! so the dynamic solver starts in exact discrete equilibrium.
 
+pub mod buckling;
+
 use crate::string::StringModel;
 
 /// Which way the string is about to move, so which way friction acts.

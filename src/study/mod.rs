@@ -1,6 +1,11 @@
 //! What users ask of a case: the run with oscillators beside its zero-amplitude twin, and the
 //! summary numbers defined in paper-case.md.
 
+pub mod design;
+pub mod limit;
+pub mod parallel;
+pub mod sweep;
+
 use crate::case::{validate, Case, FieldError};
 use crate::dynamics::{RunDigest, RunError, RunOutput, Simulation};
 use serde::Serialize;
@@ -46,6 +51,8 @@ pub struct PairOutput {
 pub enum StudyError {
     Invalid(Vec<FieldError>),
     Run(RunError),
+    /// A search stopped on a depth or design that could not run.
+    Search(String),
 }
 
 impl std::fmt::Display for StudyError {
@@ -58,6 +65,7 @@ impl std::fmt::Display for StudyError {
                 Ok(())
             }
             StudyError::Run(e) => write!(f, "{e}"),
+            StudyError::Search(e) => write!(f, "{e}"),
         }
     }
 }

@@ -111,3 +111,32 @@ pub fn write_csv_dir(dir: &Path, pair: &PairOutput) -> std::io::Result<()> {
         serde_json::to_string_pretty(&pair.summary).unwrap_or_default(),
     )
 }
+
+pub fn write_sweep(
+    dir: &Path,
+    result: &slidelab::study::sweep::StudyResult,
+) -> std::io::Result<()> {
+    std::fs::create_dir_all(dir)?;
+    let mut s = String::new();
+    for p in &result.parameters {
+        let _ = write!(s, "{p},");
+    }
+    s.push_str("label,mean_hook_load_n,hook_load_swing_n,string_friction_n,friction_reduction,string_avg_friction_coefficient,peak_alternating_stress_pa\n");
+    for p in &result.points {
+        for c in &p.coordinates {
+            let _ = write!(s, "{c},");
+        }
+        let _ = writeln!(
+            s,
+            "\"{}\",{},{},{},{},{},{}",
+            p.label.replace('"', "'"),
+            p.mean_hook_load_n,
+            p.hook_load_swing_n,
+            p.string_friction_n,
+            p.friction_reduction,
+            p.string_avg_friction_coefficient,
+            p.peak_alternating_stress_pa
+        );
+    }
+    std::fs::write(dir.join("sweep.csv"), s)
+}

@@ -5,7 +5,13 @@
 //!                                   run the case and its zero-amplitude twin; summary JSON on
 //!                                   stdout, every series as CSV in DIR
 //!   slidelab validate CASE.json|-   list the case's problems (exit 2 if any)
-//!   slidelab bench [--repeat N]     time the paper case and a 6000 m well
+//!   slidelab sweep STUDY.json [--out DIR]
+//!                                   a one- or two-parameter sweep (JSON on stdout, CSV in DIR)
+//!   slidelab limit CASE.json [--min-hook-load-n N] [--tolerance-m M] [--out DIR]
+//!                                   the sliding drilling limit with and without oscillators
+//!   slidelab optimize DESIGN.json [--out DIR]
+//!                                   number and spacing of oscillators within pressure and fatigue
+//!   slidelab bench [--repeat N]     time the paper case, a 6000 m well, a sweep and a limit
 
 use slidelab::case::{self, Case, FieldError};
 use slidelab::study;
@@ -18,7 +24,7 @@ mod export;
 
 fn usage() -> ExitCode {
     eprintln!(
-        "usage:\n  slidelab preset [paper|no_oscillators|one_tool_near_bit|long_lateral]\n  slidelab run CASE.json|- [--out DIR]\n  slidelab validate CASE.json|-\n  slidelab bench [--repeat N]"
+        "usage:\n  slidelab preset [paper|no_oscillators|one_tool_near_bit|long_lateral]\n  slidelab run CASE.json|- [--out DIR]\n  slidelab validate CASE.json|-\n  slidelab sweep STUDY.json [--out DIR]\n  slidelab limit CASE.json [--min-hook-load-n N] [--tolerance-m M] [--out DIR]\n  slidelab optimize DESIGN.json [--out DIR]\n  slidelab bench [--repeat N]"
     );
     ExitCode::from(64)
 }
@@ -46,6 +52,44 @@ fn report(errors: &[FieldError]) -> ExitCode {
         eprintln!("  {e}");
     }
     ExitCode::from(2)
+}
+
+fn read_text(arg: &str) -> Result<String, ExitCode> {
+    let mut s = String::new();
+    let r = if arg == "-" {
+        std::io::stdin().read_to_string(&mut s).map(|_| ())
+    } else {
+        std::fs::read_to_string(arg).map(|t| s = t)
+    };
+    r.map_err(|e| {
+        eprintln!("cannot read {arg}: {e}");
+        ExitCode::from(2)
+    })?;
+    Ok(s)
+}
+
+fn out_dir(args: &[String]) -> Option<String> {
+    let k = args.iter().position(|a| a == "--out")?;
+    args.get(k + 1).cloned()
+}
+
+fn flag_f64(args: &[String], name: &str) -> Option<f64> {
+    let k = args.iter().position(|a| a == name)?;
+    args.get(k + 1)?.parse().ok()
+}
+
+fn opt(x: Option<f64>) -> String {
+    x.map_or(String::new(), |v| v.to_string())
+}
+
+fn study_error(e: study::StudyError) -> ExitCode {
+    match e {
+        study::StudyError::Invalid(errors) => report(&errors),
+        e => {
+            eprintln!("{e}");
+            ExitCode::from(1)
+        }
+    }
 }
 
 fn main() -> ExitCode {
@@ -120,6 +164,76 @@ fn main() -> ExitCode {
                     eprintln!("{e}");
                     ExitCode::from(1)
                 }
+            }
+        }
+        "sweep" => {
+            let Some(path) = args.get(1) else {
+                return usage();
+            };
+            let text = match read_text(path) {
+                Ok(t) => t,
+                Err(code) => return code,
+            };
+            let study = match study::sweep::from_json(&text) {
+                Ok(s) => s,
+                Err(errors) => return report(&errors),
+            };
+            match study::sweep::run(&study) {
+                Ok(result) => {
+                    if let Some(dir) = out_dir(&args) {
+                        if let Err(e) = export::write_sweep(Path::new(&dir), &result) {
+                            eprintln!("cannot write results to {dir}: {e}");
+                            return ExitCode::from(1);
+                        }
+                    }
+                    println!(
+                        "{}",
+                        serde_json::to_string_pretty(&result).expect("serialises")
+                    );
+                    ExitCode::SUCCESS
+                }
+                Err(e) => study_error(e),
+            }
+        }
+        "limit" => {
+            let Some(path) = args.get(1) else {
+                return usage();
+            };
+            let c = match read_case(path) {
+                Ok(c) => c,
+                Err(code) => return code,
+            };
+            let mut settings = study::limit::LimitSettings::default();
+            if let Some(v) = flag_f64(&args, "--min-hook-load-n") {
+                settings.min_hook_load_n = v;
+            }
+            if let Some(v) = flag_f64(&args, "--tolerance-m") {
+                settings.tolerance_m = v.max(0.5);
+            }
+            if let Some(v) = flag_f64(&args, "--max-md-m") {
+                settings.max_md_m = v;
+            }
+            match study::limit::sliding_limit(&c, &settings) {
+                Ok(result) => {
+                    if let Some(dir) = out_dir(&args) {
+                        let csv = format!(
+                            "limit_md_m,limit_md_no_osc_m,governing,governing_md_m,extension_m\n{},{},{:?},{},{}\n",
+                            opt(result.limit_md_m), opt(result.limit_md_no_osc_m), result.governing, result.governing_md_m, opt(result.extension_m)
+                        );
+                        if let Err(e) = std::fs::create_dir_all(&dir)
+                            .and_then(|_| std::fs::write(Path::new(&dir).join("limit.csv"), csv))
+                        {
+                            eprintln!("cannot write results to {dir}: {e}");
+                            return ExitCode::from(1);
+                        }
+                    }
+                    println!(
+                        "{}",
+                        serde_json::to_string_pretty(&result).expect("serialises")
+                    );
+                    ExitCode::SUCCESS
+                }
+                Err(e) => study_error(e),
             }
         }
         "bench" => {

@@ -1,0 +1,409 @@
+//! Parameter sweeps over any numeric input of a case, one or two parameters at a time.
+//!
+//! A parameter is a field path into the case JSON (`oscillators[*].amplitude_n`,
+//! `friction.mu_static`, `oscillators[0].md_m`, `operation.wob.force_n`, `numerics.ds_m`, …;
+//! `[*]` sets every element), the number of oscillators spread evenly over an MD range, or a
+//! family of waveforms of equal impulse per cycle (the paper's Fig. 15).
+
+use super::{parallel, summarise, Summary};
+use crate::case::{self, Case, FieldError, Oscillator, Waveform};
+use crate::dynamics::{RunDigest, Simulation};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Study {
+    pub schema_version: u32,
+    /// The base case, or the name of a preset.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub case: Option<Value>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub preset: Option<String>,
+    /// One or two parameters; two make a grid (a heat map).
+    pub parameters: Vec<Parameter>,
+}
+
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Parameter {
+    Field {
+        path: String,
+        values: Vec<f64>,
+    },
+    /// `values` oscillators, copies of the base case's first one, evenly spread from
+    /// `from_md_m` to `to_md_m` (one tool sits midway).
+    OscillatorCount {
+        values: Vec<usize>,
+        from_md_m: f64,
+        to_md_m: f64,
+    },
+    /// Each form replaces every oscillator's waveform and frequency, with the amplitude set so
+    /// that the pushing impulse per cycle equals the base case's first oscillator's.
+    EqualImpulse {
+        forms: Vec<Form>,
+    },
+}
+
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Form {
+    pub waveform: Waveform,
+    pub frequency_hz: f64,
+}
+
+impl Parameter {
+    fn len(&self) -> usize {
+        match self {
+            Parameter::Field { values, .. } => values.len(),
+            Parameter::OscillatorCount { values, .. } => values.len(),
+            Parameter::EqualImpulse { forms } => forms.len(),
+        }
+    }
+
+    /// Column name for tables.
+    pub fn label(&self) -> String {
+        match self {
+            Parameter::Field { path, .. } => path.clone(),
+            Parameter::OscillatorCount { .. } => "oscillator_count".into(),
+            Parameter::EqualImpulse { .. } => "form".into(),
+        }
+    }
+
+    fn value(&self, k: usize) -> f64 {
+        match self {
+            Parameter::Field { values, .. } => values[k],
+            Parameter::OscillatorCount { values, .. } => values[k] as f64,
+            Parameter::EqualImpulse { .. } => k as f64,
+        }
+    }
+}
+
+/// One point of a sweep: its coordinates and the case to run there.
+#[derive(Clone, Debug, Serialize)]
+pub struct StudyCase {
+    pub coordinates: Vec<f64>,
+    pub label: String,
+    pub case: Case,
+}
+
+/// The outputs of one point (Figs. 16–21).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct StudyPoint {
+    pub coordinates: Vec<f64>,
+    pub label: String,
+    pub mean_hook_load_n: f64,
+    pub hook_load_swing_n: f64,
+    pub string_friction_n: f64,
+    pub friction_reduction: f64,
+    pub string_avg_friction_coefficient: f64,
+    pub peak_alternating_stress_pa: f64,
+}
+
+impl StudyPoint {
+    pub fn new(sc: &StudyCase, summary: &Summary, with: &RunDigest) -> StudyPoint {
+        StudyPoint {
+            coordinates: sc.coordinates.clone(),
+            label: sc.label.clone(),
+            mean_hook_load_n: summary.mean_hook_load_n,
+            hook_load_swing_n: summary.hook_load_swing_n,
+            string_friction_n: summary.string_friction_n,
+            friction_reduction: summary.friction_reduction,
+            string_avg_friction_coefficient: summary.string_avg_friction_coefficient,
+            peak_alternating_stress_pa: with.peak_alternating_stress_pa,
+        }
+    }
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct StudyResult {
+    pub parameters: Vec<String>,
+    pub points: Vec<StudyPoint>,
+}
+
+const MAX_POINTS: usize = 400;
+
+/// Decode a study file, with field paths on failure.
+pub fn from_json(text: &str) -> Result<Study, Vec<FieldError>> {
+    let mut de = serde_json::Deserializer::from_str(text);
+    serde_path_to_error::deserialize(&mut de).map_err(|e| vec![FieldError::from_serde(e)])
+}
+
+/// The base case of a study.
+pub fn base_case(study: &Study) -> Result<Case, Vec<FieldError>> {
+    match (&study.case, &study.preset) {
+        (Some(v), None) => case::from_value(v.clone()).map_err(|errs| {
+            errs.into_iter()
+                .map(|e| FieldError::new(join("case", &e.field), e.message))
+                .collect()
+        }),
+        (None, Some(name)) => case::preset(name)
+            .ok_or_else(|| vec![FieldError::new("preset", format!("no preset named {name}"))]),
+        (None, None) => Err(vec![FieldError::new("case", "give a case or a preset")]),
+        (Some(_), Some(_)) => Err(vec![FieldError::new(
+            "preset",
+            "give a case or a preset, not both",
+        )]),
+    }
+}
+
+fn join(prefix: &str, field: &str) -> String {
+    if field.is_empty() {
+        prefix.to_string()
+    } else if field.starts_with('[') {
+        format!("{prefix}{field}")
+    } else {
+        format!("{prefix}.{field}")
+    }
+}
+
+/// Expand a study into the cases to run, validating each.
+pub fn expand(study: &Study) -> Result<Vec<StudyCase>, Vec<FieldError>> {
+    let base = base_case(study)?;
+    let mut errors = Vec::new();
+    if study.parameters.is_empty() || study.parameters.len() > 2 {
+        errors.push(FieldError::new("parameters", "give one or two parameters"));
+    }
+    for (k, p) in study.parameters.iter().enumerate() {
+        if p.len() == 0 {
+            errors.push(FieldError::new(format!("parameters[{k}]"), "has no values"));
+        }
+        if let Parameter::OscillatorCount {
+            from_md_m, to_md_m, ..
+        } = p
+        {
+            if base.oscillators.is_empty() {
+                errors.push(FieldError::new(
+                    format!("parameters[{k}]"),
+                    "the base case needs one oscillator to copy",
+                ));
+            }
+            if !(from_md_m.is_finite() && to_md_m.is_finite() && from_md_m <= to_md_m) {
+                errors.push(FieldError::new(
+                    format!("parameters[{k}].to_md_m"),
+                    "must be finite and not above from_md_m",
+                ));
+            }
+        }
+        if let Parameter::EqualImpulse { .. } = p {
+            if base.oscillators.is_empty() {
+                errors.push(FieldError::new(
+                    format!("parameters[{k}]"),
+                    "the base case needs an oscillator to take the impulse from",
+                ));
+            }
+        }
+    }
+    let total: usize = study.parameters.iter().map(Parameter::len).product();
+    if total > MAX_POINTS {
+        errors.push(FieldError::new(
+            "parameters",
+            format!("{total} points is more than the {MAX_POINTS} a study may have"),
+        ));
+    }
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    let shape: Vec<usize> = study.parameters.iter().map(Parameter::len).collect();
+    let mut out = Vec::with_capacity(total);
+    for flat in 0..total {
+        let mut idx = Vec::with_capacity(shape.len());
+        let mut rest = flat;
+        for &n in shape.iter().rev() {
+            idx.push(rest % n);
+            rest /= n;
+        }
+        idx.reverse();
+        let mut c = base.clone();
+        let mut labels = Vec::new();
+        let mut coordinates = Vec::new();
+        for (k, (p, &i)) in study.parameters.iter().zip(&idx).enumerate() {
+            apply(&mut c, p, i)
+                .map_err(|m| vec![FieldError::new(format!("parameters[{k}]"), m)])?;
+            coordinates.push(p.value(i));
+            labels.push(match p {
+                Parameter::EqualImpulse { forms } => format!(
+                    "{} {} Hz",
+                    waveform_name(&forms[i].waveform),
+                    forms[i].frequency_hz
+                ),
+                _ => format!("{} = {}", p.label(), p.value(i)),
+            });
+        }
+        let problems = case::validate(&c);
+        if !problems.is_empty() {
+            return Err(problems
+                .into_iter()
+                .map(|e| {
+                    FieldError::new(
+                        format!("points[{flat}].{}", e.field),
+                        format!("{} (at {})", e.message, labels.join(", ")),
+                    )
+                })
+                .collect());
+        }
+        out.push(StudyCase {
+            coordinates,
+            label: labels.join(", "),
+            case: c,
+        });
+    }
+    Ok(out)
+}
+
+fn waveform_name(w: &Waveform) -> &'static str {
+    match w {
+        Waveform::Sine => "sine",
+        Waveform::HalfSinePulse { .. } => "half-sine pulses",
+        Waveform::Square => "square",
+        Waveform::Table { .. } => "table",
+    }
+}
+
+fn apply(c: &mut Case, p: &Parameter, i: usize) -> Result<(), String> {
+    match p {
+        Parameter::Field { path, values } => {
+            let mut v = serde_json::to_value(&*c).map_err(|e| e.to_string())?;
+            let hits = set_path(&mut v, path, values[i])?;
+            if hits == 0 {
+                return Err(format!("{path} matches no field of the case"));
+            }
+            *c = case::from_value(v).map_err(|e| format!("{path}: {}", e[0].message))?;
+        }
+        Parameter::OscillatorCount {
+            values,
+            from_md_m,
+            to_md_m,
+        } => {
+            let n = values[i];
+            let template: Oscillator = c.oscillators[0].clone();
+            c.oscillators = (0..n)
+                .map(|k| {
+                    let md = if n == 1 {
+                        0.5 * (from_md_m + to_md_m)
+                    } else {
+                        from_md_m + (to_md_m - from_md_m) * k as f64 / (n - 1) as f64
+                    };
+                    Oscillator {
+                        name: format!("Oscillator {}", k + 1),
+                        md_m: md,
+                        ..template.clone()
+                    }
+                })
+                .collect();
+        }
+        Parameter::EqualImpulse { forms } => {
+            let base = &c.oscillators[0];
+            let impulse =
+                base.amplitude_n / base.frequency_hz * base.waveform.positive_impulse_factor();
+            let form = &forms[i];
+            let factor = form.waveform.positive_impulse_factor();
+            if factor <= 0.0 {
+                return Err("a waveform with no pushing part has no impulse to match".into());
+            }
+            let amplitude = impulse * form.frequency_hz / factor;
+            for o in &mut c.oscillators {
+                o.waveform = form.waveform.clone();
+                o.frequency_hz = form.frequency_hz;
+                o.amplitude_n = amplitude;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Set every number at `path` (dots, `[k]` indices and `[*]` wildcards) to `x`; returns how
+/// many were set. Only existing numeric fields are set.
+pub fn set_path(v: &mut Value, path: &str, x: f64) -> Result<usize, String> {
+    let mut steps: Vec<Step> = Vec::new();
+    for part in path.split('.') {
+        let (name, rest) = match part.find('[') {
+            Some(k) => (&part[..k], &part[k..]),
+            None => (part, ""),
+        };
+        if !name.is_empty() {
+            steps.push(Step::Key(name.to_string()));
+        }
+        let mut rest = rest;
+        while let Some(stripped) = rest.strip_prefix('[') {
+            let end = stripped
+                .find(']')
+                .ok_or_else(|| format!("unclosed [ in {path}"))?;
+            let idx = &stripped[..end];
+            steps.push(if idx == "*" {
+                Step::All
+            } else {
+                Step::Index(
+                    idx.parse()
+                        .map_err(|_| format!("bad index [{idx}] in {path}"))?,
+                )
+            });
+            rest = &stripped[end + 1..];
+        }
+        if !rest.is_empty() {
+            return Err(format!("cannot read {path}"));
+        }
+    }
+    let num = serde_json::Number::from_f64(x).ok_or("values must be finite")?;
+    Ok(set_steps(v, &steps, &Value::Number(num)))
+}
+
+enum Step {
+    Key(String),
+    Index(usize),
+    All,
+}
+
+fn set_steps(v: &mut Value, steps: &[Step], x: &Value) -> usize {
+    let Some((first, rest)) = steps.split_first() else {
+        return if v.is_number() {
+            *v = x.clone();
+            1
+        } else {
+            0
+        };
+    };
+    match first {
+        Step::Key(k) => v.get_mut(k.as_str()).map_or(0, |c| set_steps(c, rest, x)),
+        Step::Index(i) => v.get_mut(*i).map_or(0, |c| set_steps(c, rest, x)),
+        Step::All => match v.as_array_mut() {
+            Some(a) => a.iter_mut().map(|c| set_steps(c, rest, x)).sum(),
+            None => 0,
+        },
+    }
+}
+
+/// Run a study natively: each point with its zero-amplitude twin; twins shared between points
+/// whose twin is the same case (an amplitude sweep runs its twin once).
+pub fn run(study: &Study) -> Result<StudyResult, super::StudyError> {
+    let cases = expand(study).map_err(super::StudyError::Invalid)?;
+    let mut twins: Vec<Case> = Vec::new();
+    let mut twin_of = Vec::with_capacity(cases.len());
+    for sc in &cases {
+        let t = sc.case.without_oscillators();
+        let k = match twins.iter().position(|x| *x == t) {
+            Some(k) => k,
+            None => {
+                twins.push(t);
+                twins.len() - 1
+            }
+        };
+        twin_of.push(k);
+    }
+    let mut all: Vec<&Case> = cases.iter().map(|c| &c.case).collect();
+    all.extend(twins.iter());
+    let digests = parallel::map(&all, |c| Simulation::new(c).run().map(|o| o.digest));
+    let mut points = Vec::with_capacity(cases.len());
+    for (k, sc) in cases.iter().enumerate() {
+        let with = digests[k].clone().map_err(super::StudyError::Run)?;
+        let without = digests[cases.len() + twin_of[k]]
+            .clone()
+            .map_err(super::StudyError::Run)?;
+        let summary = summarise(&sc.case, &with, &without);
+        points.push(StudyPoint::new(sc, &summary, &with));
+    }
+    Ok(StudyResult {
+        parameters: study.parameters.iter().map(Parameter::label).collect(),
+        points,
+    })
+}
