@@ -1,10 +1,168 @@
-// Chart drawing on the main thread (plotters needs window() to measure text). Each chart is a
-// LineChart built from the results, drawn on its canvas at the canvas's CSS size, and keeps the
-// ChartView it returns for hover read-outs.
+// The chart set, drawn on the main thread (plotters measures text through window()). Each chart
+// is described once (CHART_SPECS): what it plots from the results, in which units. The same
+// description gives the canvas drawing, the SVG export and the hover read-out.
 import { LineChart } from './pkg/slidelab.js';
+import { seriesToDisplay, unitLabel, toDisplay, formatReadout } from './units.js';
 
 export const COLOR_WITH = '#0072b2';
 export const COLOR_WITHOUT = '#d55e00';
+const TOOL_COLORS = ['#009e73', '#cc79a7', '#e69f00', '#56b4e9', '#000000', '#999999'];
+
+const label = (name, kind, system) => {
+  const u = unitLabel(kind, system);
+  return u ? `${name} (${u})` : name;
+};
+
+function markOscillators(chart, ctx) {
+  ctx.case.oscillators.forEach((o, i) => {
+    chart.addMarker(toDisplay('depth', ctx.system, o.md_m), o.name || `Osc ${i + 1}`);
+  });
+}
+
+function pair(chart, ctx, pick, xKind, yKind) {
+  const { withRun, withoutRun } = ctx;
+  const out = [];
+  for (const [run, name, color, dashed] of [
+    [withoutRun, 'without oscillators', COLOR_WITHOUT, true],
+    [withRun, 'with oscillators', COLOR_WITH, false],
+  ]) {
+    const xy = run && pick(run);
+    if (!xy || !xy[0] || !xy[1]) continue;
+    const x = xKind ? seriesToDisplay(xKind, ctx.system, xy[0]) : xy[0];
+    const y = seriesToDisplay(yKind, ctx.system, xy[1]);
+    chart.addSeries(name, x, y, color, dashed);
+    out.push({ name, x, y });
+  }
+  return out;
+}
+
+const probeOf = (run, ctx) => run.probes[Math.min(ctx.probe, run.probes.length - 1)];
+const snapOf = (run, ctx) => run.snapshots[Math.min(ctx.snapshot, run.snapshots.length - 1)];
+
+/** id → {title, xName, xKind, yName, yKind, build(chart, ctx) → series, needs(ctx)} */
+export const CHART_SPECS = {
+  hook: {
+    title: () => 'Hook load',
+    x: ['time', 'time'],
+    y: ['hook load', 'force'],
+    build: (c, ctx) => pair(c, ctx, (r) => [r.time_s, r.hook_load_n], null, 'force'),
+  },
+  displacement: {
+    title: (ctx) => `Displacement at ${probeName(ctx)}`,
+    x: ['time', 'time'],
+    y: ['displacement (down)', 'displacement'],
+    needs: (ctx) => ctx.withRun.probes.length > 0,
+    build: (c, ctx) => pair(c, ctx, (r) => probeOf(r, ctx) && [r.time_s, probeOf(r, ctx).displacement_m], null, 'displacement'),
+  },
+  velocity: {
+    title: (ctx) => `Velocity at ${probeName(ctx)}`,
+    x: ['time', 'time'],
+    y: ['velocity (down)', 'velocity'],
+    needs: (ctx) => ctx.withRun.probes.length > 0,
+    build: (c, ctx) => pair(c, ctx, (r) => probeOf(r, ctx) && [r.time_s, probeOf(r, ctx).velocity_m_s], null, 'velocity'),
+  },
+  probefriction: {
+    title: (ctx) => `Friction coefficient at ${probeName(ctx)}`,
+    x: ['time', 'time'],
+    y: ['friction coefficient', 'ratio'],
+    needs: (ctx) => ctx.withRun.probes.length > 0,
+    build: (c, ctx) => pair(c, ctx, (r) => probeOf(r, ctx) && [r.time_s, probeOf(r, ctx).friction_coefficient], null, 'ratio'),
+  },
+  axial: {
+    title: (ctx) => `Axial force along the string at t = ${snapTime(ctx)} s`,
+    x: ['MD', 'depth'],
+    y: ['axial force (tension +)', 'force'],
+    needs: (ctx) => ctx.withRun.snapshots.length > 0,
+    build: (c, ctx) => {
+      markOscillators(c, ctx);
+      return pair(c, ctx, (r) => snapOf(r, ctx) && [r.md_m, snapOf(r, ctx).axial_force_n], 'depth', 'force');
+    },
+  },
+  contact: {
+    title: (ctx) => `Contact force along the string at t = ${snapTime(ctx)} s`,
+    x: ['MD', 'depth'],
+    y: ['contact force', 'force_per_length'],
+    needs: (ctx) => ctx.withRun.snapshots.length > 0,
+    build: (c, ctx) => {
+      markOscillators(c, ctx);
+      return pair(c, ctx, (r) => snapOf(r, ctx) && [r.md_m, snapOf(r, ctx).contact_force_n_per_m], 'depth', 'force_per_length');
+    },
+  },
+  friction: {
+    title: () => 'Average friction coefficient along the string',
+    x: ['MD', 'depth'],
+    y: ['average friction coefficient', 'ratio'],
+    build: (c, ctx) => {
+      markOscillators(c, ctx);
+      return pair(c, ctx, (r) => [r.md_m, r.avg_friction_coefficient], 'depth', 'ratio');
+    },
+  },
+  section: {
+    title: () => 'Well: vertical section',
+    x: ['departure', 'depth'],
+    y: ['TVD', 'depth'],
+    needs: (ctx) => !!ctx.profile,
+    build: (c, ctx) => {
+      const p = ctx.profile;
+      const x = seriesToDisplay('depth', ctx.system, p.departure_m);
+      const y = seriesToDisplay('depth', ctx.system, p.tvd_m);
+      c.setYReversed(true);
+      c.setEqualAspect(true);
+      c.addSeries('well', x, y, '#1d2430', false);
+      const series = [{ name: 'well', x, y, md: p.md_m }];
+      const span = Math.max(x[x.length - 1] - x[0], y[y.length - 1] - y[0], 1) * 0.012;
+      ctx.case.oscillators.forEach((o, i) => {
+        const [dx, dy] = [interp(p.md_m, x, o.md_m), interp(p.md_m, y, o.md_m)];
+        const r = span;
+        c.addSeries(`${o.name || `Osc ${i + 1}`} at ${formatReadout(toDisplay('depth', ctx.system, o.md_m), 5)} ${unitLabel('depth', ctx.system)}`,
+          new Float64Array([dx - r, dx, dx + r, dx, dx - r]), new Float64Array([dy, dy - r, dy, dy + r, dy]), TOOL_COLORS[i % TOOL_COLORS.length], false);
+      });
+      return series;
+    },
+  },
+};
+
+export const CHART_ORDER = ['hook', 'friction', 'displacement', 'velocity', 'probefriction', 'axial', 'contact', 'section'];
+
+function probeName(ctx) {
+  const p = ctx.withRun.probes[Math.min(ctx.probe, ctx.withRun.probes.length - 1)];
+  return p ? `${formatReadout(toDisplay('depth', ctx.system, p.md_m), 5)} ${unitLabel('depth', ctx.system)} MD` : 'the probe';
+}
+
+function snapTime(ctx) {
+  const s = ctx.withRun.snapshots[Math.min(ctx.snapshot, ctx.withRun.snapshots.length - 1)];
+  return s ? formatReadout(s.time_s, 4) : '?';
+}
+
+/** Linear interpolation of ys at x in increasing xs. */
+export function interp(xs, ys, x) {
+  const n = xs.length;
+  if (n === 0) return NaN;
+  if (x <= xs[0]) return ys[0];
+  if (x >= xs[n - 1]) return ys[n - 1];
+  let lo = 0;
+  let hi = n - 1;
+  while (hi - lo > 1) {
+    const mid = (lo + hi) >> 1;
+    if (xs[mid] <= x) lo = mid;
+    else hi = mid;
+  }
+  const t = (x - xs[lo]) / (xs[hi] - xs[lo] || 1);
+  return ys[lo] + t * (ys[hi] - ys[lo]);
+}
+
+/** Build the LineChart of a spec; returns {chart, series, spec}. The caller frees chart. */
+export function buildChart(id, ctx) {
+  const spec = CHART_SPECS[id];
+  const chart = new LineChart(spec.title(ctx), label(spec.x[0], spec.x[1], ctx.system), label(spec.y[0], spec.y[1], ctx.system));
+  const series = spec.build(chart, ctx);
+  return { chart, series, spec };
+}
+
+export function available(id, ctx) {
+  const spec = CHART_SPECS[id];
+  return !!ctx.withRun && (!spec.needs || spec.needs(ctx));
+}
 
 /** Size the canvas's bitmap to its box on screen, so text is drawn at 1:1. */
 export function fitCanvas(canvas) {
@@ -15,27 +173,53 @@ export function fitCanvas(canvas) {
   if (canvas.height !== h) canvas.height = h;
 }
 
-/** Scale a Float64Array into a new one (unit conversion at the edge). */
-export function scaled(series, factor, offset = 0) {
-  const out = new Float64Array(series.length);
-  for (let i = 0; i < series.length; i++) out[i] = series[i] * factor + offset;
-  return out;
-}
-
-/** Hook load against time, with and without oscillators. */
-export function hookLoadChart(withRun, withoutRun) {
-  const chart = new LineChart('Hook load', 'time (s)', 'hook load (kN)');
-  if (withoutRun) chart.addSeries('without oscillators', withoutRun.time_s, scaled(withoutRun.hook_load_n, 1e-3), COLOR_WITHOUT, true);
-  if (withRun) chart.addSeries('with oscillators', withRun.time_s, scaled(withRun.hook_load_n, 1e-3), COLOR_WITH, false);
-  return chart;
-}
-
-/** Draw a LineChart on a canvas; returns the ChartView (free the chart description after). */
-export function drawOn(canvas, chart) {
+/** Draw chart `id` on a canvas; returns the hover state {view, series, spec, ctx}. */
+export function drawChart(id, canvas, ctx) {
   fitCanvas(canvas);
+  const { chart, series, spec } = buildChart(id, ctx);
   try {
-    return chart.draw(canvas);
+    const view = chart.draw(canvas);
+    return { view, series, spec, ctx };
   } finally {
     chart.free();
   }
+}
+
+/** The chart as an SVG document. */
+export function chartSvg(id, ctx, width, height) {
+  const { chart } = buildChart(id, ctx);
+  try {
+    return chart.toSvg(width, height);
+  } finally {
+    chart.free();
+  }
+}
+
+/** Text for the hover read-out at canvas pixel (px, py), or '' outside the plot. */
+export function readout(hover, px, py) {
+  const xy = hover.view.toData(px, py);
+  if (!xy) return '';
+  const [x, y] = xy;
+  const { spec, ctx, series } = hover;
+  const xu = unitLabel(spec.x[1], ctx.system);
+  const yu = unitLabel(spec.y[1], ctx.system);
+  const parts = [`${spec.x[0]} ${formatReadout(x)}${xu ? ' ' + xu : ''}`];
+  if (series.length && series[0].md) {
+    // Vertical section: the well's MD nearest the cursor.
+    const s = series[0];
+    let best = 0;
+    let bestD = Infinity;
+    for (let i = 0; i < s.x.length; i++) {
+      const d = (s.x[i] - x) ** 2 + (s.y[i] - y) ** 2;
+      if (d < bestD) {
+        bestD = d;
+        best = i;
+      }
+    }
+    parts.push(`${spec.y[0]} ${formatReadout(y)} ${yu}`, `nearest MD ${formatReadout(toDisplay('depth', ctx.system, s.md[best]))} ${unitLabel('depth', ctx.system)}`);
+  } else {
+    parts.push(`cursor ${formatReadout(y)}${yu ? ' ' + yu : ''}`);
+    for (const s of series) parts.push(`${s.name}: ${formatReadout(interp(s.x, s.y, x))}${yu ? ' ' + yu : ''}`);
+  }
+  return parts.join(' · ');
 }

@@ -1,25 +1,59 @@
-// SlideLab page: loads the wasm package on the main thread (for charts, presets and summaries),
-// runs the case and its no-oscillator twin in two solver workers, and draws the charts.
+// SlideLab page. The wasm package is loaded here too (presets, validation, summaries and the
+// plotters charts, which must be drawn on the main thread); the case and its no-oscillator twin
+// run in two solver workers.
+//
+// State: `state.case` is the case being edited (SI, as the Rust schema has it). A run works on a
+// copy taken when Run is pressed, so an edit during a run is never lost; the results say which
+// case they belong to.
 import init, * as sl from './pkg/slidelab.js';
 import { SolverWorker, twinWithoutOscillators } from './jobs.js';
-import { hookLoadChart, drawOn } from './charts.js';
+import { CHART_ORDER, CHART_SPECS, available, drawChart, chartSvg, readout } from './charts.js';
+import { Editor } from './editor.js';
+import { encodeFragment, decodeFragment, patch, throttle, LinkError } from './share.js';
+import { embedSnippet, fullPageUrl } from './embed.js';
+import { timeSeriesCsv, alongStringCsv, download, fileStem } from './exporter.js';
+import { withUnit, formatReadout, toDisplay, unitLabel } from './units.js';
 
 const $ = (id) => document.getElementById(id);
 const params = new URLSearchParams(location.search);
+const EMBED = params.get('embed') === '1';
+const EMBED_CHARTS = (params.get('charts') || 'hook,friction').split(',').map((s) => s.trim()).filter((id) => CHART_SPECS[id]);
 // Test hook: ?fault=throw makes the solver worker throw part-way through the first run.
 let pendingFault = params.get('fault');
 
+const CHART_TITLES = {
+  hook: 'Hook load',
+  friction: 'Average friction coefficient along MD',
+  displacement: 'Displacement at the probe',
+  velocity: 'Velocity at the probe',
+  probefriction: 'Friction coefficient at the probe',
+  axial: 'Axial force along MD',
+  contact: 'Contact force along MD',
+  section: 'Vertical section',
+};
+
 const state = {
   presetId: 'paper',
+  presetCase: null,
   case: null,
+  system: localStorage.getItem('slidelab.units') === 'oilfield' ? 'oilfield' : 'si',
+  errors: [],
   results: null,
-  run: null, // {controller}
+  run: null,
+  editVersion: 0,
+  hover: {},
+  probe: 0,
+  snapshot: 0,
+  embedCharts: new Set(['hook', 'friction']),
 };
 const workers = [new SolverWorker(), new SolverWorker()];
+let editor;
+
+// ------------------------------------------------------------------ small helpers
 
 function showMessage(text) {
   const box = $('message');
-  box.textContent = text;
+  box.textContent = text || '';
   box.hidden = !text;
 }
 
@@ -27,34 +61,129 @@ function setStatus(text) {
   $('status').textContent = text;
 }
 
-function setRunning(running) {
-  $('run').disabled = running;
-  $('cancel').disabled = !running;
-  $('progress').hidden = !running;
+function formatSeconds(s) {
+  if (!Number.isFinite(s)) return '';
+  if (s < 1) return '<1 s';
+  if (s < 90) return `${Math.round(s)} s`;
+  return `${Math.round(s / 60)} min`;
 }
 
-function formatSeconds(s) {
-  if (!isFinite(s)) return '';
-  return s < 1 ? '<1 s' : `${Math.round(s)} s`;
+const debounce = (fn, ms) => {
+  let t;
+  return (...a) => {
+    clearTimeout(t);
+    t = setTimeout(() => fn(...a), ms);
+  };
+};
+
+// ------------------------------------------------------------------ validation and the Run button
+
+function validateNow() {
+  try {
+    state.errors = sl.validateCase(state.case) || [];
+  } catch (e) {
+    state.errors = [{ field: '', message: `the case cannot be read: ${e.message || e}` }];
+  }
+  editor?.showErrors(state.errors);
+  updateRunButton();
+}
+const validateSoon = debounce(validateNow, 120);
+
+function runBlockReason() {
+  const local = editor?.hasLocalErrors() ? editor.localErrors.size : 0;
+  const n = state.errors.length + local;
+  if (!n) return '';
+  const first = state.errors[0] || { field: [...editor.localErrors.keys()][0], message: [...editor.localErrors.values()][0] };
+  return `Run is off: ${n} input${n > 1 ? 's need' : ' needs'} fixing (first: ${first.field ? `${first.field}: ` : ''}${first.message}).`;
+}
+
+function updateRunButton() {
+  const reason = runBlockReason();
+  $('run').disabled = !!reason;
+  $('run-reason').textContent = reason;
+}
+
+// ------------------------------------------------------------------ edits, URL
+
+function onEdit(structural) {
+  state.editVersion++;
+  if (structural) editor.render();
+  validateSoon();
+  writeUrlSoon();
+  if (state.results) $('stale').hidden = state.results.editVersion === state.editVersion;
+}
+
+let urlSeq = 0;
+let lastWrittenHash = '';
+const writeUrlSoon = throttle(async () => {
+  if (EMBED) return;
+  const seq = ++urlSeq;
+  try {
+    const frag = await encodeFragment(state.presetId, state.presetCase, state.case);
+    if (seq !== urlSeq) return;
+    lastWrittenHash = frag;
+    history.replaceState(null, '', `${location.pathname}${location.search}${frag}`);
+    updateEmbedCode();
+  } catch (e) {
+    console.warn('could not update the link', e);
+  }
+}, 400);
+
+async function caseFromHash(hash) {
+  const decoded = await decodeFragment(hash);
+  if (!decoded) return null;
+  let preset;
+  try {
+    preset = sl.presetCase(decoded.presetId);
+  } catch {
+    throw new LinkError(`the link names a preset "${decoded.presetId}" that this SlideLab does not have`);
+  }
+  return { presetId: decoded.presetId, presetCase: preset, case: patch(preset, decoded.delta) };
+}
+
+function loadCase(presetId, presetCase, caseObj) {
+  state.presetId = presetId;
+  state.presetCase = presetCase;
+  state.case = caseObj;
+  state.editVersion++;
+  $('preset').value = presetId;
+  editor.render();
+  validateNow();
+}
+
+function loadPreset(id) {
+  const c = sl.presetCase(id);
+  loadCase(id, c, structuredClone(c));
+}
+
+// ------------------------------------------------------------------ runs
+
+function setRunning(running) {
+  $('cancel').disabled = !running;
+  $('progress').hidden = !running;
+  document.body.classList.toggle('running', running);
 }
 
 async function runCase() {
+  if (runBlockReason()) return;
   if (state.run) state.run.controller.abort();
   const controller = new AbortController();
   const runState = { controller };
   state.run = runState;
   const caseObj = structuredClone(state.case);
+  const editVersion = state.editVersion;
   const fault = pendingFault;
   pendingFault = null;
   const fractions = [0, 0];
   const t0 = performance.now();
   const onProgress = (k) => (p) => {
+    if (state.run !== runState) return;
     fractions[k] = p.fraction;
     const f = (fractions[0] + fractions[1]) / 2;
     const elapsed = (performance.now() - t0) / 1000;
     const left = f > 0.02 ? (elapsed * (1 - f)) / f : NaN;
     $('progress-bar').value = f;
-    $('progress-text').textContent = `${Math.floor(f * 100)} %${isFinite(left) ? ` · ${formatSeconds(left)} left` : ''}`;
+    $('progress-text').textContent = `${Math.floor(f * 100)} %${Number.isFinite(left) ? ` · ${formatSeconds(left)} left` : ''}`;
   };
   setRunning(true);
   document.body.dataset.runState = 'running';
@@ -68,19 +197,30 @@ async function runCase() {
       workers[1].run(twinWithoutOscillators(caseObj), { signal: controller.signal, onProgress: onProgress(1) }),
     ]);
     const summary = sl.summarise(caseObj, withRun.digest, withoutRun.digest);
-    state.results = { case: caseObj, withRun, withoutRun, summary };
+    let profile = null;
+    try {
+      profile = sl.wellProfile(caseObj, Math.max(5, caseObj.well.td_md_m / 400));
+    } catch (e) {
+      console.warn('no well profile', e);
+    }
+    state.results = { case: caseObj, editVersion, withRun, withoutRun, summary, profile, runMs: performance.now() - t0 };
+    state.probe = Math.min(state.probe, Math.max(0, withRun.probes.length - 1));
+    state.snapshot = Math.min(state.snapshot, Math.max(0, withRun.snapshots.length - 1));
+    renderResults();
     const ms = performance.now() - t0;
-    drawCharts();
     setStatus(`Done in ${(ms / 1000).toFixed(2)} s · friction reduction ${(summary.friction_reduction * 100).toFixed(1)} %`);
     document.body.dataset.runState = 'done';
   } catch (err) {
     controller.abort();
     if (err.name === 'AbortError') {
-      setStatus('Run cancelled.');
-      document.body.dataset.runState = 'cancelled';
+      if (state.run === runState) {
+        setStatus('Run cancelled.');
+        document.body.dataset.runState = 'cancelled';
+      }
     } else {
       console.error('SlideLab run failed:', err.message);
       showMessage(err.message);
+      if (err.fields?.length) editor.showErrors(err.fields);
       setStatus('The run failed; the page is still usable.');
       document.body.dataset.runState = 'failed';
     }
@@ -92,19 +232,265 @@ async function runCase() {
   }
 }
 
-function drawCharts() {
-  const r = state.results;
-  if (!r) return;
-  drawOn($('chart-hook'), hookLoadChart(r.withRun, r.withoutRun))?.free();
+function cancelRun() {
+  if (!state.run) return;
+  state.run.controller.abort();
+  state.run = null;
+  setRunning(false);
+  setStatus('Run cancelled.');
+  document.body.dataset.runState = 'cancelled';
 }
 
-function loadPreset(id) {
-  state.presetId = id;
-  state.case = sl.presetCase(id);
+// ------------------------------------------------------------------ results
+
+function chartContext() {
+  const r = state.results;
+  return { ...r, system: state.system, probe: state.probe, snapshot: state.snapshot, case: r.case };
+}
+
+function buildChartFrames() {
+  const box = $('charts');
+  const ids = EMBED ? EMBED_CHARTS : CHART_ORDER;
+  for (const id of ids) {
+    const fig = document.createElement('figure');
+    fig.className = 'chart';
+    fig.dataset.chart = id;
+    const canvas = document.createElement('canvas');
+    canvas.id = `chart-${id}`;
+    canvas.width = 640;
+    canvas.height = 360;
+    canvas.setAttribute('role', 'img');
+    canvas.setAttribute('aria-label', CHART_TITLES[id]);
+    const cap = document.createElement('figcaption');
+    const read = document.createElement('span');
+    read.className = 'readout';
+    read.id = `readout-${id}`;
+    read.setAttribute('aria-live', 'off');
+    cap.append(read);
+    if (!EMBED) {
+      const tools = document.createElement('span');
+      tools.className = 'chart-tools';
+      for (const [fmt, label] of [['png', 'PNG'], ['svg', 'SVG']]) {
+        const b = document.createElement('button');
+        b.type = 'button';
+        b.className = 'mini';
+        b.textContent = label;
+        b.dataset.export = fmt;
+        b.dataset.chartId = id;
+        b.setAttribute('aria-label', `Download the ${CHART_TITLES[id].toLowerCase()} chart as ${label}`);
+        tools.append(b);
+      }
+      cap.append(tools);
+    }
+    fig.append(canvas, cap);
+    box.append(fig);
+    canvas.addEventListener('mousemove', (ev) => {
+      const h = state.hover[id];
+      if (!h) return;
+      const px = (ev.offsetX * canvas.width) / canvas.clientWidth;
+      const py = (ev.offsetY * canvas.height) / canvas.clientHeight;
+      read.textContent = readout(h, px, py);
+    });
+    canvas.addEventListener('mouseleave', () => {
+      read.textContent = '';
+    });
+  }
+  box.addEventListener('click', (ev) => {
+    const b = ev.target.closest('button[data-export]');
+    if (b) exportChart(b.dataset.chartId, b.dataset.export);
+  });
+}
+
+function drawCharts() {
+  if (!state.results) return;
+  const ctx = chartContext();
+  for (const fig of $('charts').querySelectorAll('figure.chart')) {
+    const id = fig.dataset.chart;
+    state.hover[id]?.view.free();
+    delete state.hover[id];
+    const ok = available(id, ctx);
+    fig.hidden = !ok;
+    if (!ok) continue;
+    try {
+      state.hover[id] = drawChart(id, fig.querySelector('canvas'), ctx);
+      fig.dataset.drawn = 'true';
+    } catch (e) {
+      console.error(`chart ${id} failed:`, e);
+    }
+  }
+}
+
+function renderSummary() {
+  const r = state.results;
+  const s = r.summary;
+  const sys = state.system;
+  const rows = [
+    ['Friction reduction', `${formatReadout(s.friction_reduction * 100, 3)} %`, 'How much the oscillators cut the string friction: 1 − friction with / friction without.'],
+    ['Mean hook load with oscillators', withUnit('force', sys, s.mean_hook_load_n), 'Time-average over the analysis window.'],
+    ['Mean hook load without', withUnit('force', sys, s.mean_hook_load_no_osc_n), 'The same case with every amplitude set to zero.'],
+    ['Hook-load swing', withUnit('force', sys, s.hook_load_swing_n), 'Largest minus smallest hook load over the window, with oscillators.'],
+    ['String avg. friction coefficient', `${formatReadout(s.string_avg_friction_coefficient, 3)} with · ${formatReadout(s.string_avg_friction_coefficient_no_osc, 3)} without`, '∫F̄f ds / ∫N̄ ds over the window.'],
+    ['WOB', withUnit('force', sys, s.wob_n), 'Weight on bit held at the bit.'],
+    ['Bit advance', `${withUnit('depth', sys, s.bit_advance_m)} with · ${withUnit('depth', sys, s.bit_advance_no_osc_m)} without`, 'How far the bit moved over the run.'],
+    ['Run', `${s.n_nodes} nodes × ${s.n_steps.toLocaleString('en-US')} steps, Δt ${formatReadout(s.dt_s, 3)} s, ${(r.runMs / 1000).toFixed(2)} s`, 'Size of the computation and the time it took here.'],
+  ];
+  const dl = $('summary');
+  dl.replaceChildren();
+  for (const [k, v, tip] of rows) {
+    const dt = document.createElement('dt');
+    dt.textContent = k;
+    dt.title = tip;
+    const dd = document.createElement('dd');
+    dd.textContent = v;
+    const item = document.createElement('div');
+    item.dataset.key = k;
+    item.append(dt, dd);
+    dl.append(item);
+  }
+  const ul = $('warnings');
+  ul.replaceChildren(...(s.warnings || []).map((w) => {
+    const li = document.createElement('li');
+    li.textContent = w;
+    return li;
+  }));
+  $('stale').hidden = r.editVersion === state.editVersion;
+}
+
+function renderChartControls() {
+  const r = state.results;
+  const sel = $('probe');
+  sel.replaceChildren(...r.withRun.probes.map((p, i) => {
+    const o = document.createElement('option');
+    o.value = String(i);
+    o.textContent = `${formatReadout(toDisplay('depth', state.system, p.md_m), 5)} ${unitLabel('depth', state.system)} MD`;
+    return o;
+  }));
+  sel.value = String(state.probe);
+  sel.disabled = r.withRun.probes.length < 2;
+  const slider = $('snapshot');
+  slider.max = String(Math.max(0, r.withRun.snapshots.length - 1));
+  slider.value = String(state.snapshot);
+  slider.disabled = r.withRun.snapshots.length < 2;
+  const snap = r.withRun.snapshots[state.snapshot];
+  $('snapshot-time').textContent = snap ? `${formatReadout(snap.time_s, 4)} s` : '–';
+}
+
+function renderResults() {
+  if (!state.results) return;
+  if (!EMBED) {
+    renderSummary();
+    renderChartControls();
+  }
+  drawCharts();
+}
+
+// ------------------------------------------------------------------ export and share
+
+function exportChart(id, fmt) {
+  if (!state.results) return;
+  const stem = `${fileStem(state.results.case.name)}-${id}`;
+  if (fmt === 'png') {
+    $(`chart-${id}`).toBlob((blob) => blob && download(blob, `${stem}.png`), 'image/png');
+  } else {
+    const svg = chartSvg(id, chartContext(), 960, 540);
+    download(new Blob([svg], { type: 'image/svg+xml' }), `${stem}.svg`);
+  }
+}
+
+function currentEmbedCode() {
+  return embedSnippet({ pageUrl: location.href, fragment: location.hash, charts: [...state.embedCharts], title: `SlideLab: ${state.case?.name || 'case'}` });
+}
+
+function updateEmbedCode() {
+  if (!EMBED) $('embed-code').value = currentEmbedCode();
+}
+
+async function copyText(text, what) {
+  try {
+    await navigator.clipboard.writeText(text);
+    $('copy-note').textContent = `${what} copied.`;
+  } catch {
+    $('copy-note').textContent = `Could not reach the clipboard: select and copy the ${what.toLowerCase()} below.`;
+  }
+}
+
+function setupExport() {
+  $('csv-time').addEventListener('click', () => {
+    const r = state.results;
+    if (r) download(new Blob([timeSeriesCsv(r.withRun, r.withoutRun)], { type: 'text/csv' }), `${fileStem(r.case.name)}-time-series.csv`);
+  });
+  $('csv-md').addEventListener('click', () => {
+    const r = state.results;
+    if (r) download(new Blob([alongStringCsv(r.withRun, r.withoutRun)], { type: 'text/csv' }), `${fileStem(r.case.name)}-along-string.csv`);
+  });
+  $('case-save').addEventListener('click', () => {
+    download(new Blob([JSON.stringify(state.case, null, 2) + '\n'], { type: 'application/json' }), `${fileStem(state.case.name)}.json`);
+  });
+  $('case-load').addEventListener('change', async (ev) => {
+    const file = ev.target.files[0];
+    ev.target.value = '';
+    if (!file) return;
+    try {
+      if (file.size > 5e6) throw new Error('the file is larger than 5 MB');
+      const obj = JSON.parse(await file.text());
+      if (!obj || typeof obj !== 'object' || Array.isArray(obj)) throw new Error('it is not a case object');
+      const problems = sl.validateCase(obj);
+      if (problems.length && problems.some((p) => p.field === '' || /unknown field|missing field|invalid type/.test(p.message))) {
+        throw new Error(problems.map((p) => (p.field ? `${p.field}: ${p.message}` : p.message)).join('; '));
+      }
+      loadCase('paper', sl.presetCase('paper'), obj);
+      writeUrlSoon();
+      showMessage('');
+      setStatus(`Loaded ${file.name}${problems.length ? ' (fix the marked inputs before running)' : ''}.`);
+    } catch (e) {
+      showMessage(`Could not load ${file.name}: ${e.message}`);
+    }
+  });
+  $('copy-link').addEventListener('click', () => copyText(location.href, 'Link'));
+  $('copy-embed').addEventListener('click', () => {
+    updateEmbedCode();
+    copyText($('embed-code').value, 'Embed code');
+  });
+  const box = $('embed-charts');
+  for (const id of CHART_ORDER) {
+    const label = document.createElement('label');
+    const cb = document.createElement('input');
+    cb.type = 'checkbox';
+    cb.value = id;
+    cb.checked = state.embedCharts.has(id);
+    cb.addEventListener('change', () => {
+      if (cb.checked) state.embedCharts.add(id);
+      else state.embedCharts.delete(id);
+      updateEmbedCode();
+    });
+    label.append(cb, ` ${CHART_TITLES[id]}`);
+    box.append(label);
+  }
+}
+
+// ------------------------------------------------------------------ start
+
+function setupTabs() {
+  const tabs = [['tab-calc', 'view-calc'], ['tab-model', 'view-model']];
+  for (const [tab, view] of tabs) {
+    $(tab).addEventListener('click', () => {
+      for (const [t, v] of tabs) {
+        $(t).setAttribute('aria-selected', String(t === tab));
+        $(v).hidden = t !== tab;
+      }
+      if (view === 'view-calc') drawCharts();
+    });
+  }
 }
 
 async function main() {
   await init();
+  if (EMBED) {
+    document.body.classList.add('embed');
+    const open = $('open-full');
+    open.hidden = false;
+    open.href = fullPageUrl(location.href);
+  }
   const select = $('preset');
   for (const [id, label] of sl.presetList()) {
     const opt = document.createElement('option');
@@ -112,21 +498,78 @@ async function main() {
     opt.textContent = label;
     select.append(opt);
   }
-  select.value = state.presetId;
-  loadPreset(state.presetId);
+  for (const r of document.querySelectorAll('input[name="units"]')) r.checked = r.value === state.system;
+  editor = new Editor($('editor'), {
+    getCase: () => state.case,
+    getSystem: () => state.system,
+    onEdit,
+  });
+  buildChartFrames();
+
+  let fromLink = null;
+  try {
+    fromLink = await caseFromHash(location.hash);
+  } catch (e) {
+    const why = e instanceof LinkError ? e.message : `it could not be read (${e.message})`;
+    showMessage(`This link could not be opened: ${why}. Showing the paper's case instead.`);
+    document.body.dataset.linkError = 'true';
+  }
+  if (fromLink) loadCase(fromLink.presetId, fromLink.presetCase, fromLink.case);
+  else loadPreset('paper');
+
   select.addEventListener('change', () => {
     loadPreset(select.value);
+    writeUrlSoon();
     runCase();
   });
   $('run').addEventListener('click', runCase);
-  $('cancel').addEventListener('click', () => state.run?.controller.abort());
+  $('cancel').addEventListener('click', cancelRun);
+  for (const r of document.querySelectorAll('input[name="units"]')) {
+    r.addEventListener('change', () => {
+      if (!r.checked) return;
+      state.system = r.value;
+      localStorage.setItem('slidelab.units', r.value);
+      editor.render();
+      validateNow();
+      if (state.results) renderResults();
+    });
+  }
+  $('probe').addEventListener('change', () => {
+    state.probe = Number($('probe').value);
+    drawCharts();
+  });
+  $('snapshot').addEventListener('input', () => {
+    state.snapshot = Number($('snapshot').value);
+    renderChartControls();
+    drawCharts();
+  });
+  window.addEventListener('hashchange', async () => {
+    if (location.hash === lastWrittenHash) return;
+    try {
+      const c = await caseFromHash(location.hash);
+      if (c) {
+        loadCase(c.presetId, c.presetCase, c.case);
+        showMessage('');
+      }
+    } catch (e) {
+      showMessage(`This link could not be opened: ${e.message}. The case was left as it was.`);
+    }
+  });
   let resizeTimer;
   window.addEventListener('resize', () => {
     clearTimeout(resizeTimer);
     resizeTimer = setTimeout(drawCharts, 150);
   });
+  if (!EMBED) {
+    setupTabs();
+    setupExport();
+    writeUrlSoon();
+  }
+  // Read-only view of the current case for tests and the browser console.
+  window.slidelab = { case: () => JSON.parse(JSON.stringify(state.case)), state };
   setStatus('Ready.');
-  runCase();
+  if (!runBlockReason()) runCase();
+  else setStatus('Fix the marked inputs, then press Run.');
 }
 
 main().catch((err) => {

@@ -1,0 +1,33 @@
+// Embedding: the iframe snippet for the current case. Pure functions, no DOM, tested in Node.
+
+const ATTR_ESCAPES = { '&': '&amp;', '"': '&quot;', '<': '&lt;', '>': '&gt;', "'": '&#39;' };
+const escapeAttr = (s) => String(s).replace(/[&"<>']/g, (c) => ATTR_ESCAPES[c]);
+
+/** The embed URL: the page's address with ?embed=1&charts=…, and the case's fragment. */
+export function embedUrl(pageUrl, fragment, charts) {
+  const u = new URL(pageUrl);
+  u.search = '';
+  u.hash = '';
+  u.searchParams.set('embed', '1');
+  if (charts && charts.length) u.searchParams.set('charts', charts.join(','));
+  return `${u.href.replace(/%2C/g, ',')}${fragment || ''}`;
+}
+
+/** The address of the full page for the same case ("open in SlideLab"). */
+export function fullPageUrl(pageUrl) {
+  const u = new URL(pageUrl);
+  u.searchParams.delete('embed');
+  u.searchParams.delete('charts');
+  return u.href;
+}
+
+/**
+ * The HTML snippet that embeds SlideLab with the given charts.
+ * @param {{pageUrl: string, fragment?: string, charts?: string[], width?: number, height?: number, title?: string}} o
+ */
+export function embedSnippet({ pageUrl, fragment = '', charts = [], width = 800, height = 0, title = 'SlideLab' }) {
+  const n = Math.max(1, charts.length || 1);
+  const h = height || Math.min(1400, 80 + 380 * n);
+  const src = embedUrl(pageUrl, fragment, charts);
+  return `<iframe src="${escapeAttr(src)}" width="${Math.round(width)}" height="${Math.round(h)}" title="${escapeAttr(title)}" style="border:1px solid #d6dbe3;max-width:100%" loading="lazy"></iframe>`;
+}

@@ -1,0 +1,88 @@
+// Units at the edges. The case and every result stay in SI; this module only turns an SI value
+// into the number shown in the chosen system, and a typed number back into SI.
+//
+// A quantity kind maps to {label, factor} per system, with display = SI × factor.
+
+const FT = 0.3048;
+const IN = 0.0254;
+const LBF = 4.4482216152605;
+const LBM = 0.45359237;
+const GAL = 3.785411784e-3;
+
+export const SYSTEMS = ['si', 'oilfield'];
+
+export const KINDS = {
+  depth: { si: ['m', 1], oilfield: ['ft', 1 / FT] },
+  diameter: { si: ['mm', 1e3], oilfield: ['in', 1 / IN] },
+  small_length: { si: ['mm', 1e3], oilfield: ['in', 1 / IN] },
+  displacement: { si: ['mm', 1e3], oilfield: ['in', 1 / IN] },
+  force: { si: ['kN', 1e-3], oilfield: ['klbf', 1 / (1000 * LBF)] },
+  force_per_length: { si: ['N/m', 1], oilfield: ['lbf/ft', FT / LBF] },
+  linear_mass: { si: ['kg/m', 1], oilfield: ['lbm/ft', FT / LBM] },
+  density: { si: ['kg/m³', 1], oilfield: ['ppg', GAL / LBM] },
+  viscosity: { si: ['Pa·s', 1], oilfield: ['cP', 1e3] },
+  hook_speed: { si: ['m/h', 3600], oilfield: ['ft/h', 3600 / FT] },
+  velocity: { si: ['m/s', 1], oilfield: ['ft/s', 1 / FT] },
+  flow_rate: { si: ['L/s', 1e3], oilfield: ['gpm', 60 / GAL] },
+  modulus: { si: ['GPa', 1e-9], oilfield: ['Mpsi', 1 / (1e6 * LBF / (IN * IN))] },
+  build_rate: { si: ['°/30 m', 30], oilfield: ['°/100 ft', 100 * FT] },
+  angle: { si: ['°', 1], oilfield: ['°', 1] },
+  time: { si: ['s', 1], oilfield: ['s', 1] },
+  frequency: { si: ['Hz', 1], oilfield: ['Hz', 1] },
+  ratio: { si: ['', 1], oilfield: ['', 1] },
+};
+
+function kindOf(kind) {
+  const k = KINDS[kind];
+  if (!k) throw new Error(`unknown quantity kind ${kind}`);
+  return k;
+}
+
+/** The unit label of a kind in a system ("ft", "klbf", "" for ratios). */
+export function unitLabel(kind, system) {
+  return kindOf(kind)[system][0];
+}
+
+/** SI → shown number. */
+export function toDisplay(kind, system, si) {
+  return si * kindOf(kind)[system][1];
+}
+
+/** Shown number → SI. */
+export function fromDisplay(kind, system, shown) {
+  return shown / kindOf(kind)[system][1];
+}
+
+/** A Float64Array of SI values, converted for a chart. */
+export function seriesToDisplay(kind, system, values) {
+  const f = kindOf(kind)[system][1];
+  const out = new Float64Array(values.length);
+  for (let i = 0; i < values.length; i++) out[i] = values[i] * f;
+  return out;
+}
+
+/**
+ * A number for an input box: enough significant digits that re-reading it gives back the
+ * same SI value to about 1e-9, without the float noise of a conversion.
+ */
+export function formatNumber(x, digits = 7) {
+  if (!Number.isFinite(x)) return '';
+  if (x === 0) return '0';
+  const s = Number(x.toPrecision(digits)).toString();
+  return s;
+}
+
+/** A number for a read-out: a few significant digits. */
+export function formatReadout(x, digits = 4) {
+  if (!Number.isFinite(x)) return '–';
+  const a = Math.abs(x);
+  if (a !== 0 && (a >= 1e7 || a < 1e-4)) return x.toExponential(2);
+  return Number(x.toPrecision(digits)).toLocaleString('en-US', { maximumFractionDigits: 6 });
+}
+
+/** "12.3 kN" style text. */
+export function withUnit(kind, system, si, digits = 4) {
+  const u = unitLabel(kind, system);
+  const v = formatReadout(toDisplay(kind, system, si), digits);
+  return u ? `${v} ${u}` : v;
+}
