@@ -393,6 +393,7 @@ impl Simulation {
                     friction: &mut self.friction_n[r.clone()],
                     friction_sum: &mut w.friction_sum_n[r.clone()],
                     normal_sum: &mut w.normal_sum_n[r.clone()],
+                    axial_sum: &mut w.axial_sum_n[r.clone()],
                     axial_min: &mut w.axial_min_n[r.clone()],
                     axial_max: &mut w.axial_max_n[r.clone()],
                     friction_work: &mut w.friction_work_j[r],
@@ -483,6 +484,7 @@ struct Sweep<'a> {
     friction: &'a mut [f64],
     friction_sum: &'a mut [f64],
     normal_sum: &'a mut [f64],
+    axial_sum: &'a mut [f64],
     axial_min: &'a mut [f64],
     axial_max: &'a mut [f64],
     friction_work: &'a mut [f64],
@@ -548,6 +550,7 @@ fn sweep<L: TransitionLaw, const ACCUMULATE: bool, const PLANAR: bool>(law: L, s
     let steady = &s.steady_force_n[..len];
     let (v, fr) = (&mut s.v[..len], &mut s.friction[..len]);
     let (fsum, nsum) = (&mut s.friction_sum[..len], &mut s.normal_sum[..len]);
+    let asum = &mut s.axial_sum[..len];
     let (amin, amax, work) = (
         &mut s.axial_min[..len],
         &mut s.axial_max[..len],
@@ -575,6 +578,7 @@ fn sweep<L: TransitionLaw, const ACCUMULATE: bool, const PLANAR: bool>(law: L, s
         if ACCUMULATE {
             fsum[i] += f;
             nsum[i] += normal;
+            asum[i] += tn;
             amin[i] = amin[i].min(tn);
             amax[i] = amax[i].max(tn);
             work[i] += f * v_new * dt;

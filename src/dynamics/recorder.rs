@@ -35,6 +35,7 @@ pub struct WindowSums {
     pub hook_load_max_n: f64,
     pub friction_sum_n: Vec<f64>,
     pub normal_sum_n: Vec<f64>,
+    pub axial_sum_n: Vec<f64>,
     pub axial_min_n: Vec<f64>,
     pub axial_max_n: Vec<f64>,
     pub friction_work_j: Vec<f64>,
@@ -86,6 +87,8 @@ pub struct RunOutput {
     pub mean_contact_n_per_m: Vec<f64>,
     /// F̄_f / N̄ per node (Fig. 14).
     pub avg_friction_coefficient: Vec<f64>,
+    /// Window mean, minimum and maximum of the axial force at each node.
+    pub axial_force_mean_n: Vec<f64>,
     pub axial_force_min_n: Vec<f64>,
     pub axial_force_max_n: Vec<f64>,
     pub static_axial_force_n: Vec<f64>,
@@ -158,6 +161,7 @@ impl Recorder {
                 hook_load_max_n: f64::NEG_INFINITY,
                 friction_sum_n: vec![0.0; n_nodes],
                 normal_sum_n: vec![0.0; n_nodes],
+                axial_sum_n: vec![0.0; n_nodes],
                 axial_min_n: vec![f64::INFINITY; n_nodes],
                 axial_max_n: vec![f64::NEG_INFINITY; n_nodes],
                 friction_work_j: vec![0.0; n_nodes],
@@ -342,6 +346,7 @@ impl Recorder {
             mean_friction_n_per_m: mean_friction,
             mean_contact_n_per_m: mean_contact,
             avg_friction_coefficient: avg_mu,
+            axial_force_mean_n: w.axial_sum_n.iter().map(|a| a / steps).collect(),
             axial_force_min_n: w.axial_min_n.clone(),
             axial_force_max_n: w.axial_max_n.clone(),
             static_axial_force_n: initial.node_force_n.clone(),

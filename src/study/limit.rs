@@ -1,9 +1,9 @@
 //! The sliding drilling limit: the deepest TD (extending the last hole section and the top
 //! string section) at which the string still slides with the set WOB.
 //!
-//! A depth "slides" when, over the analysis window, the hook load never falls below the
+//! A depth "slides" when, over the analysis window, the hook load stays at or above the
 //! user's minimum and the compressive axial force nowhere exceeds the helical buckling load
-//! (`statics::buckling`). The string's layout is kept relative to the bit, so oscillators
+//! (`statics::buckling`), judged on the window means or on the vibration's extremes. The string's layout is kept relative to the bit, so oscillators
 //! and the BHA move down with it as the well gets deeper.
 
 use super::parallel;
@@ -20,6 +20,20 @@ pub struct LimitSettings {
     pub tolerance_m: f64,
     /// Deepest TD searched (m).
     pub max_md_m: f64,
+    /// Judge the window means (default) or the extremes of the vibration.
+    pub basis: Basis,
+}
+
+/// Which forces the criteria are applied to.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Basis {
+    /// Mean hook load and mean axial force over the analysis window: whether the string
+    /// slides on average. Stick-slip spikes without oscillators do not make the limit jump.
+    #[default]
+    Mean,
+    /// Lowest hook load and highest compression reached during the window.
+    Envelope,
 }
 
 impl Default for LimitSettings {
@@ -28,6 +42,7 @@ impl Default for LimitSettings {
             min_hook_load_n: 0.0,
             tolerance_m: 10.0,
             max_md_m: 12_000.0,
+            basis: Basis::Mean,
         }
     }
 }
@@ -66,6 +81,7 @@ pub struct LimitResult {
     pub evaluations: usize,
     pub tolerance_m: f64,
     pub min_hook_load_n: f64,
+    pub basis: Basis,
 }
 
 /// The case drilled on (or pulled back) to `td_m`, its string layout kept from the bit.
@@ -114,11 +130,15 @@ pub fn check(case: &Case, settings: &LimitSettings) -> Result<Evaluation, String
     let sim = Simulation::new(case);
     let model = sim.model().clone();
     let out = sim.run().map_err(|e| e.to_string())?;
-    let mut margin = out.digest.min_hook_load_n - settings.min_hook_load_n;
+    let (hook, axial) = match settings.basis {
+        Basis::Mean => (out.digest.mean_hook_load_n, &out.axial_force_mean_n),
+        Basis::Envelope => (out.digest.min_hook_load_n, &out.axial_force_min_n),
+    };
+    let mut margin = hook - settings.min_hook_load_n;
     let mut binding = (Criterion::HookLoad, 0.0);
     let limits = buckling::limits(case, &model);
     for i in 0..model.n_nodes() {
-        let m = limits.helical_n[i] + out.axial_force_min_n[i];
+        let m = limits.helical_n[i] + axial[i];
         if m < margin {
             margin = m;
             binding = (Criterion::HelicalBuckling, model.md_m[i]);
@@ -294,5 +314,6 @@ pub fn sliding_limit(
         evaluations: with.evaluations + without.evaluations,
         tolerance_m: settings.tolerance_m,
         min_hook_load_n: settings.min_hook_load_n,
+        basis: settings.basis,
     })
 }

@@ -140,3 +140,27 @@ pub fn write_sweep(
     }
     std::fs::write(dir.join("sweep.csv"), s)
 }
+
+pub fn write_design(
+    dir: &Path,
+    result: &slidelab::study::design::DesignResult,
+) -> std::io::Result<()> {
+    std::fs::create_dir_all(dir)?;
+    let mut s = String::from("count,spacing_m,friction_reduction,mean_hook_load_n,pressure_pa,fatigue_utilisation,fatigue_md_m,within_pressure,within_fatigue\n");
+    for c in &result.candidates {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{}",
+            c.count,
+            c.spacing_m,
+            c.friction_reduction,
+            c.mean_hook_load_n,
+            c.pressure_pa,
+            c.fatigue_utilisation,
+            c.fatigue_md_m,
+            c.within_pressure,
+            c.within_fatigue
+        );
+    }
+    std::fs::write(dir.join("designs.csv"), s)
+}

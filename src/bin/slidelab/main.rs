@@ -24,7 +24,7 @@ mod export;
 
 fn usage() -> ExitCode {
     eprintln!(
-        "usage:\n  slidelab preset [paper|no_oscillators|one_tool_near_bit|long_lateral]\n  slidelab run CASE.json|- [--out DIR]\n  slidelab validate CASE.json|-\n  slidelab sweep STUDY.json [--out DIR]\n  slidelab limit CASE.json [--min-hook-load-n N] [--tolerance-m M] [--out DIR]\n  slidelab optimize DESIGN.json [--out DIR]\n  slidelab bench [--repeat N]"
+        "usage:\n  slidelab preset [paper|no_oscillators|one_tool_near_bit|long_lateral]\n  slidelab run CASE.json|- [--out DIR]\n  slidelab validate CASE.json|-\n  slidelab sweep STUDY.json [--out DIR]\n  slidelab limit CASE.json [--min-hook-load-n N] [--tolerance-m M] [--envelope] [--out DIR]\n  slidelab optimize DESIGN.json [--out DIR]\n  slidelab bench [--repeat N]"
     );
     ExitCode::from(64)
 }
@@ -210,6 +210,9 @@ fn main() -> ExitCode {
             if let Some(v) = flag_f64(&args, "--tolerance-m") {
                 settings.tolerance_m = v.max(0.5);
             }
+            if args.iter().any(|a| a == "--envelope") {
+                settings.basis = study::limit::Basis::Envelope;
+            }
             if let Some(v) = flag_f64(&args, "--max-md-m") {
                 settings.max_md_m = v;
             }
@@ -223,6 +226,35 @@ fn main() -> ExitCode {
                         if let Err(e) = std::fs::create_dir_all(&dir)
                             .and_then(|_| std::fs::write(Path::new(&dir).join("limit.csv"), csv))
                         {
+                            eprintln!("cannot write results to {dir}: {e}");
+                            return ExitCode::from(1);
+                        }
+                    }
+                    println!(
+                        "{}",
+                        serde_json::to_string_pretty(&result).expect("serialises")
+                    );
+                    ExitCode::SUCCESS
+                }
+                Err(e) => study_error(e),
+            }
+        }
+        "optimize" | "optimise" => {
+            let Some(path) = args.get(1) else {
+                return usage();
+            };
+            let text = match read_text(path) {
+                Ok(t) => t,
+                Err(code) => return code,
+            };
+            let design = match study::design::from_json(&text) {
+                Ok(d) => d,
+                Err(errors) => return report(&errors),
+            };
+            match study::design::optimise(&design) {
+                Ok(result) => {
+                    if let Some(dir) = out_dir(&args) {
+                        if let Err(e) = export::write_design(Path::new(&dir), &result) {
                             eprintln!("cannot write results to {dir}: {e}");
                             return ExitCode::from(1);
                         }
