@@ -206,6 +206,149 @@ pub fn well_profile(case_value: JsValue, step_m: f64) -> Result<JsValue, JsValue
     Ok(o.into())
 }
 
+fn study_errors(e: Vec<FieldError>) -> JsValue {
+    errors_to_js(&e)
+}
+
+/// The cases of a sweep study as `[{coordinates, label, case}]`; throws `[{field, message}]`.
+#[wasm_bindgen(js_name = expandStudy)]
+pub fn expand_study(study: JsValue) -> Result<JsValue, JsValue> {
+    let study: crate::study::sweep::Study = serde_wasm_bindgen::from_value(study)
+        .map_err(|e| study_errors(vec![FieldError::new("", format!("not a study: {e}"))]))?;
+    let cases = crate::study::sweep::expand(&study).map_err(study_errors)?;
+    Ok(to_js(&cases))
+}
+
+/// One sweep point's outputs from the digests of its run and its zero-amplitude twin.
+#[wasm_bindgen(js_name = studyPoint)]
+pub fn study_point(
+    coordinates: Vec<f64>,
+    label: String,
+    case_value: JsValue,
+    with: JsValue,
+    without: JsValue,
+) -> Result<JsValue, JsValue> {
+    let c = case_from_js(case_value).map_err(|e| errors_to_js(&e))?;
+    let with: RunDigest = serde_wasm_bindgen::from_value(with)?;
+    let without: RunDigest = serde_wasm_bindgen::from_value(without)?;
+    let summary = crate::study::summarise(&c, &with, &without);
+    let sc = crate::study::sweep::StudyCase {
+        coordinates,
+        label,
+        case: c,
+    };
+    Ok(to_js(&crate::study::sweep::StudyPoint::new(
+        &sc, &summary, &with,
+    )))
+}
+
+/// Search the sliding limit of a case as it is (run it once with and once without
+/// oscillators, in two workers). `settings`: `{min_hook_load_n, tolerance_m, max_md_m,
+/// basis: "mean"|"envelope"}`, all optional. Blocks the worker for the whole search.
+#[wasm_bindgen(js_name = searchSlidingLimit)]
+pub fn search_sliding_limit(case_value: JsValue, settings: JsValue) -> Result<JsValue, JsValue> {
+    let c = case_from_js(case_value).map_err(|e| errors_to_js(&e))?;
+    let errors = case::validate(&c);
+    if !errors.is_empty() {
+        return Err(errors_to_js(&errors));
+    }
+    let settings: crate::study::limit::LimitSettings =
+        if settings.is_undefined() || settings.is_null() {
+            Default::default()
+        } else {
+            serde_wasm_bindgen::from_value(settings)?
+        };
+    crate::study::limit::search(&c, &settings)
+        .map(|s| to_js(&s))
+        .map_err(|e| JsValue::from_str(&e))
+}
+
+/// The oscillator design search (number and spacing within pressure and fatigue limits).
+#[wasm_bindgen(js_name = optimiseDesign)]
+pub fn optimise_design(design: JsValue) -> Result<JsValue, JsValue> {
+    let d: crate::study::design::Design = serde_wasm_bindgen::from_value(design)?;
+    crate::study::design::optimise(&d)
+        .map(|r| to_js(&r))
+        .map_err(|e| match e {
+            crate::study::StudyError::Invalid(errors) => errors_to_js(&errors),
+            e => JsValue::from_str(&e.to_string()),
+        })
+}
+
+/// Sinusoidal and helical buckling loads along the string: `{md_m, sinusoidal_n, helical_n}`
+/// (compressive force, positive).
+#[wasm_bindgen(js_name = bucklingLimits)]
+pub fn buckling_limits(case_value: JsValue) -> Result<JsValue, JsValue> {
+    let c = case_from_js(case_value).map_err(|e| errors_to_js(&e))?;
+    let errors = case::validate(&c);
+    if !errors.is_empty() {
+        return Err(errors_to_js(&errors));
+    }
+    let model = crate::string::StringModel::new(&c);
+    let b = crate::statics::buckling::limits(&c, &model);
+    let o = Object::new();
+    Reflect::set(&o, &"md_m".into(), &Float64Array::from(&model.md_m[..]))?;
+    Reflect::set(
+        &o,
+        &"sinusoidal_n".into(),
+        &Float64Array::from(&b.sinusoidal_n[..]),
+    )?;
+    Reflect::set(
+        &o,
+        &"helical_n".into(),
+        &Float64Array::from(&b.helical_n[..]),
+    )?;
+    Ok(o.into())
+}
+
+/// A heat map of a two-parameter sweep.
+#[wasm_bindgen(js_name = HeatMap)]
+pub struct HeatMapJs {
+    map: plot::HeatMap,
+}
+
+#[wasm_bindgen(js_class = HeatMap)]
+impl HeatMapJs {
+    /// `z` is row-major: `z[iy * xs.length + ix]`.
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        title: &str,
+        x_label: &str,
+        y_label: &str,
+        z_label: &str,
+        xs: &[f64],
+        ys: &[f64],
+        z: &[f64],
+    ) -> HeatMapJs {
+        HeatMapJs {
+            map: plot::HeatMap {
+                title: title.into(),
+                x_label: x_label.into(),
+                y_label: y_label.into(),
+                z_label: z_label.into(),
+                xs: xs.to_vec(),
+                ys: ys.to_vec(),
+                z: z.to_vec(),
+            },
+        }
+    }
+
+    pub fn draw(&self, canvas: web_sys::HtmlCanvasElement) -> Result<ChartViewJs, JsValue> {
+        let backend = CanvasBackend::with_canvas_object(canvas)
+            .ok_or_else(|| JsValue::from_str("no 2D context on the canvas"))?;
+        let root = backend.into_drawing_area();
+        let view = self.map.draw(&root).map_err(|e| JsValue::from_str(&e))?;
+        Ok(ChartViewJs { view })
+    }
+
+    #[wasm_bindgen(js_name = toSvg)]
+    pub fn to_svg(&self, width: u32, height: u32) -> Result<String, JsValue> {
+        self.map
+            .to_svg(width, height)
+            .map_err(|e| JsValue::from_str(&e))
+    }
+}
+
 /// A line chart to draw on a canvas (main thread) or export as SVG.
 #[wasm_bindgen(js_name = LineChart)]
 pub struct LineChartJs {

@@ -12,7 +12,8 @@ use crate::dynamics::Simulation;
 use crate::statics::buckling;
 use serde::Serialize;
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct LimitSettings {
     /// The hook load must stay at or above this (N).
     pub min_hook_load_n: f64,
@@ -25,7 +26,7 @@ pub struct LimitSettings {
 }
 
 /// Which forces the criteria are applied to.
-#[derive(Clone, Copy, Debug, Serialize, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, Serialize, serde::Deserialize, PartialEq, Eq, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Basis {
     /// Mean hook load and mean axial force over the analysis window: whether the string
@@ -154,15 +155,17 @@ pub fn check(case: &Case, settings: &LimitSettings) -> Result<Evaluation, String
     })
 }
 
-struct Search {
-    limit: Option<f64>,
-    failure: Option<Failure>,
-    evaluations: usize,
+/// One search: the deepest sliding TD and what stops the string just below it.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Search {
+    pub limit: Option<f64>,
+    pub failure: Option<Failure>,
+    pub evaluations: usize,
 }
 
 /// Bracket the limit with growing steps, then close in with the Illinois variant of regula
 /// falsi on the margin (nearly linear in depth), falling back to bisection when a side stalls.
-fn search(case: &Case, settings: &LimitSettings) -> Result<Search, String> {
+pub fn search(case: &Case, settings: &LimitSettings) -> Result<Search, String> {
     let base = case.well.td_md_m;
     let bottom_sections: f64 = case.string[..case.string.len() - 1]
         .iter()
