@@ -45,6 +45,32 @@ pub fn run(repeat: usize) {
             times[0]
         );
     }
+    // Studies on the paper case, on every core.
+    let study = slidelab::study::sweep::Study {
+        schema_version: 1,
+        case: None,
+        preset: Some("paper".into()),
+        parameters: vec![slidelab::study::sweep::Parameter::Field {
+            path: "oscillators[*].amplitude_n".into(),
+            values: (1..=10).map(|k| 5e3 * k as f64).collect(),
+        }],
+    };
+    let start = Instant::now();
+    let r = slidelab::study::sweep::run(&study).expect("sweep runs");
+    std::hint::black_box(&r);
+    println!(
+        "10-point amplitude sweep (+ its twin) on {} threads: {:.3} s",
+        std::thread::available_parallelism().map_or(1, |n| n.get()),
+        start.elapsed().as_secs_f64()
+    );
+    let start = Instant::now();
+    let limit = slidelab::study::limit::sliding_limit(&paper_case(), &Default::default())
+        .expect("limit search runs");
+    println!(
+        "sliding-limit search (with and without oscillators, {} runs): {:.3} s",
+        limit.evaluations,
+        start.elapsed().as_secs_f64()
+    );
     match peak_rss_mb() {
         Some(mb) => println!("peak memory (resident, whole process): {mb:.1} MB"),
         None => println!("peak memory: not available on this system"),
