@@ -37,6 +37,15 @@ fn case_from_js(value: JsValue) -> Result<Case, Vec<FieldError>> {
     case::from_value(json)
 }
 
+/// Survey stations from CSV text as `[{md_m, inclination_deg, azimuth_deg}]`; throws the list
+/// of `{field, message}` problems (each names the row and column).
+#[wasm_bindgen(js_name = parseSurveyCsv)]
+pub fn parse_survey_csv(text: &str) -> Result<JsValue, JsValue> {
+    case::parse_survey_csv(text)
+        .map(|s| to_js(&s))
+        .map_err(|e| errors_to_js(&e))
+}
+
 /// A preset case by name ("paper", "no_oscillators", "one_tool_near_bit", "long_lateral").
 #[wasm_bindgen(js_name = presetCase)]
 pub fn preset_case(name: &str) -> Result<JsValue, JsValue> {

@@ -4,9 +4,11 @@
 //! (the drilling convention); everything inside the solver is in radians.
 
 mod presets;
+mod survey;
 mod validate;
 
 pub use presets::{paper_case, preset, preset_names};
+pub use survey::{parse_survey_csv, MAX_SURVEY_BYTES, MAX_SURVEY_ROWS};
 pub use validate::{validate, FieldError};
 
 use serde::{Deserialize, Serialize};
