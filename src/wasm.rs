@@ -69,6 +69,16 @@ pub fn validate_case(value: JsValue) -> JsValue {
     }
 }
 
+/// The case decoded (older schema versions migrated, defaults filled in) and written back in the
+/// current schema, for the editor to show; throws the `[{field, message}]` list when the object
+/// is not a case at all (missing or unknown fields, wrong types).
+#[wasm_bindgen(js_name = normalizeCase)]
+pub fn normalize_case(value: JsValue) -> Result<JsValue, JsValue> {
+    case_from_js(value)
+        .map(|c| to_js(&c))
+        .map_err(|e| errors_to_js(&e))
+}
+
 /// A run of one case. Drive it with `advance` until it returns true, then take `result()`.
 #[wasm_bindgen]
 pub struct Run {

@@ -32,11 +32,29 @@ const CHART_TITLES = {
   section: 'Vertical section',
 };
 
+// Storage can be refused (a third-party iframe, privacy settings): the page works without it.
+const storage = {
+  get(key) {
+    try {
+      return window.localStorage.getItem(key);
+    } catch {
+      return null;
+    }
+  },
+  set(key, value) {
+    try {
+      window.localStorage.setItem(key, value);
+    } catch {
+      // not remembered; nothing else depends on it
+    }
+  },
+};
+
 const state = {
   presetId: 'paper',
   presetCase: null,
   case: null,
-  system: localStorage.getItem('slidelab.units') === 'oilfield' ? 'oilfield' : 'si',
+  system: storage.get('slidelab.units') === 'oilfield' ? 'oilfield' : 'si',
   errors: [],
   results: null,
   run: null,
@@ -51,10 +69,17 @@ let editor;
 
 // ------------------------------------------------------------------ small helpers
 
-function showMessage(text) {
+// One message box; `kind` says what put the text there ('run' or 'link' / 'file'), so that a
+// new run clears its own old error but not the note about a link that could not be opened.
+let messageKind = '';
+function showMessage(text, kind = 'run') {
   const box = $('message');
   box.textContent = text || '';
   box.hidden = !text;
+  messageKind = text ? kind : '';
+}
+function clearMessage(kind) {
+  if (!kind || messageKind === kind) showMessage('');
 }
 
 function setStatus(text) {
@@ -75,6 +100,12 @@ const debounce = (fn, ms) => {
     t = setTimeout(() => fn(...a), ms);
   };
 };
+
+/** "field: message; …" from a thrown [{field, message}] list (or anything else thrown). */
+function describeProblems(problems) {
+  if (!Array.isArray(problems)) return String(problems?.message || problems);
+  return problems.map((p) => (p.field ? `${p.field}: ${p.message}` : p.message)).join('; ');
+}
 
 // ------------------------------------------------------------------ validation and the Run button
 
@@ -138,7 +169,13 @@ async function caseFromHash(hash) {
   } catch {
     throw new LinkError(`the link names a preset "${decoded.presetId}" that this SlideLab does not have`);
   }
-  return { presetId: decoded.presetId, presetCase: preset, case: patch(preset, decoded.delta) };
+  let caseObj;
+  try {
+    caseObj = sl.normalizeCase(patch(preset, decoded.delta));
+  } catch (problems) {
+    throw new LinkError(`the case in it cannot be read (${describeProblems(problems)})`);
+  }
+  return { presetId: decoded.presetId, presetCase: preset, case: caseObj };
 }
 
 function loadCase(presetId, presetCase, caseObj) {
@@ -187,7 +224,7 @@ async function runCase() {
   };
   setRunning(true);
   document.body.dataset.runState = 'running';
-  showMessage('');
+  clearMessage('run');
   $('progress-bar').value = 0;
   $('progress-text').textContent = '0 %';
   setStatus('Running the case and its twin without oscillators…');
@@ -432,18 +469,25 @@ function setupExport() {
     if (!file) return;
     try {
       if (file.size > 5e6) throw new Error('the file is larger than 5 MB');
-      const obj = JSON.parse(await file.text());
-      if (!obj || typeof obj !== 'object' || Array.isArray(obj)) throw new Error('it is not a case object');
-      const problems = sl.validateCase(obj);
-      if (problems.length && problems.some((p) => p.field === '' || /unknown field|missing field|invalid type/.test(p.message))) {
-        throw new Error(problems.map((p) => (p.field ? `${p.field}: ${p.message}` : p.message)).join('; '));
+      let obj;
+      try {
+        obj = JSON.parse(await file.text());
+      } catch {
+        throw new Error('it is not JSON');
       }
+      if (!obj || typeof obj !== 'object' || Array.isArray(obj)) throw new Error('it is not a case object');
+      try {
+        obj = sl.normalizeCase(obj);
+      } catch (problems) {
+        throw new Error(`it is not a SlideLab case: ${describeProblems(problems)}`);
+      }
+      const problems = sl.validateCase(obj);
       loadCase('paper', sl.presetCase('paper'), obj);
       writeUrlSoon();
-      showMessage('');
+      clearMessage();
       setStatus(`Loaded ${file.name}${problems.length ? ' (fix the marked inputs before running)' : ''}.`);
     } catch (e) {
-      showMessage(`Could not load ${file.name}: ${e.message}`);
+      showMessage(`Could not load ${file.name}: ${e.message}`, 'file');
     }
   });
   $('copy-link').addEventListener('click', () => copyText(location.href, 'Link'));
@@ -511,7 +555,7 @@ async function main() {
     fromLink = await caseFromHash(location.hash);
   } catch (e) {
     const why = e instanceof LinkError ? e.message : `it could not be read (${e.message})`;
-    showMessage(`This link could not be opened: ${why}. Showing the paper's case instead.`);
+    showMessage(`This link could not be opened: ${why}. Showing the paper's case instead.`, 'link');
     document.body.dataset.linkError = 'true';
   }
   if (fromLink) loadCase(fromLink.presetId, fromLink.presetCase, fromLink.case);
@@ -528,7 +572,7 @@ async function main() {
     r.addEventListener('change', () => {
       if (!r.checked) return;
       state.system = r.value;
-      localStorage.setItem('slidelab.units', r.value);
+      storage.set('slidelab.units', r.value);
       editor.render();
       validateNow();
       if (state.results) renderResults();
@@ -549,10 +593,10 @@ async function main() {
       const c = await caseFromHash(location.hash);
       if (c) {
         loadCase(c.presetId, c.presetCase, c.case);
-        showMessage('');
+        clearMessage();
       }
     } catch (e) {
-      showMessage(`This link could not be opened: ${e.message}. The case was left as it was.`);
+      showMessage(`This link could not be opened: ${e.message}. The case was left as it was.`, 'link');
     }
   });
   let resizeTimer;

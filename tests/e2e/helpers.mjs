@@ -59,6 +59,7 @@ export async function launch() {
   }
   async function close() {
     await context.close().catch(() => {});
+    server.closeAllConnections();
     await new Promise((resolve) => server.close(resolve));
     fs.rmSync(userDataDir, { recursive: true, force: true });
   }

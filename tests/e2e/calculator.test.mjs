@@ -1,0 +1,334 @@
+// Browser tests of the calculator page (issue 4): editing, validation, units, charts, progress
+// and cancel, share links, embedding, export.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import http from 'node:http';
+import zlib from 'node:zlib';
+import { launch, waitForRun, inkedPixels } from './helpers.mjs';
+
+let b;
+before(async () => {
+  b = await launch();
+});
+after(async () => {
+  await b?.close();
+});
+
+function clearUnits() {
+  try {
+    localStorage.removeItem('slidelab.units');
+  } catch {
+    // storage refused (third-party frame)
+  }
+}
+const caseOf = (page) => page.evaluate(() => window.slidelab.case());
+const hashOf = (page) => page.evaluate(() => location.hash);
+
+async function freshPage(url = b.url) {
+  const page = await b.newPage();
+  // Every test starts in SI (the page remembers the last unit system).
+  await page.addInitScript(clearUnits);
+  await page.goto(url);
+  await waitForRun(page, 'done');
+  return page;
+}
+
+/** Wait until the URL fragment holds the current case. */
+async function settledHash(page) {
+  await page.waitForTimeout(50);
+  await page.waitForFunction(() => location.hash.startsWith('#v1:') && !document.querySelector('.running'));
+  const before = await hashOf(page);
+  await page.waitForTimeout(700);
+  const after = await hashOf(page);
+  return after === before ? after : settledHash(page);
+}
+
+test('every chart of the paper case is drawn, and hover reads values', async () => {
+  const page = await freshPage();
+  const ids = await page.$$eval('figure.chart', (figs) => figs.filter((f) => !f.hidden).map((f) => f.dataset.chart));
+  assert.deepEqual(ids.sort(), ['axial', 'contact', 'displacement', 'friction', 'hook', 'probefriction', 'section', 'velocity']);
+  for (const id of ids) {
+    const n = await inkedPixels(page, `#chart-${id}`);
+    assert.ok(n > 4000, `chart ${id} has only ${n} drawn pixels`);
+  }
+  const box = await page.locator('#chart-hook').boundingBox();
+  await page.mouse.move(box.x + box.width * 0.5, box.y + box.height * 0.5);
+  const text = await page.textContent('#readout-hook');
+  assert.match(text, /time \d/);
+  assert.match(text, /with oscillators: [\d.,-]+ kN/);
+  // The summary is filled in.
+  assert.match(await page.textContent('#summary'), /Friction reduction\s*[\d.]+ %/);
+  // The snapshot slider redraws the along-string charts at another time.
+  await page.locator('#snapshot').fill('2');
+  assert.match(await page.textContent('#snapshot-time'), /30 s/);
+  assert.match(await page.getAttribute('#chart-axial', 'aria-label'), /Axial/);
+  // The Model panel opens and closes.
+  await page.click('#tab-model');
+  assert.equal(await page.isVisible('#view-model'), true);
+  assert.match(await page.textContent('#view-model'), /Friction reduction/);
+  await page.click('#tab-calc');
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('editing a field and running uses the edit', async () => {
+  const page = await freshPage();
+  await page.fill('[data-path="operation.wob.force_n"]', '30');
+  await page.waitForTimeout(200);
+  assert.equal((await caseOf(page)).operation.wob.force_n, 30000);
+  assert.equal(await page.isVisible('#stale'), true, 'no note that the results are out of date');
+  await page.click('#run');
+  await waitForRun(page, 'done');
+  assert.match(await page.textContent('#summary [data-key="WOB"]'), /30 kN/);
+  assert.equal(await page.isVisible('#stale'), false);
+  // Oscillator table: add, move up, remove.
+  await page.click('text=Add oscillator');
+  let c = await caseOf(page);
+  assert.equal(c.oscillators.length, 5);
+  await page.click('[aria-label="Move oscillator 5 up"]');
+  c = await caseOf(page);
+  assert.equal(c.oscillators[3].name, 'Oscillator 5');
+  await page.click('[aria-label="Remove oscillator 4"]');
+  c = await caseOf(page);
+  assert.deepEqual(c.oscillators.map((o) => o.name), ['Oscillator 1', 'Oscillator 2', 'Oscillator 3', 'Oscillator 4']);
+  // A waveform with a parameter.
+  await page.selectOption('select[data-path="oscillators[0].waveform"]', 'half_sine_pulse');
+  await page.fill('[data-path="oscillators[0].waveform.duty"]', '0.4');
+  await page.waitForTimeout(200);
+  assert.deepEqual((await caseOf(page)).oscillators[0].waveform, { kind: 'half_sine_pulse', duty: 0.4 });
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('an invalid value shows its message next to the field and explains the disabled Run', async () => {
+  const page = await freshPage();
+  await page.fill('[data-path="oscillators[2].md_m"]', '99999');
+  const cellError = page.locator('td[data-field="oscillators[2].md_m"] .field-error');
+  await cellError.waitFor({ state: 'visible' });
+  assert.match(await cellError.textContent(), /outside the string/);
+  assert.equal(await page.getAttribute('[data-path="oscillators[2].md_m"]', 'aria-invalid'), 'true');
+  assert.equal(await page.isDisabled('#run'), true);
+  assert.match(await page.textContent('#run-reason'), /1 input needs fixing.*oscillators\[2\]\.md_m/);
+  // Text that is not a number is caught on the page.
+  await page.fill('[data-path="well.td_md_m"]', '3 km');
+  await page.waitForTimeout(250);
+  assert.match(await page.textContent('[data-field="well.td_md_m"] .field-error'), /not a number/);
+  await page.fill('[data-path="well.td_md_m"]', '3000');
+  await page.fill('[data-path="oscillators[2].md_m"]', '2070');
+  await page.waitForFunction(() => !document.getElementById('run').disabled);
+  assert.equal(await page.textContent('#run-reason'), '');
+  assert.equal(await cellError.isVisible(), false);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('switching units keeps the case SI values unchanged', async () => {
+  const page = await freshPage();
+  const si = await caseOf(page);
+  await page.check('input[name="units"][value="oilfield"]');
+  assert.equal(await page.inputValue('[data-path="well.td_md_m"]'), '9842.52');
+  assert.equal(await page.inputValue('[data-path="fluid.density_kg_m3"]'), '10.01449');
+  assert.match(await page.textContent('#summary'), /klbf/);
+  assert.deepEqual(await caseOf(page), si);
+  await page.check('input[name="units"][value="si"]');
+  assert.deepEqual(await caseOf(page), si);
+  // An edit in oilfield units is stored in SI.
+  await page.check('input[name="units"][value="oilfield"]');
+  await page.fill('[data-path="well.td_md_m"]', '10000');
+  await page.waitForTimeout(200);
+  assert.ok(Math.abs((await caseOf(page)).well.td_md_m - 3048) < 1e-9);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('progress appears, an edit during a run is kept, and Cancel stops the run at once', async () => {
+  const page = await freshPage();
+  await page.fill('[data-path="numerics.duration_s"]', '400');
+  await page.waitForFunction(() => !document.getElementById('run').disabled);
+  await page.click('#run');
+  await page.waitForFunction(() => /\d+ %.*left/.test(document.getElementById('progress-text').textContent));
+  assert.equal(await page.isVisible('#progress'), true);
+  assert.equal(page.workers().length, 2);
+  // Edit during the run.
+  await page.fill('[data-path="friction.mu_static"]', '0.27');
+  const t0 = Date.now();
+  await page.click('#cancel');
+  await waitForRun(page, 'cancelled', 2000);
+  assert.ok(Date.now() - t0 < 1000, `cancel took ${Date.now() - t0} ms`);
+  assert.equal(await page.isHidden('#progress'), true);
+  // The workers are terminated (the browser reports it with some delay).
+  for (let i = 0; i < 50 && page.workers().length > 0; i++) await new Promise((r) => setTimeout(r, 100));
+  assert.equal(page.workers().length, 0, 'the workers were not terminated');
+  const c = await caseOf(page);
+  assert.equal(c.numerics.duration_s, 400);
+  assert.equal(c.friction.mu_static, 0.27);
+  assert.equal(await page.inputValue('[data-path="friction.mu_static"]'), '0.27');
+  // A fresh run after the cancel works.
+  await page.fill('[data-path="numerics.duration_s"]', '4');
+  await page.waitForFunction(() => !document.getElementById('run').disabled);
+  await page.click('#run');
+  await waitForRun(page, 'done');
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('a share link round-trips to identical inputs', async () => {
+  const page = await freshPage();
+  await page.fill('[data-path="oscillators[1].amplitude_n"]', '41.5');
+  await page.fill('[data-path="numerics.analysis_start_s"]', '12');
+  await page.click('text=Add oscillator');
+  await page.selectOption('select[data-path="well.trajectory.kind"]', 'survey');
+  await page.fill('[data-path="name"]', 'Shared <b>case</b> "x"');
+  const hash = await settledHash(page);
+  const original = await caseOf(page);
+  assert.equal(original.well.trajectory.kind, 'survey');
+  assert.ok(hash.length < 2000, `link is ${hash.length} characters`);
+  const other = await b.newPage();
+  await other.addInitScript(clearUnits);
+  await other.goto(`${b.url}${hash}`);
+  await waitForRun(other, 'done');
+  assert.deepEqual(await caseOf(other), original);
+  assert.equal(await other.inputValue('[data-path="name"]'), 'Shared <b>case</b> "x"');
+  assert.equal(await other.$('b'), null, 'case text was inserted as HTML');
+  // The unchanged paper case makes a short link.
+  const plain = await freshPage();
+  assert.ok((await settledHash(plain)).length < 40);
+  for (const p of [page, other, plain]) {
+    assert.deepEqual(p.errors, []);
+    await p.close();
+  }
+});
+
+test('a corrupted or oversized link shows a message and the default case', async () => {
+  const paper = await (async () => {
+    const p = await freshPage();
+    const c = await caseOf(p);
+    await p.close();
+    return c;
+  })();
+  const bomb = zlib.deflateRawSync(Buffer.alloc(4_000_000, 32)).toString('base64url');
+  for (const [frag, why] of [['#v1:Zm9vYmFy-garbage', /damaged|base64/], [`#v1:${bomb}`, /expands to more than/], ['#v9:abc', /version v9/]]) {
+    const page = await b.newPage();
+    await page.addInitScript(clearUnits);
+    await page.goto(`${b.url}${frag}`);
+    await waitForRun(page, 'done');
+    const msg = await page.textContent('#message');
+    assert.match(msg, /could not be opened/);
+    assert.match(msg, why);
+    assert.deepEqual(await caseOf(page), paper);
+    assert.ok(await inkedPixels(page, '#chart-hook') > 4000);
+    assert.deepEqual(page.errors, []);
+    await page.close();
+  }
+});
+
+test('embed mode shows only the chosen charts and works in an iframe on another origin', async () => {
+  const T = Date.now();
+  const lap = (w) => process.env.SLIDELAB_TIMING && console.log(w, Date.now() - T);
+  const page = await freshPage();
+  lap('fresh');
+  await page.fill('[data-path="operation.wob.force_n"]', '35');
+  const hash = await settledHash(page);
+  lap('hash');
+  await page.uncheck('#embed-charts input[value="friction"]');
+  await page.check('#embed-charts input[value="section"]');
+  const snippet = await page.inputValue('#embed-code');
+  assert.match(snippet, /^<iframe src="http:\/\/127\.0\.0\.1:\d+\/\?embed=1&amp;charts=hook,section#v1:[^"]+"/);
+  await page.close();
+  lap('snippet');
+
+  const embedUrl = `${b.url}?embed=1&charts=hook,friction${hash}`;
+  const direct = await freshPage(embedUrl);
+  const shown = await direct.$$eval('figure.chart', (f) => f.filter((x) => !x.hidden && x.offsetParent).map((x) => x.dataset.chart));
+  assert.deepEqual(shown, ['hook', 'friction']);
+  assert.equal(await direct.isVisible('.editor-pane'), false);
+  assert.equal(await direct.isVisible('#open-full'), true);
+  const href = await direct.getAttribute('#open-full', 'href');
+  assert.ok(!href.includes('embed=') && href.endsWith(hash), href);
+  assert.equal((await caseOf(direct)).operation.wob.force_n, 35000);
+  assert.deepEqual(direct.errors, []);
+  await direct.close();
+  lap('direct');
+
+  // A page on another origin (another port) that embeds it.
+  const host = http.createServer((req, res) => {
+    res.writeHead(200, { 'Content-Type': 'text/html' });
+    res.end(`<!doctype html><title>host</title><h1>Host page</h1><iframe id="f" src="${embedUrl}" width="900" height="800"></iframe>`);
+  });
+  await new Promise((r) => host.listen(0, '127.0.0.1', r));
+  try {
+    const hp = await b.newPage();
+    await hp.goto(`http://localhost:${host.address().port}/`);
+    lap('host loaded');
+    const frame = await (await hp.waitForSelector('#f')).contentFrame();
+    await frame.waitForFunction(() => document.body.dataset.runState === 'done', null, { timeout: 30000 });
+    const inked = await frame.$eval('#chart-hook', (c) => {
+      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      let n = 0;
+      for (let i = 0; i < d.length; i += 4) if (d[i] < 240 || d[i + 1] < 240 || d[i + 2] < 240) n++;
+      return n;
+    });
+    assert.ok(inked > 4000, `embedded hook chart has ${inked} drawn pixels`);
+    lap('iframe');
+    assert.deepEqual(hp.errors, []);
+    await hp.close();
+    lap('hp closed');
+  } finally {
+    host.closeAllConnections();
+    await new Promise((r) => host.close(r));
+    lap('host closed');
+  }
+});
+
+test('exports: CSV of every series, PNG and SVG of a chart, and the case as JSON', async () => {
+  const page = await freshPage();
+  const save = async (selector) => {
+    const [dl] = await Promise.all([page.waitForEvent('download'), page.click(selector)]);
+    return { name: dl.suggestedFilename(), data: fs.readFileSync(await dl.path()) };
+  };
+  const csv = await save('#csv-time');
+  const lines = csv.data.toString().trim().split('\n');
+  assert.match(lines[0], /^time_s,hook_load_n_with,wob_n_with,displacement_m_at_600m_with,/);
+  assert.ok(lines[0].includes('hook_load_n_without'));
+  assert.ok(lines.length > 10000, `${lines.length} rows: the export must not be decimated`);
+  const md = await save('#csv-md');
+  assert.match(md.data.toString(), /^md_m,mean_friction_n_per_m_with,/);
+  const png = await save('figure[data-chart="hook"] button[data-export="png"]');
+  assert.equal(png.data.subarray(1, 4).toString(), 'PNG');
+  assert.match(png.name, /hook\.png$/);
+  const svg = await save('figure[data-chart="friction"] button[data-export="svg"]');
+  assert.match(svg.data.toString(), /<svg[\s\S]*Average friction coefficient/);
+  const json = await save('#case-save');
+  const saved = JSON.parse(json.data.toString());
+  assert.deepEqual(saved, await caseOf(page));
+  // Load a changed case back.
+  saved.operation.wob.force_n = 25000;
+  saved.name = 'Loaded';
+  await page.setInputFiles('#case-load', { name: 'case.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(saved)) });
+  await page.waitForFunction(() => window.slidelab.case().name === 'Loaded' || !document.getElementById('message').hidden);
+  assert.equal(await page.isHidden('#message'), true, await page.textContent('#message'));
+  assert.deepEqual(await caseOf(page), saved);
+  // A file that is not a case is refused with a message.
+  await page.setInputFiles('#case-load', { name: 'x.json', mimeType: 'application/json', buffer: Buffer.from('{"hello": 1}') });
+  await page.waitForFunction(() => /Could not load x\.json/.test(document.getElementById('message').textContent));
+  assert.equal((await caseOf(page)).name, 'Loaded');
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('survey stations can be pasted with a header line', async () => {
+  const page = await freshPage();
+  await page.selectOption('select[data-path="well.trajectory.kind"]', 'survey');
+  const area = page.locator('textarea.survey');
+  assert.match(await area.inputValue(), /^0, 0, 0\n/);
+  await area.fill('MD,Inc,Azi\n0,0,0\n500,0,0\n1400,90,10\n3000,90,10\n');
+  await page.waitForTimeout(300);
+  const c = await caseOf(page);
+  assert.deepEqual(c.well.trajectory.stations[2], { md_m: 1400, inclination_deg: 90, azimuth_deg: 10 });
+  assert.equal(await page.isDisabled('#run'), false, await page.textContent('#run-reason'));
+  await page.click('#run');
+  await waitForRun(page, 'done');
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});

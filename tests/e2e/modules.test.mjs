@@ -1,0 +1,101 @@
+// The page's pure modules, tested in Node: share-link encoding, the embed snippet, units, CSV.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import zlib from 'node:zlib';
+import { diff, patch, encodeFragment, decodeFragment, LinkError, MAX_JSON_BYTES } from '../../www/share.js';
+import { embedSnippet, embedUrl, fullPageUrl } from '../../www/embed.js';
+import { toDisplay, fromDisplay, KINDS } from '../../www/units.js';
+import { toCsv } from '../../www/exporter.js';
+import { parsePath, getPath, setPath } from '../../www/casepath.js';
+
+const base = {
+  schema_version: 1,
+  name: 'base',
+  well: { td_md_m: 3000, trajectory: { kind: 'build_and_hold', kop_md_m: 500, build_rate_deg_per_m: 0.1 } },
+  oscillators: [{ md_m: 800, amplitude_n: 30000, waveform: { kind: 'sine' } }],
+  numerics: { dt: 4e-4, probe_md_m: [600, 1430] },
+};
+
+test('diff holds only what changed, and patch restores the case exactly', () => {
+  const next = structuredClone(base);
+  next.well.td_md_m = 3210.123456789;
+  next.oscillators.push({ md_m: 2000.5, amplitude_n: 1e4, waveform: { kind: 'half_sine_pulse', duty: 0.3 } });
+  next.numerics.dt = 'auto';
+  next.numerics.analysis_start_s = 12;
+  delete next.name;
+  const d = diff(base, next);
+  assert.deepEqual(Object.keys(d).sort(), ['name', 'numerics', 'oscillators', 'well']);
+  assert.equal(d.name, null);
+  assert.deepEqual(d.well, { td_md_m: 3210.123456789 });
+  assert.deepEqual(patch(base, d), next);
+  assert.equal(diff(base, structuredClone(base)), undefined);
+  // A changed enum kind is stored whole.
+  const surveyed = structuredClone(base);
+  surveyed.well.trajectory = { kind: 'survey', stations: [{ md_m: 0, inclination_deg: 0, azimuth_deg: 0 }] };
+  assert.deepEqual(patch(base, diff(base, surveyed)), surveyed);
+});
+
+test('a fragment round-trips through deflate-raw and base64url', async () => {
+  const next = structuredClone(base);
+  next.oscillators[0].amplitude_n = 12345.678;
+  const frag = await encodeFragment('paper', base, next);
+  assert.match(frag, /^#v1:[A-Za-z0-9_-]+$/);
+  const { presetId, delta } = await decodeFragment(frag);
+  assert.equal(presetId, 'paper');
+  assert.deepEqual(patch(base, delta), next);
+  const same = await decodeFragment(await encodeFragment('paper', base, base));
+  assert.equal(same.delta, undefined);
+});
+
+test('damaged, unknown and oversized links are refused with a message', async () => {
+  await assert.rejects(decodeFragment('#v1:not*base64'), LinkError);
+  await assert.rejects(decodeFragment('#v1:AAAA'), /damaged/);
+  await assert.rejects(decodeFragment('#v7:abc'), /version v7/);
+  await assert.rejects(decodeFragment('#hello'), /not a SlideLab case link/);
+  await assert.rejects(decodeFragment('#v1:' + 'A'.repeat(300_000)), /characters long/);
+  // A small link that inflates past the cap is stopped while streaming.
+  const bomb = zlib.deflateRawSync(Buffer.alloc(MAX_JSON_BYTES * 4, 32)).toString('base64url');
+  assert.ok(bomb.length < 10_000);
+  await assert.rejects(decodeFragment('#v1:' + bomb), /expands to more than/);
+  const notJson = zlib.deflateRawSync(Buffer.from('{"p": ')).toString('base64url');
+  await assert.rejects(decodeFragment('#v1:' + notJson), /not JSON/);
+  const notCase = zlib.deflateRawSync(Buffer.from('[1,2]')).toString('base64url');
+  await assert.rejects(decodeFragment('#v1:' + notCase), /does not hold a SlideLab case/);
+  assert.equal(await decodeFragment(''), null);
+});
+
+test('the embed snippet is an iframe of the embed URL with the case, attributes escaped', () => {
+  const s = embedSnippet({ pageUrl: 'https://example.org/slidelab/?fault=x#old', fragment: '#v1:abc', charts: ['hook', 'friction'], title: 'Case "A" <b>' });
+  assert.equal(
+    s,
+    '<iframe src="https://example.org/slidelab/?embed=1&amp;charts=hook,friction#v1:abc" width="800" height="840" title="Case &quot;A&quot; &lt;b&gt;" style="border:1px solid #d6dbe3;max-width:100%" loading="lazy"></iframe>',
+  );
+  assert.equal(embedUrl('http://h/p/index.html', '', []), 'http://h/p/index.html?embed=1');
+  assert.equal(fullPageUrl('http://h/?embed=1&charts=hook#v1:x'), 'http://h/#v1:x');
+});
+
+test('unit conversions invert each other and use the standard factors', () => {
+  assert.ok(Math.abs(toDisplay('depth', 'oilfield', 3000) - 9842.519685) < 1e-6);
+  assert.ok(Math.abs(toDisplay('force', 'oilfield', 40e3) - 8.992361) < 1e-5);
+  assert.ok(Math.abs(toDisplay('density', 'oilfield', 1200) - 10.0145) < 1e-4);
+  assert.ok(Math.abs(toDisplay('linear_mass', 'oilfield', 28.03) - 18.835) < 1e-3);
+  assert.ok(Math.abs(toDisplay('diameter', 'oilfield', 0.2159) - 8.5) < 1e-9);
+  assert.ok(Math.abs(toDisplay('hook_speed', 'oilfield', 15 / 3600) - 49.2126) < 1e-4);
+  assert.equal(toDisplay('viscosity', 'oilfield', 0.2), 200);
+  for (const kind of Object.keys(KINDS)) {
+    for (const sys of ['si', 'oilfield']) {
+      const x = 1234.5678;
+      assert.ok(Math.abs(fromDisplay(kind, sys, toDisplay(kind, sys, x)) - x) < 1e-9, `${kind} ${sys}`);
+    }
+  }
+});
+
+test('CSV columns and case paths', () => {
+  assert.equal(toCsv(['a', 'b,c'], [[1, 2], [3, NaN]]), 'a,"b,c"\n1,3\n2,\n');
+  assert.deepEqual(parsePath('oscillators[2].waveform.duty'), ['oscillators', 2, 'waveform', 'duty']);
+  const o = structuredClone(base);
+  setPath(o, 'oscillators[0].md_m', 900);
+  assert.equal(getPath(o, 'oscillators[0].md_m'), 900);
+  setPath(o, 'numerics.analysis_start_s', undefined);
+  assert.equal('analysis_start_s' in o.numerics, false);
+});
