@@ -129,6 +129,9 @@ pub fn preset(name: &str) -> Option<Case> {
                 .map(|k| sine_tool(&format!("Oscillator {}", k + 1), 1400.0 + 650.0 * k as f64))
                 .collect();
             case.numerics.probe_md_m = vec![600.0, 1430.0, 4000.0];
+            // The longer string takes longer to settle from its static state.
+            case.numerics.duration_s = 60.0;
+            case.numerics.snapshot_times_s = vec![8.0, 30.0, 60.0];
         }
         _ => return None,
     }

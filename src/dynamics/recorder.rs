@@ -70,6 +70,9 @@ pub struct RunDigest {
     pub peak_alternating_md_m: f64,
     /// Largest alternating axial stress amplitude over the window (force amplitude / steel area).
     pub peak_alternating_stress_pa: f64,
+    /// Mean hook load over the second half of the window minus that over the first half: far
+    /// from zero when the run has not settled.
+    pub hook_load_drift_n: f64,
 }
 
 /// Everything a run produces.
@@ -315,6 +318,23 @@ impl Recorder {
                 build_compression = Some((model.md_m[i], tn));
             }
         }
+        // Settling: compare the two halves of the window in the recorded hook load.
+        let (w0, w1) = self.window_s;
+        let mid = 0.5 * (w0 + w1);
+        let half_mean = |a: f64, b: f64| {
+            let (sum, count) = self
+                .time_s
+                .iter()
+                .zip(&self.hook_load_n)
+                .filter(|(t, _)| **t >= a && **t < b)
+                .fold((0.0, 0usize), |(s, c), (_, h)| (s + h, c + 1));
+            if count > 0 {
+                sum / count as f64
+            } else {
+                0.0
+            }
+        };
+        let hook_load_drift_n = half_mean(mid, w1) - half_mean(w0, mid);
         let digest = RunDigest {
             dt_s: self.dt_s,
             n_steps,
@@ -334,6 +354,7 @@ impl Recorder {
             peak_alternating_force_n,
             peak_alternating_md_m,
             peak_alternating_stress_pa,
+            hook_load_drift_n,
         };
         RunOutput {
             digest,

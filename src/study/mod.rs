@@ -178,6 +178,33 @@ pub fn warnings(case: &Case, with: &RunDigest, without: &RunDigest) -> Vec<Strin
             -f / 1e3
         ));
     }
+    let (w0, w1) = with.analysis_window_s;
+    let hook_advance = case.operation.hook.position_m(w1) - case.operation.hook.position_m(w0);
+    if hook_advance > 1e-4 {
+        for (label, d) in [("With", with), ("Without", without)] {
+            if label == "With" && case.oscillators.is_empty() {
+                continue;
+            }
+            if d.bit_advance_m < 0.5 * hook_advance {
+                w.push(format!(
+                    "{label} oscillators the bit moved {:.1} mm in the analysis window while the hook moved {:.1} mm: the string is not sliding to bottom.",
+                    1e3 * d.bit_advance_m,
+                    1e3 * hook_advance
+                ));
+            }
+        }
+    }
+    for (label, d) in [("with", with), ("without", without)] {
+        let swing = (d.max_hook_load_n - d.min_hook_load_n).max(1e3);
+        if d.hook_load_drift_n.abs() > 0.25 * swing
+            && d.hook_load_drift_n.abs() > 0.02 * d.mean_hook_load_n.abs()
+        {
+            w.push(format!(
+                "The run {label} oscillators has not settled: its mean hook load changed by {:.0} kN between the two halves of the analysis window. Simulate longer (numerics.duration_s).",
+                d.hook_load_drift_n / 1e3
+            ));
+        }
+    }
     if case.oscillators.is_empty() {
         w.push("This case has no oscillators: both runs are the same.".into());
     }
