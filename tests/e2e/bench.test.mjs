@@ -1,0 +1,45 @@
+// Speed figures of the page in headless Chromium (printed; only the wasm size is a hard limit,
+// since timings depend on the machine's load).
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { launch, waitForRun } from './helpers.mjs';
+
+const dist = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..', 'dist');
+let b;
+before(async () => {
+  b = await launch();
+});
+after(async () => {
+  await b?.close();
+});
+
+test('benchmark: wasm size, navigation to drawn charts, Run to results', async (t) => {
+  const wasmBytes = fs.statSync(path.join(dist, 'pkg', 'slidelab_bg.wasm')).size;
+  const page = await b.newPage();
+  const t0 = Date.now();
+  await page.goto(b.url);
+  await waitForRun(page, 'done');
+  const loadMs = Date.now() - t0;
+  const runs = [];
+  for (let i = 0; i < 3; i++) {
+    const r0 = Date.now();
+    await page.click('#run');
+    await waitForRun(page, 'done');
+    runs.push(Date.now() - r0);
+  }
+  const lines = [
+    `wasm: ${(wasmBytes / 1024).toFixed(0)} KiB uncompressed (limit 1024 KiB)`,
+    `navigation to paper case drawn: ${loadMs} ms (target 2000 ms)`,
+    `Run to results drawn, paper case and its twin: ${runs.join(', ')} ms (target 1000 ms)`,
+  ];
+  for (const l of lines) {
+    t.diagnostic(l);
+    console.log(`bench: ${l}`);
+  }
+  assert.ok(wasmBytes < 1024 * 1024, `the wasm is ${wasmBytes} bytes`);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
