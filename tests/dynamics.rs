@@ -208,3 +208,40 @@ fn halving_the_grid_changes_the_mean_hook_load_by_less_than_2_percent() {
         100.0 * change
     );
 }
+
+fn still_paper_well(mu_static: f64, mu_dynamic: f64) -> Case {
+    let mut case = paper_case();
+    case.oscillators.clear();
+    case.operation.hook = HookMotion::ConstantSpeed { speed_m_per_s: 0.0 };
+    case.friction.mu_static = mu_static;
+    case.friction.mu_dynamic = mu_dynamic;
+    case.numerics.duration_s = 2.0;
+    case
+}
+
+#[test]
+fn the_static_state_is_an_exact_discrete_equilibrium() {
+    // Hook still, no oscillators: with Coulomb friction (μ_s = μ_d) or none, nothing moves.
+    for (mu_s, mu_d) in [(0.0, 0.0), (0.25, 0.25)] {
+        let out = run_case(&still_paper_well(mu_s, mu_d)).unwrap();
+        let swing = out.digest.max_hook_load_n - out.digest.min_hook_load_n;
+        assert!(
+            swing < 1e-6 * out.digest.static_hook_load_n.abs(),
+            "μ = {mu_s}: hook load moved by {swing} N"
+        );
+        assert!(out
+            .probes
+            .iter()
+            .all(|p| p.displacement_m.iter().all(|u| u.abs() < 1e-9)));
+    }
+}
+
+#[test]
+fn at_the_verge_of_sliding_velocity_weakening_friction_lets_go() {
+    // The same state with μ_d < μ_s is an unstable equilibrium: the least motion lowers μ(v)
+    // (dμ/dv = −2(μ_s − μ_d)/v_c at rest, far more than the viscous drag) and the string
+    // starts to slide on its own, from round-off. This is the onset of stick-slip.
+    let out = run_case(&still_paper_well(0.25, 0.20)).unwrap();
+    let swing = out.digest.max_hook_load_n - out.digest.min_hook_load_n;
+    assert!(swing > 1.0, "hook load swing {swing} N");
+}

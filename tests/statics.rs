@@ -93,3 +93,44 @@ fn tension_in_a_build_lifts_the_string_off_the_low_side() {
     assert!(model.normal_force_n(i, 0.0) > 0.99 * q_lat);
     assert!(model.normal_force_n(i, -lift) > 1.99 * q_lat);
 }
+
+#[test]
+fn sections_add_their_own_buoyed_weights_and_join_continuously() {
+    // 200 m of BHA (heavier, stiffer per metre) and 300 m of HWDP under drill pipe.
+    let mut case = simple_case(2000.0, vec![(0.0, 0.0)], 0.0, 2.0);
+    let pipe = case.string[0].clone();
+    let mut bha = pipe.clone();
+    bha.name = "BHA".into();
+    bha.outer_diameter_m = 0.1651;
+    bha.inner_diameter_m = 0.0714;
+    bha.linear_mass_kg_per_m = 136.0;
+    bha.length_m = 200.0;
+    let mut hwdp = pipe.clone();
+    hwdp.name = "HWDP".into();
+    hwdp.outer_diameter_m = 0.1397;
+    hwdp.inner_diameter_m = 0.0825;
+    hwdp.linear_mass_kg_per_m = 74.5;
+    hwdp.length_m = 300.0;
+    case.string = vec![bha.clone(), hwdp.clone(), pipe.clone()];
+    assert_eq!(slidelab::case::validate(&case), vec![]);
+    let model = StringModel::new(&case);
+    let q = |s: &slidelab::case::StringSection| {
+        let a_in = PI / 4.0 * s.inner_diameter_m.powi(2);
+        let a_out = PI / 4.0 * s.outer_diameter_m.powi(2);
+        (s.linear_mass_kg_per_m + case.fluid.density_kg_m3 * (a_in - a_out)) * GRAVITY_M_S2
+    };
+    let expected = q(&bha) * 200.0 + q(&hwdp) * 300.0 + q(&pipe) * 1500.0;
+    let st = solve(&model, 0.0, &model.mu_static, Motion::None);
+    assert!(
+        rel(st.hook_load_n, expected) < 1e-9,
+        "{} vs {expected}",
+        st.hook_load_n
+    );
+    // Continuity (Eq. 15): the force just above and below the BHA/HWDP joint at 1800 m differ
+    // only by the weight of the node between them.
+    let j = model.node_at(1800.0);
+    let jump = st.segment_force_n[j - 1] - st.segment_force_n[j];
+    assert!(rel(jump, model.axial_weight_n[j]) < 1e-9);
+    // Stiffness changes at the joint: EA/Δs of the BHA segment is larger.
+    assert!(model.segment_stiffness_n_per_m[j] > model.segment_stiffness_n_per_m[j - 1]);
+}
