@@ -46,6 +46,11 @@ fn first_natural_frequency_is_c_over_4l() {
     let s = &case.string[0];
     let c = (s.youngs_modulus_pa / s.density_kg_m3).sqrt();
     let expected = c / (4.0 * 300.0);
+    eprintln!(
+        "natural frequency: {:.5} Hz, c/4L = {expected:.5} Hz, error {:.2e}",
+        1.0 / period,
+        rel(1.0 / period, expected)
+    );
     assert!(
         rel(1.0 / period, expected) < 0.01,
         "f = {} Hz, c/4L = {expected} Hz",
@@ -87,6 +92,10 @@ fn energy_of_the_free_rod_is_conserved_over_10000_steps() {
     let e0 = energies[0];
     assert!(e0 > 0.0);
     let worst = energies.iter().map(|e| (e - e0).abs()).fold(0.0, f64::max);
+    eprintln!(
+        "free rod: energy varies by {:.3e} of the vibration energy over 10000 steps",
+        worst / e0
+    );
     assert!(
         worst / e0 < 0.005,
         "energy drifts by {:.3} % of the vibration energy",
@@ -120,6 +129,10 @@ fn oscillating_slide_mean_friction_follows_the_arcsine_law() {
     let total_normal: f64 = model.lateral_weight_n.iter().sum();
     let expected = mu * total_normal * 2.0 / PI * (v0 / vw).asin();
     let got = out.digest.string_friction_n;
+    eprintln!(
+        "arcsine law: {got:.2} N vs {expected:.2} N, error {:.2e}",
+        rel(got, expected)
+    );
     assert!(
         rel(got, expected) < 0.05,
         "mean friction {got} N, arcsine law {expected} N"
@@ -130,6 +143,7 @@ fn oscillating_slide_mean_friction_follows_the_arcsine_law() {
 fn paper_case_oscillators_cut_friction_and_raise_the_hook_load() {
     let pair = run_pair(&paper_case()).unwrap();
     let s = &pair.summary;
+    eprintln!("paper case: friction reduction {:.4}, mean hook load {:.0} N with, {:.0} N without, μ̄ {:.4} / {:.4}", s.friction_reduction, s.mean_hook_load_n, s.mean_hook_load_no_osc_n, s.string_avg_friction_coefficient, s.string_avg_friction_coefficient_no_osc);
     assert!(
         (0.60..=0.99).contains(&s.friction_reduction),
         "friction reduction {}",
@@ -200,6 +214,7 @@ fn halving_the_grid_changes_the_mean_hook_load_by_less_than_2_percent() {
     fine_case.numerics.dt = TimeStep::Seconds(2e-4);
     let fine = run_case(&fine_case).unwrap();
     let change = rel(coarse.digest.mean_hook_load_n, fine.digest.mean_hook_load_n);
+    eprintln!("grid refinement: mean hook load {:.0} N (3 m, 4e-4 s) vs {:.0} N (1.5 m, 2e-4 s), change {:.2e}", coarse.digest.mean_hook_load_n, fine.digest.mean_hook_load_n, change);
     assert!(
         change < 0.02,
         "mean hook load {} vs {} N ({:.2} %)",

@@ -47,6 +47,10 @@ fn capstan_weightless_string_through_a_90_degree_bend() {
     let st = solve(&model, -pull_at_bit, &model.mu_static, Motion::Up);
     let expected = (mu * PI / 2.0).exp();
     let ratio = st.hook_load_n / pull_at_bit;
+    eprintln!(
+        "capstan: T2/T1 = {ratio:.6}, e^(μπ/2) = {expected:.6}, error {:.2e}",
+        rel(ratio, expected)
+    );
     assert!(
         rel(ratio, expected) < 0.005,
         "T2/T1 = {ratio}, capstan {expected}"
