@@ -36,12 +36,13 @@ debian)
     ;;
 esac
 
+# The name section only serves debuggers; without it the download is about a fifth smaller.
 echo "build: generating the JavaScript bindings (wasm-bindgen $(wasm-bindgen --version | awk '{print $2}'))"
 rm -rf dist.tmp
 mkdir -p dist.tmp
 cp -R www/. dist.tmp/
 rm -rf dist.tmp/pkg
-wasm-bindgen --target web --no-typescript --out-dir dist.tmp/pkg \
+wasm-bindgen --target web --no-typescript --remove-name-section --remove-producers-section --out-dir dist.tmp/pkg \
     "$TARGET_DIR/wasm32-unknown-unknown/release/slidelab.wasm"
 rm -rf dist
 mv dist.tmp dist
