@@ -9,7 +9,7 @@ import init, * as sl from './pkg/slidelab.js';
 import { SolverWorker, twinWithoutOscillators } from './jobs.js';
 import { CHART_ORDER, CHART_SPECS, available, drawChart, chartSvg, readout } from './charts.js';
 import { Editor } from './editor.js';
-import { encodeFragment, decodeFragment, patch, throttle, LinkError } from './share.js';
+import { encodeFragment, decodeFragment, patch, throttle, fingerprint, LinkError } from './share.js';
 import { embedSnippet, fullPageUrl } from './embed.js';
 import { timeSeriesCsv, alongStringCsv, download, fileStem } from './exporter.js';
 import { withUnit, formatReadout, toDisplay, unitLabel } from './units.js';
@@ -175,7 +175,8 @@ async function caseFromHash(hash) {
   } catch (problems) {
     throw new LinkError(`the case in it cannot be read (${describeProblems(problems)})`);
   }
-  return { presetId: decoded.presetId, presetCase: preset, case: caseObj };
+  const presetChanged = !!decoded.presetFingerprint && decoded.presetFingerprint !== fingerprint(preset);
+  return { presetId: decoded.presetId, presetCase: preset, case: caseObj, presetChanged };
 }
 
 function loadCase(presetId, presetCase, caseObj) {
@@ -558,8 +559,14 @@ async function main() {
     showMessage(`This link could not be opened: ${why}. Showing the paper's case instead.`, 'link');
     document.body.dataset.linkError = 'true';
   }
-  if (fromLink) loadCase(fromLink.presetId, fromLink.presetCase, fromLink.case);
-  else loadPreset('paper');
+  if (fromLink) {
+    loadCase(fromLink.presetId, fromLink.presetCase, fromLink.case);
+    if (fromLink.presetChanged) {
+      showMessage(`This link was made with an earlier version of the preset "${fromLink.presetId}". The values it changed are restored; the others are today's preset values.`, 'link');
+    }
+  } else {
+    loadPreset('paper');
+  }
 
   select.addEventListener('change', () => {
     loadPreset(select.value);

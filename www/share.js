@@ -4,6 +4,9 @@
 // case does not). Decoding caps both the link's length and the decompressed size, the latter
 // while streaming, so a small link cannot expand into a huge string.
 //
+// The link also holds a fingerprint of the preset it was made against: if a later SlideLab
+// changes that preset, the page says so (values not in the link then come from today's preset).
+//
 // Link versions: decoders are listed in DECODERS by prefix; a new format adds a new prefix and
 // keeps the old decoders, so old links keep opening. The case inside carries its own
 // schema_version, which the Rust side migrates.
@@ -110,10 +113,22 @@ export async function inflateCapped(bytes, cap = MAX_JSON_BYTES) {
   return new TextDecoder('utf-8', { fatal: false }).decode(out);
 }
 
+/** A short fingerprint of a preset (FNV-1a of its JSON), to notice when a preset has changed. */
+export function fingerprint(obj) {
+  const text = JSON.stringify(obj);
+  let h = 0x811c9dc5;
+  for (let i = 0; i < text.length; i++) {
+    h ^= text.charCodeAt(i);
+    h = Math.imul(h, 0x01000193) >>> 0;
+  }
+  return h.toString(36);
+}
+
 /** The fragment (with '#') for a case, relative to its preset. */
 export async function encodeFragment(presetId, presetCase, caseObj) {
   const d = diff(presetCase, caseObj);
-  const payload = d === undefined ? { p: presetId } : { p: presetId, d };
+  const payload = { p: presetId, h: fingerprint(presetCase) };
+  if (d !== undefined) payload.d = d;
   return `#v1:${toBase64Url(await deflate(JSON.stringify(payload)))}`;
 }
 
@@ -129,7 +144,7 @@ const DECODERS = {
     }
     if (!isObj(payload) || typeof payload.p !== 'string') throw new LinkError('the link does not hold a SlideLab case');
     if (payload.d !== undefined && !isObj(payload.d)) throw new LinkError('the link does not hold a SlideLab case');
-    return { presetId: payload.p, delta: payload.d };
+    return { presetId: payload.p, delta: payload.d, presetFingerprint: typeof payload.h === 'string' ? payload.h : null };
   },
 };
 

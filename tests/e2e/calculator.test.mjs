@@ -193,7 +193,7 @@ test('a share link round-trips to identical inputs', async () => {
   assert.equal(await other.$('b'), null, 'case text was inserted as HTML');
   // The unchanged paper case makes a short link.
   const plain = await freshPage();
-  assert.ok((await settledHash(plain)).length < 40);
+  assert.ok((await settledHash(plain)).length < 60);
   for (const p of [page, other, plain]) {
     assert.deepEqual(p.errors, []);
     await p.close();
@@ -329,6 +329,18 @@ test('survey stations can be pasted with a header line', async () => {
   assert.equal(await page.isDisabled('#run'), false, await page.textContent('#run-reason'));
   await page.click('#run');
   await waitForRun(page, 'done');
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('a link made against an earlier version of its preset still opens, with a note', async () => {
+  const payload = { p: 'paper', h: 'old-preset', d: { well: { td_md_m: 3100 }, oscillators: [{ name: 'Only tool', md_m: 2900, amplitude_n: 20000, frequency_hz: 8, start_time_s: 0, waveform: { kind: 'square' } }] } };
+  const frag = `#v1:${zlib.deflateRawSync(Buffer.from(JSON.stringify(payload))).toString('base64url')}`;
+  const page = await freshPage(`${b.url}${frag}`);
+  assert.match(await page.textContent('#message'), /earlier version of the preset "paper"/);
+  const c = await caseOf(page);
+  assert.equal(c.well.td_md_m, 3100);
+  assert.deepEqual(c.oscillators.map((o) => [o.name, o.md_m, o.waveform.kind]), [['Only tool', 2900, 'square']]);
   assert.deepEqual(page.errors, []);
   await page.close();
 });

@@ -2,7 +2,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import zlib from 'node:zlib';
-import { diff, patch, encodeFragment, decodeFragment, LinkError, MAX_JSON_BYTES } from '../../www/share.js';
+import { diff, patch, encodeFragment, decodeFragment, fingerprint, LinkError, MAX_JSON_BYTES } from '../../www/share.js';
 import { embedSnippet, embedUrl, fullPageUrl } from '../../www/embed.js';
 import { toDisplay, fromDisplay, KINDS } from '../../www/units.js';
 import { toCsv } from '../../www/exporter.js';
@@ -45,6 +45,9 @@ test('a fragment round-trips through deflate-raw and base64url', async () => {
   assert.deepEqual(patch(base, delta), next);
   const same = await decodeFragment(await encodeFragment('paper', base, base));
   assert.equal(same.delta, undefined);
+  // The preset's fingerprint travels with the link, so a changed preset can be noticed.
+  assert.equal(same.presetFingerprint, fingerprint(base));
+  assert.notEqual(fingerprint({ ...base, name: 'changed' }), fingerprint(base));
 });
 
 test('damaged, unknown and oversized links are refused with a message', async () => {
