@@ -282,7 +282,85 @@ pub fn search_sliding_limit(case_value: JsValue, settings: JsValue) -> Result<Js
         .map_err(|e| JsValue::from_str(&e))
 }
 
-/// The oscillator design search (number and spacing within pressure and fatigue limits).
+/// The designs of a design file to run, each `{count, spacing_m, case}`, and the base case
+/// (whose zero-amplitude twin is the reference): `{base, designs}`. Throws `[{field, message}]`.
+#[wasm_bindgen(js_name = expandDesign)]
+pub fn expand_design(design: JsValue) -> Result<JsValue, JsValue> {
+    let d: crate::study::design::Design = serde_wasm_bindgen::from_value(design)
+        .map_err(|e| errors_to_js(&[FieldError::new("", format!("not a design: {e}"))]))?;
+    let (base, designs) = crate::study::design::expand(&d).map_err(|e| errors_to_js(&e))?;
+    let o = Object::new();
+    Reflect::set(&o, &"base".into(), &to_js(&base))?;
+    Reflect::set(&o, &"designs".into(), &to_js(&designs))?;
+    Ok(o.into())
+}
+
+fn f64_field(obj: &JsValue, key: &str) -> Result<Vec<f64>, JsValue> {
+    let v = Reflect::get(obj, &JsValue::from_str(key))?;
+    if v.is_undefined() {
+        return Err(JsValue::from_str(&format!("the run result has no {key}")));
+    }
+    Ok(Float64Array::new(&v).to_vec())
+}
+
+/// Judge one design from its run's result object (as `Run.result()` gives it) and the twin's
+/// digest: friction reduction, pressure and Goodman fatigue utilisation.
+#[wasm_bindgen(js_name = evaluateDesign)]
+pub fn evaluate_design(
+    design: JsValue,
+    design_case: JsValue,
+    result: JsValue,
+    twin_digest: JsValue,
+) -> Result<JsValue, JsValue> {
+    let d: crate::study::design::Design = serde_wasm_bindgen::from_value(design)?;
+    let count = Reflect::get(&design_case, &"count".into())?
+        .as_f64()
+        .unwrap_or(0.0) as usize;
+    let spacing_m = Reflect::get(&design_case, &"spacing_m".into())?
+        .as_f64()
+        .unwrap_or(0.0);
+    let c =
+        case_from_js(Reflect::get(&design_case, &"case".into())?).map_err(|e| errors_to_js(&e))?;
+    let digest: RunDigest =
+        serde_wasm_bindgen::from_value(Reflect::get(&result, &"digest".into())?)?;
+    let twin: RunDigest = serde_wasm_bindgen::from_value(twin_digest)?;
+    let model = crate::string::StringModel::new(&c);
+    let (md, lo, hi) = (
+        f64_field(&result, "md_m")?,
+        f64_field(&result, "axial_force_min_n")?,
+        f64_field(&result, "axial_force_max_n")?,
+    );
+    let env = crate::study::design::Envelope {
+        md_m: &md,
+        axial_force_min_n: &lo,
+        axial_force_max_n: &hi,
+        steel_area_m2: &model.steel_area_m2,
+    };
+    let dc = crate::study::design::DesignCase {
+        count,
+        spacing_m,
+        case: c,
+    };
+    Ok(to_js(&crate::study::design::evaluate(
+        &d,
+        &dc,
+        &digest,
+        env,
+        twin.string_friction_n,
+    )))
+}
+
+/// The best feasible design and the trade-off curve from evaluated candidates.
+#[wasm_bindgen(js_name = selectDesign)]
+pub fn select_design(design: JsValue, candidates: JsValue) -> Result<JsValue, JsValue> {
+    let d: crate::study::design::Design = serde_wasm_bindgen::from_value(design)?;
+    let candidates: Vec<crate::study::design::Candidate> =
+        serde_wasm_bindgen::from_value(candidates)?;
+    Ok(to_js(&crate::study::design::select(&d, candidates)))
+}
+
+/// The oscillator design search in one go (number and spacing within pressure and fatigue
+/// limits); the page spreads the designs over workers with the three functions above instead.
 #[wasm_bindgen(js_name = optimiseDesign)]
 pub fn optimise_design(design: JsValue) -> Result<JsValue, JsValue> {
     let d: crate::study::design::Design = serde_wasm_bindgen::from_value(design)?;

@@ -8,7 +8,7 @@
 
 use super::{parallel, sweep};
 use crate::case::{validate, Case, FieldError, Oscillator};
-use crate::dynamics::{RunOutput, Simulation};
+use crate::dynamics::{RunDigest, Simulation};
 use serde::{Deserialize, Serialize};
 
 #[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
@@ -52,7 +52,7 @@ fn default_lowest() -> f64 {
     300.0
 }
 
-#[derive(Clone, Debug, Serialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Candidate {
     pub count: usize,
     pub spacing_m: f64,
@@ -144,33 +144,58 @@ fn placed(base: &Case, d: &Design, count: usize, spacing: f64) -> Option<Case> {
     Some(c)
 }
 
+/// The axial force envelope of a run over its analysis window, node by node.
+#[derive(Clone, Copy, Debug)]
+pub struct Envelope<'a> {
+    pub md_m: &'a [f64],
+    pub axial_force_min_n: &'a [f64],
+    pub axial_force_max_n: &'a [f64],
+    pub steel_area_m2: &'a [f64],
+}
+
 /// Goodman utilisation of the worst node, and its MD.
-pub fn fatigue_utilisation(out: &RunOutput, steel_area_m2: &[f64], d: &Design) -> (f64, f64) {
+pub fn fatigue_utilisation(env: Envelope, d: &Design) -> (f64, f64) {
     let mut worst = (0.0, 0.0);
-    for i in 0..out.md_m.len() {
-        let (lo, hi) = (out.axial_force_min_n[i], out.axial_force_max_n[i]);
+    let n = env
+        .md_m
+        .len()
+        .min(env.axial_force_min_n.len())
+        .min(env.axial_force_max_n.len())
+        .min(env.steel_area_m2.len());
+    for i in 0..n {
+        let (lo, hi) = (env.axial_force_min_n[i], env.axial_force_max_n[i]);
         if !(lo.is_finite() && hi.is_finite()) {
             continue;
         }
-        let k = d.stress_concentration_factor / steel_area_m2[i];
+        let k = d.stress_concentration_factor / env.steel_area_m2[i];
         let sa = 0.5 * (hi - lo) * k;
         let sm = 0.5 * (hi + lo) * k;
         let u = sa / d.endurance_limit_pa + sm.max(0.0) / d.ultimate_strength_pa;
         if u > worst.0 {
-            worst = (u, out.md_m[i]);
+            worst = (u, env.md_m[i]);
         }
     }
     worst
 }
 
-pub fn optimise(d: &Design) -> Result<DesignResult, super::StudyError> {
+/// One design to run: its tool count, spacing and the case with the tools placed.
+#[derive(Clone, Debug, Serialize)]
+pub struct DesignCase {
+    pub count: usize,
+    pub spacing_m: f64,
+    pub case: Case,
+}
+
+/// Check a design file and list the designs to run (those whose tools fit in the string).
+/// The twin without oscillators is `base.without_oscillators()` of the returned base case.
+pub fn expand(d: &Design) -> Result<(Case, Vec<DesignCase>), Vec<FieldError>> {
     let study_like = sweep::Study {
         schema_version: d.schema_version,
         case: d.case.clone(),
         preset: d.preset.clone(),
         parameters: vec![],
     };
-    let base = sweep::base_case(&study_like).map_err(super::StudyError::Invalid)?;
+    let base = sweep::base_case(&study_like)?;
     let mut errors = check_inputs(d);
     if base.oscillators.is_empty() {
         errors.push(FieldError::new(
@@ -184,61 +209,66 @@ pub fn optimise(d: &Design) -> Result<DesignResult, super::StudyError> {
             .map(|e| FieldError::new(format!("case.{}", e.field), e.message)),
     );
     if !errors.is_empty() {
-        return Err(super::StudyError::Invalid(errors));
+        return Err(errors);
     }
-    let mut designs: Vec<(usize, f64, Case)> = Vec::new();
-    for &n in &d.counts {
-        for &s in &d.spacings_m {
-            if let Some(c) = placed(&base, d, n, s) {
-                designs.push((n, s, c));
+    let mut designs = Vec::new();
+    for &count in &d.counts {
+        for &spacing_m in &d.spacings_m {
+            if let Some(case) = placed(&base, d, count, spacing_m) {
+                designs.push(DesignCase {
+                    count,
+                    spacing_m,
+                    case,
+                });
             }
         }
     }
-    let twin = base.without_oscillators();
-    let mut cases: Vec<&Case> = designs.iter().map(|(_, _, c)| c).collect();
-    cases.push(&twin);
-    let outputs = parallel::map(&cases, |c| {
-        let sim = Simulation::new(c);
-        let area = sim.model().steel_area_m2.clone();
-        sim.run().map(|o| (o, area))
-    });
-    let mut outputs: Vec<_> = outputs
-        .into_iter()
-        .collect::<Result<_, _>>()
-        .map_err(super::StudyError::Run)?;
-    let (twin_out, _) = outputs.pop().expect("twin ran");
-    let mut candidates = Vec::with_capacity(designs.len());
-    for ((n, s, c), (out, area)) in designs.iter().zip(&outputs) {
-        let reduction = 1.0 - out.digest.string_friction_n / twin_out.digest.string_friction_n;
-        let (u, u_md) = fatigue_utilisation(out, area, d);
-        let pressure = *n as f64 * d.pressure_drop_per_tool_pa;
-        candidates.push(Candidate {
-            count: *n,
-            spacing_m: *s,
-            tool_md_m: c.oscillators.iter().map(|o| o.md_m).collect(),
-            friction_reduction: reduction,
-            mean_hook_load_n: out.digest.mean_hook_load_n,
-            pressure_pa: pressure,
-            fatigue_utilisation: u,
-            fatigue_md_m: u_md,
-            within_pressure: pressure <= d.pressure_budget_pa * (1.0 + 1e-12),
-            within_fatigue: u <= 1.0,
-        });
+    Ok((base, designs))
+}
+
+/// Judge one design from its run and the twin's string friction.
+pub fn evaluate(
+    d: &Design,
+    dc: &DesignCase,
+    digest: &RunDigest,
+    envelope: Envelope,
+    twin_string_friction_n: f64,
+) -> Candidate {
+    let reduction = 1.0 - digest.string_friction_n / twin_string_friction_n;
+    let (u, u_md) = fatigue_utilisation(envelope, d);
+    let pressure = dc.count as f64 * d.pressure_drop_per_tool_pa;
+    Candidate {
+        count: dc.count,
+        spacing_m: dc.spacing_m,
+        tool_md_m: dc.case.oscillators.iter().map(|o| o.md_m).collect(),
+        friction_reduction: reduction,
+        mean_hook_load_n: digest.mean_hook_load_n,
+        pressure_pa: pressure,
+        fatigue_utilisation: u,
+        fatigue_md_m: u_md,
+        within_pressure: pressure <= d.pressure_budget_pa * (1.0 + 1e-12),
+        within_fatigue: u <= 1.0,
     }
-    let better = |a: &Candidate, b: &Candidate| a.friction_reduction > b.friction_reduction;
+}
+
+/// The best feasible design and, for each count, its best spacing (the trade-off curve).
+pub fn select(d: &Design, candidates: Vec<Candidate>) -> DesignResult {
     let mut best: Option<Candidate> = None;
     for c in candidates.iter().filter(|c| c.feasible()) {
-        if best.as_ref().is_none_or(|b| better(c, b)) {
+        if best
+            .as_ref()
+            .is_none_or(|b| c.friction_reduction > b.friction_reduction)
+        {
             best = Some(c.clone());
         }
     }
     let mut curve: Vec<Candidate> = Vec::new();
     for &n in &d.counts {
+        // Prefer spacings within the fatigue limit, then the larger reduction.
         let pick = candidates
             .iter()
             .filter(|c| c.count == n)
             .fold(None::<&Candidate>, |acc, c| match acc {
-                // Prefer feasible spacings, then the larger reduction.
                 Some(a)
                     if (a.within_fatigue, a.friction_reduction)
                         >= (c.within_fatigue, c.friction_reduction) =>
@@ -251,9 +281,41 @@ pub fn optimise(d: &Design) -> Result<DesignResult, super::StudyError> {
             curve.push(p.clone());
         }
     }
-    Ok(DesignResult {
+    DesignResult {
         best,
         curve,
         candidates,
-    })
+    }
+}
+
+/// Run every design (on every core) and select.
+pub fn optimise(d: &Design) -> Result<DesignResult, super::StudyError> {
+    let (base, designs) = expand(d).map_err(super::StudyError::Invalid)?;
+    let twin = base.without_oscillators();
+    let mut cases: Vec<&Case> = designs.iter().map(|dc| &dc.case).collect();
+    cases.push(&twin);
+    let outputs = parallel::map(&cases, |c| {
+        let sim = Simulation::new(c);
+        let area = sim.model().steel_area_m2.clone();
+        sim.run().map(|o| (o, area))
+    });
+    let mut outputs: Vec<_> = outputs
+        .into_iter()
+        .collect::<Result<_, _>>()
+        .map_err(super::StudyError::Run)?;
+    let (twin_out, _) = outputs.pop().expect("twin ran");
+    let candidates = designs
+        .iter()
+        .zip(&outputs)
+        .map(|(dc, (out, area))| {
+            let env = Envelope {
+                md_m: &out.md_m,
+                axial_force_min_n: &out.axial_force_min_n,
+                axial_force_max_n: &out.axial_force_max_n,
+                steel_area_m2: area,
+            };
+            evaluate(d, dc, &out.digest, env, twin_out.digest.string_friction_n)
+        })
+        .collect();
+    Ok(select(d, candidates))
 }
