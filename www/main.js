@@ -369,7 +369,7 @@ function renderSummary() {
     ['Hook-load swing', withUnit('force', sys, s.hook_load_swing_n), 'Largest minus smallest hook load over the window, with oscillators.'],
     ['String avg. friction coefficient', `${formatReadout(s.string_avg_friction_coefficient, 3)} with · ${formatReadout(s.string_avg_friction_coefficient_no_osc, 3)} without`, '∫F̄f ds / ∫N̄ ds over the window.'],
     ['WOB', withUnit('force', sys, s.wob_n), 'Weight on bit held at the bit.'],
-    ['Bit advance', `${withUnit('depth', sys, s.bit_advance_m)} with · ${withUnit('depth', sys, s.bit_advance_no_osc_m)} without`, 'How far the bit moved over the run.'],
+    ['Bit advance', `${withUnit('displacement', sys, s.bit_advance_m)} with · ${withUnit('displacement', sys, s.bit_advance_no_osc_m)} without`, 'How far the bit moved over the run.'],
     ['Run', `${s.n_nodes} nodes × ${s.n_steps.toLocaleString('en-US')} steps, Δt ${formatReadout(s.dt_s, 3)} s, ${(r.runMs / 1000).toFixed(2)} s`, 'Size of the computation and the time it took here.'],
   ];
   const dl = $('summary');
@@ -529,6 +529,8 @@ function setupTabs() {
 }
 
 async function main() {
+  // Start the solver workers now, so that they load their wasm while the page loads its own.
+  for (const w of workers) w.ensure();
   await init();
   if (EMBED) {
     document.body.classList.add('embed');
