@@ -64,7 +64,7 @@ pub fn preset_list() -> JsValue {
 #[wasm_bindgen(js_name = validateCase)]
 pub fn validate_case(value: JsValue) -> JsValue {
     match case_from_js(value) {
-        Ok(c) => errors_to_js(&case::validate(&c)),
+        Ok(c) => errors_to_js(&case::validate_with_limits(&c, &case::PAGE_LIMITS)),
         Err(errors) => errors_to_js(&errors),
     }
 }
@@ -92,7 +92,7 @@ impl Run {
     #[wasm_bindgen(constructor)]
     pub fn new(value: JsValue) -> Result<Run, JsValue> {
         let c = case_from_js(value).map_err(|e| errors_to_js(&e))?;
-        let errors = case::validate(&c);
+        let errors = case::validate_with_limits(&c, &case::PAGE_LIMITS);
         if !errors.is_empty() {
             return Err(errors_to_js(&errors));
         }

@@ -122,3 +122,15 @@ fn json_round_trip_is_exact() {
         assert_eq!(from_json(&text).unwrap(), c);
     }
 }
+
+#[test]
+fn the_page_refuses_runs_that_would_keep_a_tab_busy_for_long() {
+    // Ten times the paper case's node-steps runs natively but not in the page.
+    let mut c = paper_case();
+    c.numerics.duration_s = 300.0;
+    assert_eq!(validate(&c), vec![]);
+    let errors = validate_with_limits(&c, &PAGE_LIMITS);
+    let e = find(&errors, "numerics.duration_s");
+    assert!(e.message.contains("6e8"), "{}", e.message);
+    assert_eq!(validate_with_limits(&paper_case(), &PAGE_LIMITS), vec![]);
+}

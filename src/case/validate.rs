@@ -36,11 +36,30 @@ impl std::fmt::Display for FieldError {
     }
 }
 
-/// Largest run accepted: node-steps (time) and estimated memory. A bigger case gets a message
-/// naming its size rather than a tab that hangs or runs out of memory.
-pub const MAX_NODE_STEPS: f64 = 2.0e9;
-pub const MAX_RUN_BYTES: f64 = 512.0 * 1024.0 * 1024.0;
-pub const MAX_NODES: usize = 200_000;
+/// The largest run accepted: node-steps (time), estimated memory and grid size. A bigger case
+/// gets a message naming its size rather than a process or tab that hangs or runs out of memory.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RunLimits {
+    pub max_node_steps: f64,
+    pub max_bytes: f64,
+    pub max_nodes: usize,
+}
+
+/// Native runs: 2e9 node-steps is about 5 s on one core.
+pub const NATIVE_LIMITS: RunLimits = RunLimits {
+    max_node_steps: 2.0e9,
+    max_bytes: 512.0 * 1024.0 * 1024.0,
+    max_nodes: 200_000,
+};
+
+/// Runs in the page: WebAssembly runs about 2.5 times slower than native code, and a tab has
+/// less memory to spare. 6e8 node-steps (eight paper cases) takes about 5 s in a browser;
+/// 128 MB of results still draws and exports.
+pub const PAGE_LIMITS: RunLimits = RunLimits {
+    max_node_steps: 6.0e8,
+    max_bytes: 128.0 * 1024.0 * 1024.0,
+    max_nodes: 50_000,
+};
 
 struct Checker {
     errors: Vec<FieldError>,
@@ -99,8 +118,14 @@ impl Checker {
     }
 }
 
-/// Check a case. Returns every problem found; an empty list means the case will run.
+/// Check a case for a native run. Returns every problem found; an empty list means the case
+/// will run.
 pub fn validate(case: &Case) -> Vec<FieldError> {
+    validate_with_limits(case, &NATIVE_LIMITS)
+}
+
+/// Check a case against the given size limits.
+pub fn validate_with_limits(case: &Case, limits: &RunLimits) -> Vec<FieldError> {
     let mut c = Checker { errors: Vec::new() };
     if case.schema_version != SCHEMA_VERSION {
         c.err(
@@ -510,7 +535,7 @@ pub fn validate(case: &Case) -> Vec<FieldError> {
     }
 
     if c.errors.is_empty() {
-        check_size_and_stability(case, &mut c);
+        check_size_and_stability(case, limits, &mut c);
     }
     c.errors
 }
@@ -521,14 +546,16 @@ fn unit(inc_deg: f64, az_deg: f64) -> [f64; 3] {
 }
 
 /// Checks that need the grid: the time step against the stability limit, and the run's size.
-fn check_size_and_stability(case: &Case, c: &mut Checker) {
+fn check_size_and_stability(case: &Case, limits: &RunLimits, c: &mut Checker) {
+    let (max_nodes, max_node_steps, max_bytes) =
+        (limits.max_nodes, limits.max_node_steps, limits.max_bytes);
     let n = &case.numerics;
     let segments = crate::string::segment_count(case.well.td_md_m, n.ds_m);
-    if segments + 1 > MAX_NODES {
+    if segments + 1 > max_nodes {
         c.err(
             "numerics.ds_m",
             format!(
-                "{} nodes is more than the {MAX_NODES} a run can hold: use a larger step",
+                "{} nodes is more than the {max_nodes} a run can hold: use a larger step",
                 segments + 1
             ),
         );
@@ -557,23 +584,23 @@ fn check_size_and_stability(case: &Case, c: &mut Checker) {
     }
     let nodes = model.n_nodes() as f64;
     let node_steps = nodes * choice.n_steps as f64;
-    if node_steps > MAX_NODE_STEPS {
+    if node_steps > max_node_steps {
         c.err(
             "numerics.duration_s",
             format!(
-                "the run is {nodes} nodes × {} steps = {node_steps:.2e} node-steps, more than the {MAX_NODE_STEPS:.0e} allowed: shorten it or use a larger Δs",
+                "the run is {nodes} nodes × {} steps = {node_steps:.2e} node-steps, more than the {max_node_steps:.0e} allowed: shorten it or use a larger Δs",
                 choice.n_steps
             ),
         );
     }
     let bytes = estimated_bytes(case, nodes, choice.n_steps as f64, choice.dt_s);
-    if bytes > MAX_RUN_BYTES {
+    if bytes > max_bytes {
         c.err(
             "numerics.record_interval_s",
             format!(
                 "the recorded results would take about {:.0} MB, more than the {:.0} MB allowed: record less often or fewer probes and snapshots",
                 bytes / 1e6,
-                MAX_RUN_BYTES / 1e6
+                max_bytes / 1e6
             ),
         );
     }
