@@ -144,7 +144,7 @@ test('switching units keeps the case SI values unchanged', async () => {
 
 test('progress appears, an edit during a run is kept, and Cancel stops the run at once', async () => {
   const page = await freshPage();
-  await page.fill('[data-path="numerics.duration_s"]', '400');
+  await page.fill('[data-path="numerics.duration_s"]', '200');
   await page.waitForFunction(() => !document.getElementById('run').disabled);
   await page.click('#run');
   await page.waitForFunction(() => /\d+ %.*left/.test(document.getElementById('progress-text').textContent));
@@ -161,7 +161,7 @@ test('progress appears, an edit during a run is kept, and Cancel stops the run a
   for (let i = 0; i < 50 && page.workers().length > 0; i++) await new Promise((r) => setTimeout(r, 100));
   assert.equal(page.workers().length, 0, 'the workers were not terminated');
   const c = await caseOf(page);
-  assert.equal(c.numerics.duration_s, 400);
+  assert.equal(c.numerics.duration_s, 200);
   assert.equal(c.friction.mu_static, 0.27);
   assert.equal(await page.inputValue('[data-path="friction.mu_static"]'), '0.27');
   // A fresh run after the cancel works.
