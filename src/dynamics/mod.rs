@@ -483,6 +483,15 @@ impl Simulation {
         if self.audit.is_some() {
             self.account_energy(t, wob, hook_load_n);
         }
+        if recording {
+            self.recorder.record_friction(
+                self.step,
+                &self.model,
+                &self.friction_n,
+                &self.segment_force_n,
+                wob,
+            );
+        }
         if ACCUMULATE {
             self.recorder.window.steps += 1;
             let w = &mut self.recorder.window;

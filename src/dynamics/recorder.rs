@@ -179,7 +179,36 @@ impl Recorder {
             || self.snapshot_steps.get(self.next_snapshot) == Some(&step)
     }
 
-    /// Record the state at the start of step `step`.
+    /// Record the friction coefficient F_f/N of step `step`, after the sweep has updated the
+    /// friction with this step's contact force, so that both come from the same instant.
+    pub fn record_friction(
+        &mut self,
+        step: u64,
+        model: &StringModel,
+        friction: &[f64],
+        segment_force: &[f64],
+        wob_n: f64,
+    ) {
+        if step.is_multiple_of(self.record_every) {
+            for (p, &node) in self.probes.iter_mut().zip(&self.probe_nodes) {
+                let normal = model.normal_force_n(node, node_force(segment_force, node, wob_n));
+                p.friction_coefficient.push(ratio(friction[node], normal));
+            }
+        }
+        if let Some(snap) = self.snapshots.last_mut() {
+            if snap.friction_coefficient.is_empty() && snap.time_s == step as f64 * self.dt_s {
+                snap.friction_coefficient = (0..self.n_nodes)
+                    .map(|i| {
+                        let normal = model.normal_force_n(i, node_force(segment_force, i, wob_n));
+                        ratio(friction[i], normal)
+                    })
+                    .collect();
+            }
+        }
+    }
+
+    /// Record the state at the start of step `step` (the friction coefficient follows in
+    /// `record_friction`).
     #[allow(clippy::too_many_arguments)]
     pub fn record(
         &mut self,
@@ -206,8 +235,8 @@ impl Recorder {
                 p.displacement_m
                     .push(u[node] - self.initial_displacement_m[node]);
                 p.velocity_m_s.push(v[node]);
-                p.friction_coefficient.push(ratio(friction[node], normal));
                 p.axial_force_n.push(tn);
+                let _ = normal;
             }
         }
         if self.snapshot_steps.get(self.next_snapshot) == Some(&step) {
@@ -220,6 +249,7 @@ impl Recorder {
                 friction,
                 segment_force,
                 wob_n,
+                false,
             ));
         }
     }
@@ -234,6 +264,7 @@ impl Recorder {
         friction: &[f64],
         segment_force: &[f64],
         wob_n: f64,
+        with_friction: bool,
     ) -> Snapshot {
         let n = self.n_nodes;
         let mut s = Snapshot {
@@ -252,7 +283,9 @@ impl Recorder {
             s.displacement_m
                 .push(u[i] - self.initial_displacement_m.get(i).copied().unwrap_or(0.0));
             s.velocity_m_s.push(v[i]);
-            s.friction_coefficient.push(ratio(friction[i], normal));
+            if with_friction {
+                s.friction_coefficient.push(ratio(friction[i], normal));
+            }
         }
         s
     }
@@ -267,7 +300,16 @@ impl Recorder {
                 .map(|k| model.segment_stiffness_n_per_m[k] * (u[k + 1] - u[k]))
                 .collect();
             let wob = self.wob_n.last().copied().unwrap_or(0.0);
-            let snap = self.snapshot(step as f64 * self.dt_s, model, u, v, friction, &seg, wob);
+            let snap = self.snapshot(
+                step as f64 * self.dt_s,
+                model,
+                u,
+                v,
+                friction,
+                &seg,
+                wob,
+                true,
+            );
             self.snapshots.push(snap);
             self.next_snapshot = self.snapshot_steps.len();
         }

@@ -328,6 +328,10 @@ impl LineChart {
 /// numbers up to a million and trim trailing zeros.
 fn tick(v: f64) -> String {
     let a = v.abs();
+    // Round-off around zero (−1.4e-17) is zero on an axis.
+    if a < 1e-12 {
+        return "0".into();
+    }
     if a != 0.0 && !(1e-3..1e6).contains(&a) {
         return format!("{v:.1e}");
     }
