@@ -95,7 +95,10 @@ proptest! {
         prop_assert!(out.hook_load_n.iter().all(|h| h.is_finite()));
         prop_assert!(out.avg_friction_coefficient.iter().all(|m| m.is_finite()));
         prop_assert!(out.snapshots.iter().all(|s| s.axial_force_n.iter().all(|f| f.is_finite())));
-        // Friction never exceeds μ_s times the contact force, on average too.
+        // The mobilised coefficient F_f/N never exceeds μ_s, instant by instant and on average.
+        let mu_s = case.friction.mu_static;
+        prop_assert!(out.probes.iter().all(|p| p.friction_coefficient.iter().all(|m| m.abs() <= mu_s + 1e-9)));
+        prop_assert!(out.snapshots.iter().all(|s| s.friction_coefficient.iter().all(|m| m.abs() <= mu_s + 1e-9)));
         prop_assert!(d.string_friction_n.abs() <= case.friction.mu_static * d.string_contact_n * (1.0 + 1e-9) + 1e-6);
     }
 
