@@ -168,14 +168,16 @@ impl Simulation {
             .iter()
             .map(|&md| model.node_at(md))
             .collect();
-        // The chosen times within the run, and always the end state.
+        // The chosen times within the run, and always the last step (the end state).
+        let last_step = choice.n_steps - 1;
         let snapshot_steps: Vec<u64> = case
             .numerics
             .snapshot_times_s
             .iter()
             .map(|&t| (t / dt).round() as u64)
             .filter(|&s| s <= choice.n_steps)
-            .chain(std::iter::once(choice.n_steps))
+            .map(|s| s.min(last_step))
+            .chain(std::iter::once(last_step))
             .collect();
         let record_every = ((case.numerics.record_interval_s / dt).round() as u64).max(1);
         let recorder = Recorder::new(
@@ -410,7 +412,6 @@ impl Simulation {
                 m,
                 &self.displacement_m,
                 &self.velocity_m_s,
-                &self.friction_n,
                 &self.segment_force_n,
             );
             if !hook_load_n.is_finite() {
@@ -501,12 +502,7 @@ impl Simulation {
         }
         self.step += 1;
         if self.step == self.n_steps {
-            self.recorder.final_state(
-                &self.model,
-                &self.displacement_m,
-                &self.velocity_m_s,
-                &self.friction_n,
-            );
+            self.recorder.final_state(&self.displacement_m);
         }
     }
 }

@@ -218,7 +218,6 @@ impl Recorder {
         model: &StringModel,
         u: &[f64],
         v: &[f64],
-        friction: &[f64],
         segment_force: &[f64],
     ) {
         if self.initial_displacement_m.is_empty() {
@@ -230,13 +229,11 @@ impl Recorder {
             self.wob_n.push(wob_n);
             for (p, &node) in self.probes.iter_mut().zip(&self.probe_nodes) {
                 let tn = node_force(segment_force, node, wob_n);
-                let normal = model.normal_force_n(node, tn);
                 p.md_m = model.md_m[node];
                 p.displacement_m
                     .push(u[node] - self.initial_displacement_m[node]);
                 p.velocity_m_s.push(v[node]);
                 p.axial_force_n.push(tn);
-                let _ = normal;
             }
         }
         if self.snapshot_steps.get(self.next_snapshot) == Some(&step) {
@@ -246,10 +243,8 @@ impl Recorder {
                 model,
                 u,
                 v,
-                friction,
                 segment_force,
                 wob_n,
-                false,
             ));
         }
     }
@@ -261,10 +256,8 @@ impl Recorder {
         model: &StringModel,
         u: &[f64],
         v: &[f64],
-        friction: &[f64],
         segment_force: &[f64],
         wob_n: f64,
-        with_friction: bool,
     ) -> Snapshot {
         let n = self.n_nodes;
         let mut s = Snapshot {
@@ -283,36 +276,13 @@ impl Recorder {
             s.displacement_m
                 .push(u[i] - self.initial_displacement_m.get(i).copied().unwrap_or(0.0));
             s.velocity_m_s.push(v[i]);
-            if with_friction {
-                s.friction_coefficient.push(ratio(friction[i], normal));
-            }
         }
         s
     }
 
     /// Called once after the last step, with the final state.
-    pub fn final_state(&mut self, model: &StringModel, u: &[f64], v: &[f64], friction: &[f64]) {
-        let n = self.n_nodes;
-        self.bit_end_m = u[n - 1];
-        let step = self.snapshot_steps.get(self.next_snapshot).copied();
-        if let Some(step) = step {
-            let seg: Vec<f64> = (0..n - 1)
-                .map(|k| model.segment_stiffness_n_per_m[k] * (u[k + 1] - u[k]))
-                .collect();
-            let wob = self.wob_n.last().copied().unwrap_or(0.0);
-            let snap = self.snapshot(
-                step as f64 * self.dt_s,
-                model,
-                u,
-                v,
-                friction,
-                &seg,
-                wob,
-                true,
-            );
-            self.snapshots.push(snap);
-            self.next_snapshot = self.snapshot_steps.len();
-        }
+    pub fn final_state(&mut self, u: &[f64]) {
+        self.bit_end_m = u[self.n_nodes - 1];
     }
 
     pub fn note_window_start(&mut self, bit_m: f64) {
