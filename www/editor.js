@@ -113,7 +113,7 @@ export const GROUPS = [
           { key: 'inner_diameter_m', label: 'ID', kind: 'diameter', tip: 'Inner diameter of the pipe body.' },
           { key: 'linear_mass_kg_per_m', label: 'Weight', kind: 'linear_mass', tip: 'Mass per length in air (nominal weight).' },
           { key: 'youngs_modulus_pa', label: 'E', kind: 'modulus', tip: "Young's modulus of the pipe material (steel: 206 GPa)." },
-          { key: 'density_kg_m3', label: 'Steel density', kind: 'density', tip: 'Density of the pipe material (steel: 7850 kg/m³); with the weight it gives the steel area.' },
+          { key: 'density_kg_m3', label: 'Density', kind: 'density', tip: 'Density of the pipe material (steel: 7850 kg/m³); with the weight it gives the steel area.' },
           { key: 'length_m', label: 'Length', kind: 'depth', tip: 'Length of the section (ignored for the top section).' },
         ],
       },

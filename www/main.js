@@ -576,6 +576,14 @@ async function main() {
     runCase();
   });
   $('run').addEventListener('click', runCase);
+  $('editor').addEventListener('submit', (ev) => ev.preventDefault());
+  // Ctrl+Enter (Cmd+Enter) runs from anywhere, so the editor can be used without the mouse.
+  document.addEventListener('keydown', (ev) => {
+    if (ev.key === 'Enter' && (ev.ctrlKey || ev.metaKey) && !EMBED) {
+      ev.preventDefault();
+      runCase();
+    }
+  });
   $('cancel').addEventListener('click', cancelRun);
   for (const r of document.querySelectorAll('input[name="units"]')) {
     r.addEventListener('change', () => {

@@ -344,3 +344,24 @@ test('a link made against an earlier version of its preset still opens, with a n
   assert.deepEqual(page.errors, []);
   await page.close();
 });
+
+test('every input has a label, and the editor works from the keyboard', async () => {
+  const page = await freshPage();
+  const unlabelled = await page.$$eval('input, select, textarea', (els) => els
+    .filter((e) => e.type !== 'hidden' && !(e.closest('[hidden]')))
+    .filter((e) => !(e.getAttribute('aria-label') || (e.id && document.querySelector(`label[for="${e.id}"]`)) || e.closest('label')))
+    .map((e) => e.outerHTML.slice(0, 120)));
+  assert.deepEqual(unlabelled, []);
+  // Tab to the TD field, type a new value, run with Ctrl+Enter.
+  await page.focus('[data-path="well.td_md_m"]');
+  await page.keyboard.press('Control+A');
+  await page.keyboard.type('3050');
+  await page.keyboard.press('Tab');
+  await page.waitForTimeout(200);
+  assert.equal((await caseOf(page)).well.td_md_m, 3050);
+  await page.keyboard.press('Control+Enter');
+  await waitForRun(page, 'done');
+  assert.equal((await page.evaluate(() => window.slidelab.state.results.case.well.td_md_m)), 3050);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
