@@ -42,6 +42,8 @@ rm -rf dist.tmp
 mkdir -p dist.tmp
 cp -R www/. dist.tmp/
 rm -rf dist.tmp/pkg
+# The Model panel shows the model description and verification table of docs/model.md.
+if [ -f docs/model.md ]; then cp docs/model.md dist.tmp/model.md; fi
 wasm-bindgen --target web --no-typescript --remove-name-section --remove-producers-section --out-dir dist.tmp/pkg \
     "$TARGET_DIR/wasm32-unknown-unknown/release/slidelab.wasm"
 rm -rf dist

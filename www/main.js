@@ -13,6 +13,7 @@ import { encodeFragment, decodeFragment, patch, throttle, fingerprint, LinkError
 import { embedSnippet, fullPageUrl } from './embed.js';
 import { timeSeriesCsv, alongStringCsv, download, fileStem } from './exporter.js';
 import { withUnit, formatReadout, toDisplay, unitLabel } from './units.js';
+import { renderMarkdown } from './markdown.js';
 
 const $ = (id) => document.getElementById(id);
 const params = new URLSearchParams(location.search);
@@ -515,6 +516,25 @@ function setupExport() {
 
 // ------------------------------------------------------------------ start
 
+let modelLoaded = false;
+/** The Model panel's main text is docs/model.md (copied into the build), read on first view. */
+async function loadModelDoc() {
+  if (modelLoaded) return;
+  modelLoaded = true;
+  const box = $('model-doc');
+  try {
+    const res = await fetch('model.md');
+    if (!res.ok) throw new Error(`HTTP ${res.status}`);
+    box.replaceChildren(renderMarkdown(await res.text(), 1));
+  } catch (e) {
+    modelLoaded = false;
+    const p = document.createElement('p');
+    p.className = 'note';
+    p.textContent = `The model description could not be loaded (${e.message}); it is docs/model.md in the source.`;
+    box.replaceChildren(p);
+  }
+}
+
 function setupTabs() {
   const tabs = [['tab-calc', 'view-calc'], ['tab-model', 'view-model']];
   for (const [tab, view] of tabs) {
@@ -524,6 +544,7 @@ function setupTabs() {
         $(v).hidden = t !== tab;
       }
       if (view === 'view-calc') drawCharts();
+      else loadModelDoc();
     });
   }
 }

@@ -67,6 +67,9 @@ test('every chart of the paper case is drawn, and hover reads values', async () 
   await page.click('#tab-model');
   assert.equal(await page.isVisible('#view-model'), true);
   assert.match(await page.textContent('#view-model'), /Friction reduction/);
+  await page.waitForSelector('#model-doc table');
+  assert.match(await page.textContent('#model-doc'), /Verification/);
+  assert.ok((await page.$$('#model-doc table tbody tr')).length >= 5, 'the verification table is missing');
   await page.click('#tab-calc');
   assert.deepEqual(page.errors, []);
   await page.close();
