@@ -295,7 +295,7 @@ impl LineChart {
                 .background_style(WHITE.mix(0.85))
                 .border_style(RGBColor(200, 200, 200))
                 .label_font(("sans-serif", 12))
-                .position(SeriesLabelPosition::UpperRight)
+                .position(self.emptiest_corner((x0, x1), (y0, y1)))
                 .draw()
                 .map_err(err)?;
         }
@@ -321,6 +321,49 @@ impl LineChart {
             self.draw(&root)?;
         }
         Ok(out)
+    }
+
+    /// The plot corner with the fewest data points under it, for the legend, so that it does
+    /// not hide the curves.
+    fn emptiest_corner(&self, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> SeriesLabelPosition {
+        // Corner boxes of 40 % × 35 % of the plot, counted in screen terms (top = high y,
+        // or low y when the axis is reversed).
+        let mut counts = [0usize; 4]; // upper-right, upper-left, lower-right, lower-left
+        let (wx, wy) = (x1 - x0, y1 - y0);
+        if wx <= 0.0 || wy <= 0.0 {
+            return SeriesLabelPosition::UpperRight;
+        }
+        for s in &self.series {
+            for (x, y) in s.x.iter().zip(&s.y) {
+                let fx = (x - x0) / wx;
+                let mut fy = (y - y0) / wy; // 0 at the bottom of the screen
+                if self.y_reversed {
+                    fy = 1.0 - fy;
+                }
+                let right = fx >= 0.6;
+                let left = fx <= 0.4;
+                let top = fy >= 0.65;
+                let bottom = fy <= 0.35;
+                if top && right {
+                    counts[0] += 1;
+                }
+                if top && left {
+                    counts[1] += 1;
+                }
+                if bottom && right {
+                    counts[2] += 1;
+                }
+                if bottom && left {
+                    counts[3] += 1;
+                }
+            }
+        }
+        match (0..4).min_by_key(|&k| (counts[k], k)).unwrap_or(0) {
+            0 => SeriesLabelPosition::UpperRight,
+            1 => SeriesLabelPosition::UpperLeft,
+            2 => SeriesLabelPosition::LowerRight,
+            _ => SeriesLabelPosition::LowerLeft,
+        }
     }
 }
 
@@ -570,6 +613,28 @@ mod tests {
             "highest cell colour missing"
         );
         assert_eq!(edges(&[10.0, 20.0, 30.0]), vec![5.0, 15.0, 25.0, 35.0]);
+    }
+
+    #[test]
+    fn the_legend_goes_where_the_curves_are_not() {
+        // A hook load rising to a plateau fills the upper right: the legend leaves it.
+        let mut c = LineChart::new("t", "x", "y");
+        let x: Vec<f64> = (0..100).map(|k| k as f64).collect();
+        let y: Vec<f64> = x.iter().map(|v| 30.0 * (1.0 - (-v / 10.0).exp())).collect();
+        c.add_series("a", x.clone(), y.clone(), PALETTE[0], false);
+        let pos = c.emptiest_corner((0.0, 99.0), (0.0, 31.5));
+        assert!(matches!(pos, SeriesLabelPosition::LowerRight), "{pos:?}");
+        // A falling curve (friction dropping along the string) leaves the upper right free.
+        let mut c = LineChart::new("t", "x", "y");
+        c.add_series(
+            "b",
+            x.clone(),
+            x.iter().map(|v| 30.0 * (-v / 10.0).exp()).collect(),
+            PALETTE[0],
+            false,
+        );
+        let pos = c.emptiest_corner((0.0, 99.0), (0.0, 31.5));
+        assert!(matches!(pos, SeriesLabelPosition::UpperRight), "{pos:?}");
     }
 
     #[test]
