@@ -37,6 +37,14 @@ fn case_from_js(value: JsValue) -> Result<Case, Vec<FieldError>> {
     case::from_value(json)
 }
 
+/// Exists only to test the page's failure path: panics, so the wasm instance traps with a real
+/// `RuntimeError: unreachable` (the worker calls it when a test asks for `?fault=panic`).
+/// Nothing reachable from a valid case calls it.
+#[wasm_bindgen(js_name = debugPanic)]
+pub fn debug_panic() {
+    panic!("debugPanic: a deliberate panic to test the failure path");
+}
+
 /// Survey stations from CSV text as `[{md_m, inclination_deg, azimuth_deg}]`; throws the list
 /// of `{field, message}` problems (each names the row and column).
 #[wasm_bindgen(js_name = parseSurveyCsv)]
@@ -132,7 +140,7 @@ impl Run {
 
     /// The results of a completed run: `{digest, md_m, time_s, hook_load_n, …}` with every
     /// series as a fresh Float64Array (transferable), probes and snapshots as arrays of such
-    /// objects.
+    /// objects. `axial_force_mean_n` is the window mean along the string (for the buckling chart).
     pub fn result(&self) -> Result<JsValue, JsValue> {
         let out = self
             .output
@@ -161,6 +169,7 @@ impl Run {
         )?;
         set(&o, "axial_force_min_n", &arr(&out.axial_force_min_n))?;
         set(&o, "axial_force_max_n", &arr(&out.axial_force_max_n))?;
+        set(&o, "axial_force_mean_n", &arr(&out.axial_force_mean_n))?;
         set(&o, "static_axial_force_n", &arr(&out.static_axial_force_n))?;
         set(
             &o,

@@ -95,3 +95,74 @@ fn garbage_input_is_a_message_not_a_crash() {
     assert_eq!(out.status.code(), Some(2));
     assert!(!out.stderr.is_empty());
 }
+
+fn run_with_stdin(args: &[&str], input: &str) -> std::process::Output {
+    let mut child = slidelab()
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.as_bytes())
+        .unwrap();
+    child.wait_with_output().unwrap()
+}
+
+fn short_paper_case() -> serde_json::Value {
+    let mut case: serde_json::Value =
+        serde_json::from_slice(&slidelab().args(["preset"]).output().unwrap().stdout).unwrap();
+    case["numerics"]["duration_s"] = serde_json::json!(4.0);
+    case
+}
+
+#[test]
+fn limit_sweep_and_optimize_print_their_json() {
+    let case = short_paper_case();
+    let out = run_with_stdin(&["limit", "-", "--tolerance-m", "50"], &case.to_string());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(
+        r["limit_md_m"].is_f64() && r["limit_md_no_osc_m"].is_f64(),
+        "{r}"
+    );
+    assert!(r["governing"].is_string());
+
+    let study = serde_json::json!({"schema_version": 1, "case": case,
+        "parameters": [{"kind": "field", "path": "oscillators[*].amplitude_n", "values": [10000.0, 30000.0]}]});
+    let out = run_with_stdin(&["sweep", "-"], &study.to_string());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(r["points"].as_array().unwrap().len(), 2);
+
+    let design = serde_json::json!({"schema_version": 1, "case": case, "pressure_budget_pa": 6e6,
+        "pressure_drop_per_tool_pa": 3e6, "endurance_limit_pa": 200e6, "ultimate_strength_pa": 931e6,
+        "counts": [1, 2, 3], "spacings_m": [630.0]});
+    let out = run_with_stdin(&["optimize", "-"], &design.to_string());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let r: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(r["best"]["count"], 2, "{r}");
+
+    // A study with a bad path is refused with exit 2 and the field named.
+    let bad = serde_json::json!({"schema_version": 1, "preset": "paper",
+        "parameters": [{"kind": "field", "path": "nope.x", "values": [1.0]}]});
+    let out = run_with_stdin(&["sweep", "-"], &bad.to_string());
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("parameters[0]"));
+}

@@ -103,7 +103,6 @@ fn write_run(dir: &Path, tag: &str, run: &RunOutput) -> std::io::Result<()> {
 }
 
 pub fn write_csv_dir(dir: &Path, pair: &PairOutput) -> std::io::Result<()> {
-    std::fs::create_dir_all(dir)?;
     write_run(dir, "with_osc", &pair.with)?;
     write_run(dir, "no_osc", &pair.without)?;
     std::fs::write(
@@ -116,7 +115,6 @@ pub fn write_sweep(
     dir: &Path,
     result: &slidelab::study::sweep::StudyResult,
 ) -> std::io::Result<()> {
-    std::fs::create_dir_all(dir)?;
     let mut s = String::new();
     for p in &result.parameters {
         let _ = write!(s, "{p},");
@@ -145,7 +143,6 @@ pub fn write_design(
     dir: &Path,
     result: &slidelab::study::design::DesignResult,
 ) -> std::io::Result<()> {
-    std::fs::create_dir_all(dir)?;
     let mut s = String::from("count,spacing_m,friction_reduction,mean_hook_load_n,pressure_pa,fatigue_utilisation,fatigue_md_m,within_pressure,within_fatigue\n");
     for c in &result.candidates {
         let _ = writeln!(
@@ -163,4 +160,25 @@ pub fn write_design(
         );
     }
     std::fs::write(dir.join("designs.csv"), s)
+}
+
+pub fn write_limit(dir: &Path, r: &slidelab::study::limit::LimitResult) -> std::io::Result<()> {
+    let opt = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
+    let crit = |c| {
+        serde_json::to_value(c)
+            .ok()
+            .and_then(|v| v.as_str().map(String::from))
+            .unwrap_or_default()
+    };
+    let s = format!(
+        "limit_md_m,limit_md_no_osc_m,governing,governing_md_m,governing_no_osc,governing_md_no_osc_m,extension_m\n{},{},{},{},{},{},{}\n",
+        opt(r.limit_md_m),
+        opt(r.limit_md_no_osc_m),
+        crit(r.governing),
+        r.governing_md_m,
+        crit(r.governing_no_osc),
+        r.governing_md_no_osc_m,
+        opt(r.extension_m)
+    );
+    std::fs::write(dir.join("limit.csv"), s)
 }

@@ -7,14 +7,18 @@
 //!   slidelab validate CASE.json|-   list the case's problems (exit 2 if any)
 //!   slidelab sweep STUDY.json [--out DIR]
 //!                                   a one- or two-parameter sweep (JSON on stdout, CSV in DIR)
-//!   slidelab limit CASE.json [--min-hook-load-n N] [--tolerance-m M] [--out DIR]
+//!   slidelab limit CASE.json [--min-hook-load-n N] [--tolerance-m M] [--envelope] [--out DIR]
 //!                                   the sliding drilling limit with and without oscillators
 //!   slidelab optimize DESIGN.json [--out DIR]
 //!                                   number and spacing of oscillators within pressure and fatigue
 //!   slidelab bench [--repeat N]     time the paper case, a 6000 m well, a sweep and a limit
+//!
+//! Exit status: 0 done, 1 a run or a write failed, 2 the input has problems (on stderr),
+//! 64 the command line is wrong.
 
-use slidelab::case::{self, Case, FieldError};
-use slidelab::study;
+use serde::Serialize;
+use slidelab::case::{self, FieldError};
+use slidelab::study::{self, StudyError};
 use std::io::Read;
 use std::path::Path;
 use std::process::ExitCode;
@@ -22,38 +26,21 @@ use std::process::ExitCode;
 mod bench;
 mod export;
 
+const USAGE: &str = "usage:
+  slidelab preset [paper|no_oscillators|one_tool_near_bit|long_lateral]
+  slidelab run CASE.json|- [--out DIR]
+  slidelab validate CASE.json|-
+  slidelab sweep STUDY.json|- [--out DIR]
+  slidelab limit CASE.json|- [--min-hook-load-n N] [--tolerance-m M] [--max-md-m M] [--envelope] [--out DIR]
+  slidelab optimize DESIGN.json|- [--out DIR]
+  slidelab bench [--repeat N]";
+
 fn usage() -> ExitCode {
-    eprintln!(
-        "usage:\n  slidelab preset [paper|no_oscillators|one_tool_near_bit|long_lateral]\n  slidelab run CASE.json|- [--out DIR]\n  slidelab validate CASE.json|-\n  slidelab sweep STUDY.json [--out DIR]\n  slidelab limit CASE.json [--min-hook-load-n N] [--tolerance-m M] [--envelope] [--out DIR]\n  slidelab optimize DESIGN.json [--out DIR]\n  slidelab bench [--repeat N]"
-    );
+    eprintln!("{USAGE}");
     ExitCode::from(64)
 }
 
-fn read_case(arg: &str) -> Result<Case, ExitCode> {
-    let text = if arg == "-" {
-        let mut s = String::new();
-        std::io::stdin().read_to_string(&mut s).map_err(|e| {
-            eprintln!("cannot read the case from standard input: {e}");
-            ExitCode::from(2)
-        })?;
-        s
-    } else {
-        std::fs::read_to_string(arg).map_err(|e| {
-            eprintln!("cannot read {arg}: {e}");
-            ExitCode::from(2)
-        })?
-    };
-    case::from_json(&text).map_err(|errors| report(&errors))
-}
-
-fn report(errors: &[FieldError]) -> ExitCode {
-    eprintln!("the case has {} problem(s):", errors.len());
-    for e in errors {
-        eprintln!("  {e}");
-    }
-    ExitCode::from(2)
-}
-
+/// A file's text, or standard input for `-`.
 fn read_text(arg: &str) -> Result<String, ExitCode> {
     let mut s = String::new();
     let r = if arg == "-" {
@@ -62,222 +49,149 @@ fn read_text(arg: &str) -> Result<String, ExitCode> {
         std::fs::read_to_string(arg).map(|t| s = t)
     };
     r.map_err(|e| {
-        eprintln!("cannot read {arg}: {e}");
+        let what = if arg == "-" { "standard input" } else { arg };
+        eprintln!("cannot read {what}: {e}");
         ExitCode::from(2)
     })?;
     Ok(s)
 }
 
-fn out_dir(args: &[String]) -> Option<String> {
-    let k = args.iter().position(|a| a == "--out")?;
-    args.get(k + 1).cloned()
+/// Read and decode the input named by the command's first argument.
+fn read_input<T>(
+    args: &[String],
+    decode: impl Fn(&str) -> Result<T, Vec<FieldError>>,
+) -> Result<T, ExitCode> {
+    let path = args.get(1).ok_or_else(usage)?;
+    let text = read_text(path)?;
+    decode(&text).map_err(|errors| report(&errors))
 }
 
-fn flag_f64(args: &[String], name: &str) -> Option<f64> {
+fn report(errors: &[FieldError]) -> ExitCode {
+    eprintln!("the input has {} problem(s):", errors.len());
+    for e in errors {
+        eprintln!("  {e}");
+    }
+    ExitCode::from(2)
+}
+
+fn flag_value<'a>(args: &'a [String], name: &str) -> Option<&'a String> {
     let k = args.iter().position(|a| a == name)?;
-    args.get(k + 1)?.parse().ok()
+    args.get(k + 1)
 }
 
-fn opt(x: Option<f64>) -> String {
-    x.map_or(String::new(), |v| v.to_string())
-}
-
-fn study_error(e: study::StudyError) -> ExitCode {
-    match e {
-        study::StudyError::Invalid(errors) => report(&errors),
-        e => {
-            eprintln!("{e}");
-            ExitCode::from(1)
-        }
+fn flag_f64(args: &[String], name: &str) -> Result<Option<f64>, ExitCode> {
+    match flag_value(args, name) {
+        None if args.iter().any(|a| a == name) => Err(usage()),
+        None => Ok(None),
+        Some(v) => v.parse().map(Some).map_err(|_| {
+            eprintln!("{name} takes a number, got {v}");
+            ExitCode::from(64)
+        }),
     }
 }
 
-fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let Some(cmd) = args.first() else {
-        return usage();
+/// Print a result as JSON and write its CSV files to `--out DIR` if given; or report the error.
+fn finish<T, J: Serialize>(
+    args: &[String],
+    result: Result<T, StudyError>,
+    json: impl Fn(&T) -> &J,
+    write: impl Fn(&Path, &T) -> std::io::Result<()>,
+) -> ExitCode {
+    let value = match result {
+        Ok(v) => v,
+        Err(StudyError::Invalid(errors)) => return report(&errors),
+        Err(e) => {
+            eprintln!("{e}");
+            return ExitCode::from(1);
+        }
     };
-    match cmd.as_str() {
+    if let Some(dir) = flag_value(args, "--out") {
+        if let Err(e) = std::fs::create_dir_all(dir).and_then(|_| write(Path::new(dir), &value)) {
+            eprintln!("cannot write results to {dir}: {e}");
+            return ExitCode::from(1);
+        }
+    }
+    println!(
+        "{}",
+        serde_json::to_string_pretty(json(&value)).expect("results serialise")
+    );
+    ExitCode::SUCCESS
+}
+
+fn run(args: &[String]) -> Result<ExitCode, ExitCode> {
+    let cmd = args.first().ok_or_else(usage)?;
+    Ok(match cmd.as_str() {
         "preset" => {
             let name = args.get(1).map_or("paper", String::as_str);
-            match case::preset(name) {
-                Some(c) => {
-                    println!(
-                        "{}",
-                        serde_json::to_string_pretty(&c).expect("case serialises")
-                    );
-                    ExitCode::SUCCESS
-                }
-                None => {
-                    eprintln!("no preset named {name}");
-                    usage()
-                }
-            }
+            let c = case::preset(name).ok_or_else(|| {
+                eprintln!("no preset named {name}");
+                usage()
+            })?;
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&c).expect("case serialises")
+            );
+            ExitCode::SUCCESS
         }
         "validate" => {
-            let Some(path) = args.get(1) else {
-                return usage();
-            };
-            let c = match read_case(path) {
-                Ok(c) => c,
-                Err(code) => return code,
-            };
+            let c = read_input(args, case::from_json)?;
             let errors = case::validate(&c);
-            if errors.is_empty() {
-                println!("ok");
-                ExitCode::SUCCESS
-            } else {
-                report(&errors)
+            if !errors.is_empty() {
+                return Err(report(&errors));
             }
+            println!("ok");
+            ExitCode::SUCCESS
         }
         "run" => {
-            let Some(path) = args.get(1) else {
-                return usage();
-            };
-            let out_dir = match args.iter().position(|a| a == "--out") {
-                Some(k) => match args.get(k + 1) {
-                    Some(d) => Some(d.clone()),
-                    None => return usage(),
-                },
-                None => None,
-            };
-            let c = match read_case(path) {
-                Ok(c) => c,
-                Err(code) => return code,
-            };
-            match study::run_pair(&c) {
-                Ok(pair) => {
-                    if let Some(dir) = out_dir {
-                        if let Err(e) = export::write_csv_dir(Path::new(&dir), &pair) {
-                            eprintln!("cannot write results to {dir}: {e}");
-                            return ExitCode::from(1);
-                        }
-                    }
-                    println!(
-                        "{}",
-                        serde_json::to_string_pretty(&pair.summary).expect("summary serialises")
-                    );
-                    ExitCode::SUCCESS
-                }
-                Err(study::StudyError::Invalid(errors)) => report(&errors),
-                Err(e) => {
-                    eprintln!("{e}");
-                    ExitCode::from(1)
-                }
-            }
+            let c = read_input(args, case::from_json)?;
+            finish(
+                args,
+                study::run_pair(&c),
+                |p| &p.summary,
+                export::write_csv_dir,
+            )
         }
         "sweep" => {
-            let Some(path) = args.get(1) else {
-                return usage();
-            };
-            let text = match read_text(path) {
-                Ok(t) => t,
-                Err(code) => return code,
-            };
-            let study = match study::sweep::from_json(&text) {
-                Ok(s) => s,
-                Err(errors) => return report(&errors),
-            };
-            match study::sweep::run(&study) {
-                Ok(result) => {
-                    if let Some(dir) = out_dir(&args) {
-                        if let Err(e) = export::write_sweep(Path::new(&dir), &result) {
-                            eprintln!("cannot write results to {dir}: {e}");
-                            return ExitCode::from(1);
-                        }
-                    }
-                    println!(
-                        "{}",
-                        serde_json::to_string_pretty(&result).expect("serialises")
-                    );
-                    ExitCode::SUCCESS
-                }
-                Err(e) => study_error(e),
-            }
+            let s = read_input(args, study::sweep::from_json)?;
+            finish(args, study::sweep::run(&s), |r| r, export::write_sweep)
         }
         "limit" => {
-            let Some(path) = args.get(1) else {
-                return usage();
-            };
-            let c = match read_case(path) {
-                Ok(c) => c,
-                Err(code) => return code,
-            };
+            let c = read_input(args, case::from_json)?;
             let mut settings = study::limit::LimitSettings::default();
-            if let Some(v) = flag_f64(&args, "--min-hook-load-n") {
+            if let Some(v) = flag_f64(args, "--min-hook-load-n")? {
                 settings.min_hook_load_n = v;
             }
-            if let Some(v) = flag_f64(&args, "--tolerance-m") {
+            if let Some(v) = flag_f64(args, "--tolerance-m")? {
                 settings.tolerance_m = v.max(0.5);
+            }
+            if let Some(v) = flag_f64(args, "--max-md-m")? {
+                settings.max_md_m = v;
             }
             if args.iter().any(|a| a == "--envelope") {
                 settings.basis = study::limit::Basis::Envelope;
             }
-            if let Some(v) = flag_f64(&args, "--max-md-m") {
-                settings.max_md_m = v;
-            }
-            match study::limit::sliding_limit(&c, &settings) {
-                Ok(result) => {
-                    if let Some(dir) = out_dir(&args) {
-                        let csv = format!(
-                            "limit_md_m,limit_md_no_osc_m,governing,governing_md_m,extension_m\n{},{},{:?},{},{}\n",
-                            opt(result.limit_md_m), opt(result.limit_md_no_osc_m), result.governing, result.governing_md_m, opt(result.extension_m)
-                        );
-                        if let Err(e) = std::fs::create_dir_all(&dir)
-                            .and_then(|_| std::fs::write(Path::new(&dir).join("limit.csv"), csv))
-                        {
-                            eprintln!("cannot write results to {dir}: {e}");
-                            return ExitCode::from(1);
-                        }
-                    }
-                    println!(
-                        "{}",
-                        serde_json::to_string_pretty(&result).expect("serialises")
-                    );
-                    ExitCode::SUCCESS
-                }
-                Err(e) => study_error(e),
-            }
+            let result = study::limit::sliding_limit(&c, &settings);
+            finish(args, result, |r| r, export::write_limit)
         }
         "optimize" | "optimise" => {
-            let Some(path) = args.get(1) else {
-                return usage();
-            };
-            let text = match read_text(path) {
-                Ok(t) => t,
-                Err(code) => return code,
-            };
-            let design = match study::design::from_json(&text) {
-                Ok(d) => d,
-                Err(errors) => return report(&errors),
-            };
-            match study::design::optimise(&design) {
-                Ok(result) => {
-                    if let Some(dir) = out_dir(&args) {
-                        if let Err(e) = export::write_design(Path::new(&dir), &result) {
-                            eprintln!("cannot write results to {dir}: {e}");
-                            return ExitCode::from(1);
-                        }
-                    }
-                    println!(
-                        "{}",
-                        serde_json::to_string_pretty(&result).expect("serialises")
-                    );
-                    ExitCode::SUCCESS
-                }
-                Err(e) => study_error(e),
-            }
+            let d = read_input(args, study::design::from_json)?;
+            finish(
+                args,
+                study::design::optimise(&d),
+                |r| r,
+                export::write_design,
+            )
         }
         "bench" => {
-            let repeat = args
-                .iter()
-                .position(|a| a == "--repeat")
-                .and_then(|k| args.get(k + 1))
-                .and_then(|s| s.parse().ok())
-                .unwrap_or(3);
+            let repeat = flag_f64(args, "--repeat")?.map_or(3, |v| v.max(1.0) as usize);
             bench::run(repeat);
             ExitCode::SUCCESS
         }
-        _ => usage(),
-    }
+        _ => return Err(usage()),
+    })
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    run(&args).unwrap_or_else(|code| code)
 }
