@@ -213,12 +213,7 @@ pub fn validate_with_limits(case: &Case, limits: &RunLimits) -> Vec<FieldError> 
                 if k > 0 {
                     let prev = &stations[k - 1];
                     let len = st.md_m - prev.md_m;
-                    let t1 = unit(prev.inclination_deg, prev.azimuth_deg);
-                    let t2 = unit(st.inclination_deg, st.azimuth_deg);
-                    let dogleg_deg = (t1[0] * t2[0] + t1[1] * t2[1] + t1[2] * t2[2])
-                        .clamp(-1.0, 1.0)
-                        .acos()
-                        .to_degrees();
+                    let dogleg_deg = crate::well::dogleg_between(prev, st).to_degrees();
                     if len > 0.0 && dogleg_deg / len * 30.0 > 30.0 {
                         c.err(
                             f.clone(),
@@ -538,11 +533,6 @@ pub fn validate_with_limits(case: &Case, limits: &RunLimits) -> Vec<FieldError> 
         check_size_and_stability(case, limits, &mut c);
     }
     c.errors
-}
-
-fn unit(inc_deg: f64, az_deg: f64) -> [f64; 3] {
-    let (i, a) = (inc_deg.to_radians(), az_deg.to_radians());
-    [i.sin() * a.cos(), i.sin() * a.sin(), i.cos()]
 }
 
 /// Checks that need the grid: the time step against the stability limit, and the run's size.
