@@ -8,6 +8,9 @@ import { toDisplay, fromDisplay, unitLabel, formatNumber } from './units.js';
 
 // ------------------------------------------------------------------ descriptions
 
+/** The largest survey file read (the solver's parseSurveyCsv refuses more than 2 MiB). */
+export const MAX_SURVEY_FILE_BYTES = 2 * 1024 * 1024;
+
 const TRAJECTORY_DEFAULTS = {
   build_and_hold: () => ({ kind: 'build_and_hold', kop_md_m: 500, build_rate_deg_per_m: 0.1, final_inclination_deg: 90, azimuth_deg: 0 }),
   survey: (c) => ({ kind: 'survey', stations: stationsFromTrajectory(c) }),
@@ -636,10 +639,36 @@ export class Editor {
     });
     const file = el('input', { type: 'file', accept: '.csv,.txt,text/csv,text/plain', 'aria-label': 'Load survey stations from a CSV file' });
     file.addEventListener('change', async () => {
-      const text = await file.files[0]?.text();
-      if (text == null) return;
-      area.value = text.trim();
-      apply(area.value);
+      const picked = file.files[0];
+      file.value = '';
+      if (!picked) return;
+      // Survey files go through the solver's own CSV reader (parseSurveyCsv): it knows header
+      // names and units, and names the row and column of a bad cell. Its size limit is checked
+      // here first, so a huge file is never read into memory.
+      if (picked.size > MAX_SURVEY_FILE_BYTES) {
+        this.localErrors.set(f.path, `${picked.name} is ${(picked.size / 1048576).toFixed(1)} MB, more than the ${MAX_SURVEY_FILE_BYTES / 1048576} MB a survey file may have`);
+        this.app.onEdit(false, f.path);
+        return;
+      }
+      const text = await picked.text();
+      if (!this.app.parseSurvey) {
+        area.value = text.trim();
+        apply(area.value);
+        this.app.onEdit(true, f.path);
+        return;
+      }
+      let stations;
+      try {
+        stations = this.app.parseSurvey(text);
+      } catch (problems) {
+        const list = Array.isArray(problems) ? problems.map((p) => p.message) : [String(problems?.message || problems)];
+        const more = list.length > 3 ? ` (and ${list.length - 3} more)` : '';
+        this.localErrors.set(f.path, `${picked.name}: ${list.slice(0, 3).join('; ')}${more}`);
+        this.app.onEdit(false, f.path);
+        return;
+      }
+      this.localErrors.delete(f.path);
+      setPath(this.case, f.path, stations);
       this.app.onEdit(true, f.path);
     });
     const label = `${f.label}: MD (${du}), inclination (°), azimuth (°) per line`;

@@ -39,6 +39,16 @@ export class SolverWorker {
    * AbortError DOMException when the signal aborts (the worker is terminated then).
    */
   run(caseObj, { signal, onProgress, fault } = {}) {
+    return this.request({ type: 'run', case: caseObj, fault }, { signal, onProgress });
+  }
+
+  /** One sliding-limit search of a case (`searchSlidingLimit`); no progress, abort terminates. */
+  limit(caseObj, settings, { signal } = {}) {
+    return this.request({ type: 'limit', case: caseObj, settings }, { signal });
+  }
+
+  /** Send one job message and settle with its result (see run for the rules). */
+  request(message, { signal, onProgress } = {}) {
     return new Promise((resolve, reject) => {
       if (signal?.aborted) {
         reject(new DOMException('The run was cancelled', 'AbortError'));
@@ -86,7 +96,79 @@ export class SolverWorker {
       worker.addEventListener('error', onError);
       worker.addEventListener('messageerror', onError);
       signal?.addEventListener('abort', onAbort, { once: true });
-      worker.postMessage({ type: 'run', id, case: caseObj, fault });
+      worker.postMessage({ ...message, id });
+    });
+  }
+}
+
+/** How many workers a study may use: the machine's cores, at least 2 and at most 8. */
+export function poolSize() {
+  const n = Number(globalThis.navigator?.hardwareConcurrency) || 2;
+  return Math.max(2, Math.min(8, Math.floor(n)));
+}
+
+/**
+ * Several solver workers for a study. `map` runs `job(worker, item, index)` for every item with
+ * at most one job per worker, calls onResult / onError as each settles (results appear as they
+ * finish; one failed item does not stop the others), and resolves when all have settled. Abort
+ * terminates every worker at once and rejects with an AbortError; the workers are re-created
+ * lazily for the next study.
+ */
+export class WorkerPool {
+  constructor(size = poolSize()) {
+    this.workers = Array.from({ length: size }, () => new SolverWorker());
+  }
+
+  get size() {
+    return this.workers.length;
+  }
+
+  terminate() {
+    for (const w of this.workers) w.terminate();
+  }
+
+  map(items, job, { signal, onResult, onError } = {}) {
+    return new Promise((resolve, reject) => {
+      if (signal?.aborted) {
+        reject(new DOMException('The study was cancelled', 'AbortError'));
+        return;
+      }
+      let next = 0;
+      let settled = 0;
+      let stopped = false;
+      const finish = () => {
+        stopped = true;
+        signal?.removeEventListener('abort', onAbort);
+        resolve();
+      };
+      const onAbort = () => {
+        stopped = true;
+        this.terminate();
+        reject(new DOMException('The study was cancelled', 'AbortError'));
+      };
+      signal?.addEventListener('abort', onAbort, { once: true });
+      const safely = (fn, ...args) => {
+        try {
+          fn?.(...args);
+        } catch (e) {
+          console.error('SlideLab study callback failed:', e);
+        }
+      };
+      const take = (worker) => {
+        if (stopped || next >= items.length) return;
+        const i = next++;
+        Promise.resolve()
+          .then(() => job(worker, items[i], i))
+          .then((v) => !stopped && safely(onResult, i, v), (e) => !stopped && e?.name !== 'AbortError' && safely(onError, i, e))
+          .finally(() => {
+            if (stopped) return;
+            settled++;
+            if (settled === items.length) finish();
+            else take(worker);
+          });
+      };
+      if (items.length === 0) finish();
+      for (const w of this.workers) take(w);
     });
   }
 }

@@ -14,12 +14,14 @@ import { embedSnippet, fullPageUrl } from './embed.js';
 import { timeSeriesCsv, alongStringCsv, download, fileStem } from './exporter.js';
 import { withUnit, formatReadout, toDisplay, unitLabel } from './units.js';
 import { renderMarkdown } from './markdown.js';
+import { Studies } from './studies.js';
 
 const $ = (id) => document.getElementById(id);
 const params = new URLSearchParams(location.search);
 const EMBED = params.get('embed') === '1';
 const EMBED_CHARTS = (params.get('charts') || 'hook,friction').split(',').map((s) => s.trim()).filter((id) => CHART_SPECS[id]);
-// Test hook: ?fault=throw makes the solver worker throw part-way through the first run.
+// Test hooks: ?fault=throw makes the solver worker throw part-way through the first run;
+// ?fault=panic makes the wasm inside it panic (a real trap, through the debugPanic export).
 let pendingFault = params.get('fault');
 
 const CHART_TITLES = {
@@ -67,6 +69,7 @@ const state = {
 };
 const workers = [new SolverWorker(), new SolverWorker()];
 let editor;
+let studies;
 
 // ------------------------------------------------------------------ small helpers
 
@@ -118,6 +121,7 @@ function validateNow() {
   }
   editor?.showErrors(state.errors);
   updateRunButton();
+  studies?.updateButtons();
 }
 const validateSoon = debounce(validateNow, 120);
 
@@ -246,6 +250,7 @@ async function runCase() {
     state.probe = Math.min(state.probe, Math.max(0, withRun.probes.length - 1));
     state.snapshot = Math.min(state.snapshot, Math.max(0, withRun.snapshots.length - 1));
     renderResults();
+    studies?.drawBuckling();
     const ms = performance.now() - t0;
     setStatus(`Done in ${(ms / 1000).toFixed(2)} s · friction reduction ${(summary.friction_reduction * 100).toFixed(1)} %`);
     document.body.dataset.runState = 'done';
@@ -536,7 +541,7 @@ async function loadModelDoc() {
 }
 
 function setupTabs() {
-  const tabs = [['tab-calc', 'view-calc'], ['tab-model', 'view-model']];
+  const tabs = [['tab-calc', 'view-calc'], ['tab-studies', 'view-studies'], ['tab-model', 'view-model']];
   for (const [tab, view] of tabs) {
     $(tab).addEventListener('click', () => {
       for (const [t, v] of tabs) {
@@ -544,6 +549,7 @@ function setupTabs() {
         $(v).hidden = t !== tab;
       }
       if (view === 'view-calc') drawCharts();
+      else if (view === 'view-studies') studies?.shown();
       else loadModelDoc();
     });
   }
@@ -571,6 +577,7 @@ async function main() {
     getCase: () => state.case,
     getSystem: () => state.system,
     onEdit,
+    parseSurvey: (text) => sl.parseSurveyCsv(text),
   });
   buildChartFrames();
 
@@ -614,6 +621,7 @@ async function main() {
       editor.render();
       validateNow();
       if (state.results) renderResults();
+      studies?.render();
     });
   }
   $('probe').addEventListener('change', () => {
@@ -640,15 +648,26 @@ async function main() {
   let resizeTimer;
   window.addEventListener('resize', () => {
     clearTimeout(resizeTimer);
-    resizeTimer = setTimeout(drawCharts, 150);
+    resizeTimer = setTimeout(() => {
+      drawCharts();
+      if (!$('view-studies').hidden) studies?.shown();
+    }, 150);
   });
   if (!EMBED) {
+    studies = new Studies({
+      sl,
+      getCase: () => state.case,
+      getSystem: () => state.system,
+      getResults: () => state.results,
+      runBlockReason,
+    });
     setupTabs();
     setupExport();
     writeUrlSoon();
   }
   // Read-only view of the current case for tests and the browser console.
-  window.slidelab = { case: () => JSON.parse(JSON.stringify(state.case)), state };
+  // validateNow runs the (otherwise debounced) validation at once, for quick input tests.
+  window.slidelab = { case: () => JSON.parse(JSON.stringify(state.case)), state, validateNow, studies };
   setStatus('Ready.');
   if (!runBlockReason()) runCase();
   else setStatus('Fix the marked inputs, then press Run.');

@@ -24,6 +24,8 @@ export const KINDS = {
   hook_speed: { si: ['m/h', 3600], oilfield: ['ft/h', 3600 / FT] },
   velocity: { si: ['m/s', 1], oilfield: ['ft/s', 1 / FT] },
   flow_rate: { si: ['L/s', 1e3], oilfield: ['gpm', 60 / GAL] },
+  pressure: { si: ['MPa', 1e-6], oilfield: ['psi', 1 / (LBF / (IN * IN))] },
+  stress: { si: ['MPa', 1e-6], oilfield: ['ksi', 1 / (1e3 * LBF / (IN * IN))] },
   modulus: { si: ['GPa', 1e-9], oilfield: ['Mpsi', 1 / (1e6 * LBF / (IN * IN))] },
   build_rate: { si: ['°/30 m', 30], oilfield: ['°/100 ft', 100 * FT] },
   angle: { si: ['°', 1], oilfield: ['°', 1] },

@@ -2,12 +2,14 @@
 // runs one case at a time with Run.advance in chunks, posts progress, and transfers the
 // result's Float64Arrays back without copying.
 //
-// Messages in:  {type: 'run', id, case, fault?}
+// Messages in:  {type: 'run', id, case, fault?}   fault: 'throw' (a JS error) or 'panic' (a real
+//                                                  wasm trap through debugPanic), for tests
+//               {type: 'limit', id, case, settings} one sliding-limit search (blocks until done)
 // Messages out: {type: 'progress', id, fraction, stepsDone, totalSteps, elapsedMs}
 //               {type: 'result', id, result, elapsedMs}
 //               {type: 'error', id, kind: 'invalid'|'diverged'|'crash'|'fault', message, fields?}
 // Cancel is not a message: the page terminates this worker and starts a fresh one.
-import init, { Run } from './pkg/slidelab.js';
+import init, { Run, searchSlidingLimit, debugPanic } from './pkg/slidelab.js';
 
 const ready = init();
 const CHUNK_TARGET_MS = 40;
@@ -65,6 +67,7 @@ async function runCase(msg) {
         e.slidelabFault = true;
         throw e;
       }
+      if (msg.fault === 'panic' && fraction >= 0.1) debugPanic(); // traps: RuntimeError: unreachable
       if (!done) {
         self.postMessage({ type: 'progress', id, fraction, stepsDone, totalSteps: total, elapsedMs: performance.now() - t0 });
       }
@@ -83,7 +86,19 @@ async function runCase(msg) {
   }
 }
 
+async function searchLimit(msg) {
+  const t0 = performance.now();
+  try {
+    await ready;
+    const result = searchSlidingLimit(msg.case, msg.settings);
+    self.postMessage({ type: 'result', id: msg.id, result, elapsedMs: performance.now() - t0 });
+  } catch (err) {
+    self.postMessage({ type: 'error', id: msg.id, ...describeError(err) });
+  }
+}
+
 self.onmessage = (event) => {
   const msg = event.data;
   if (msg && msg.type === 'run') runCase(msg);
+  else if (msg && msg.type === 'limit') searchLimit(msg);
 };
