@@ -43,3 +43,39 @@ test('benchmark: wasm size, navigation to drawn charts, Run to results', async (
   assert.deepEqual(page.errors, []);
   await page.close();
 });
+
+test('benchmark: a 10-point amplitude sweep and the sliding-limit search of the paper case in the page', async (t) => {
+  const page = await b.newPage();
+  await page.goto(b.url);
+  await waitForRun(page, 'done');
+  await page.click('#tab-studies');
+  await page.waitForFunction(() => !document.getElementById('sweep-run').disabled);
+  const workers = await page.evaluate(() => window.slidelab.studies.pool.size);
+  const study = async (button) => {
+    const t0 = Date.now();
+    await page.click(button);
+    await page.waitForFunction(() => document.body.dataset.studyState && document.body.dataset.studyState !== 'running', null, { timeout: 300000 });
+    const ms = Date.now() - t0;
+    assert.equal(await page.evaluate(() => document.body.dataset.studyState), 'done', await page.textContent('#study-status'));
+    return ms;
+  };
+  await page.fill('#study-p0-start', '5');
+  await page.fill('#study-p0-stop', '50');
+  await page.fill('#study-p0-count', '10');
+  const sweepMs = await study('#sweep-run');
+  const limitMs = await study('#limit-run');
+  const runs = await page.evaluate(() => {
+    const L = window.slidelab.studies.limit;
+    return [L.with.evaluations, L.without.evaluations];
+  });
+  const lines = [
+    `10-point amplitude sweep of the paper case (11 runs, ${workers} workers): ${sweepMs} ms to the drawn charts (target 3000 ms)`,
+    `sliding-limit search of the paper case, with and without oscillators in two workers (${runs[0]} + ${runs[1]} runs): ${limitMs} ms (target 5000 ms)`,
+  ];
+  for (const l of lines) {
+    t.diagnostic(l);
+    console.log(`bench: ${l}`);
+  }
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
