@@ -8,6 +8,12 @@ import { toDisplay, fromDisplay, unitLabel, formatNumber } from './units.js';
 
 // ------------------------------------------------------------------ descriptions
 
+/**
+ * No input of a case is larger than this in SI (the largest, Young's modulus, is about 2e11 Pa):
+ * a bigger number is a typing slip (1e300), refused here before it reaches the solver.
+ */
+export const MAX_PHYSICAL_SI = 1e13;
+
 /** The largest survey file read (the solver's parseSurveyCsv refuses more than 2 MiB). */
 export const MAX_SURVEY_FILE_BYTES = 2 * 1024 * 1024;
 
@@ -387,8 +393,14 @@ export class Editor {
           this.app.onEdit(false, path);
           return;
         }
+        const si = fromDisplay(kind, this.system, x);
+        if (Math.abs(si) > MAX_PHYSICAL_SI) {
+          this.localErrors.set(path, `${input.value} is too large to be a value of this input`);
+          this.app.onEdit(false, path);
+          return;
+        }
         this.localErrors.delete(path);
-        setPath(this.case, path, fromDisplay(kind, this.system, x));
+        setPath(this.case, path, si);
       }
       this.app.onEdit(false, path);
     });

@@ -67,6 +67,35 @@ test('damaged, unknown and oversized links are refused with a message', async ()
   assert.equal(await decodeFragment(''), null);
 });
 
+test('a deflate bomb at the link length cap is refused before it is inflated in full', async () => {
+  // 100 MB of zeros compress to a link under the length cap; count what the decoder produces.
+  const bomb = zlib.deflateRawSync(Buffer.alloc(100_000_000), { level: 9 }).toString('base64url');
+  assert.ok(bomb.length < 200_000, `bomb link is ${bomb.length} characters`);
+  const Original = globalThis.DecompressionStream;
+  let produced = 0;
+  globalThis.DecompressionStream = class {
+    constructor(format) {
+      const inner = new Original(format);
+      this.writable = inner.writable;
+      this.readable = inner.readable.pipeThrough(new TransformStream({
+        transform(chunk, controller) {
+          produced += chunk.length;
+          controller.enqueue(chunk);
+        },
+      }));
+    }
+  };
+  try {
+    const t0 = performance.now();
+    await assert.rejects(decodeFragment('#v1:' + bomb), (e) => e instanceof LinkError && /expands to more than 1000 kB/.test(e.message));
+    console.log(`bomb: ${bomb.length}-character link expanding to 100 MB refused after ${produced} bytes in ${(performance.now() - t0).toFixed(0)} ms`);
+  } finally {
+    globalThis.DecompressionStream = Original;
+  }
+  assert.ok(produced > MAX_JSON_BYTES, 'the decoder stopped before the cap');
+  assert.ok(produced < 4 * MAX_JSON_BYTES, `the decoder inflated ${produced} bytes before refusing`);
+});
+
 test('the embed snippet is an iframe of the embed URL with the case, attributes escaped', () => {
   const s = embedSnippet({ pageUrl: 'https://example.org/slidelab/?fault=x#old', fragment: '#v1:abc', charts: ['hook', 'friction'], title: 'Case "A" <b>' });
   assert.equal(
