@@ -46,7 +46,7 @@ async function settledHash(page) {
 
 test('every chart of the paper case is drawn, and hover reads values', async () => {
   const page = await freshPage();
-  const ids = await page.$$eval('figure.chart', (figs) => figs.filter((f) => !f.hidden).map((f) => f.dataset.chart));
+  const ids = await page.$$eval('#charts figure.chart', (figs) => figs.filter((f) => !f.hidden).map((f) => f.dataset.chart));
   assert.deepEqual(ids.sort(), ['axial', 'contact', 'displacement', 'friction', 'hook', 'probefriction', 'section', 'velocity']);
   for (const id of ids) {
     const n = await inkedPixels(page, `#chart-${id}`);
@@ -243,7 +243,7 @@ test('embed mode shows only the chosen charts and works in an iframe on another 
 
   const embedUrl = `${b.url}?embed=1&charts=hook,friction${hash}`;
   const direct = await freshPage(embedUrl);
-  const shown = await direct.$$eval('figure.chart', (f) => f.filter((x) => !x.hidden && x.offsetParent).map((x) => x.dataset.chart));
+  const shown = await direct.$$eval('#charts figure.chart', (f) => f.filter((x) => !x.hidden && x.offsetParent).map((x) => x.dataset.chart));
   assert.deepEqual(shown, ['hook', 'friction']);
   assert.equal(await direct.isVisible('.editor-pane'), false);
   assert.equal(await direct.isVisible('#open-full'), true);
