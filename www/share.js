@@ -13,6 +13,9 @@
 
 export const MAX_LINK_CHARS = 200_000;
 export const MAX_JSON_BYTES = 1_000_000;
+/** Deepest nesting of a link's JSON: a case nests about 6 deep; much deeper would overflow the
+ *  stack of the recursive diff/patch (a 1 kB link can nest 100,000 deep). */
+export const MAX_JSON_DEPTH = 64;
 
 export class LinkError extends Error {
   constructor(message) {
@@ -22,6 +25,18 @@ export class LinkError extends Error {
 }
 
 const isObj = (v) => v !== null && typeof v === 'object' && !Array.isArray(v);
+
+/** True when a parsed JSON value nests deeper than `max` (checked without recursion). */
+export function nestsDeeperThan(value, max) {
+  const stack = [[value, 1]];
+  while (stack.length) {
+    const [v, depth] = stack.pop();
+    if (v === null || typeof v !== 'object') continue;
+    if (depth > max) return true;
+    for (const x of Object.values(v)) stack.push([x, depth + 1]);
+  }
+  return false;
+}
 
 function equal(a, b) {
   if (a === b) return true;
@@ -54,7 +69,9 @@ export function patch(base, d) {
   const out = structuredClone(base);
   for (const [k, v] of Object.entries(d)) {
     if (v === null) delete out[k];
-    else out[k] = Object.hasOwn(base, k) ? patch(base[k], v) : structuredClone(v);
+    // defineProperty, not assignment: a "__proto__" key from a link stays a plain (unknown) key
+    // for the case reader to refuse, instead of replacing the object's prototype.
+    else Object.defineProperty(out, k, { value: Object.hasOwn(base, k) ? patch(base[k], v) : structuredClone(v), enumerable: true, writable: true, configurable: true });
   }
   return out;
 }
@@ -143,6 +160,7 @@ const DECODERS = {
       throw new LinkError('the link is damaged (its contents are not JSON)');
     }
     if (!isObj(payload) || typeof payload.p !== 'string') throw new LinkError('the link does not hold a SlideLab case');
+    if (nestsDeeperThan(payload, MAX_JSON_DEPTH)) throw new LinkError(`the link nests deeper than ${MAX_JSON_DEPTH} levels; it is not a SlideLab case`);
     if (payload.d !== undefined && !isObj(payload.d)) throw new LinkError('the link does not hold a SlideLab case');
     return { presetId: payload.p, delta: payload.d, presetFingerprint: typeof payload.h === 'string' ? payload.h : null };
   },

@@ -65,6 +65,11 @@ test('damaged, unknown and oversized links are refused with a message', async ()
   const notCase = zlib.deflateRawSync(Buffer.from('[1,2]')).toString('base64url');
   await assert.rejects(decodeFragment('#v1:' + notCase), /does not hold a SlideLab case/);
   assert.equal(await decodeFragment(''), null);
+  // Found by scripts/fuzz-links.mjs: a 1 kB link nesting 100,000 deep overflowed the stack of
+  // patch() with a RangeError; it is now refused while decoding.
+  const deep = zlib.deflateRawSync(Buffer.from(`{"p":"paper","d":{"well":${'{"a":'.repeat(100_000)}1${'}'.repeat(100_000)}}}`)).toString('base64url');
+  assert.ok(deep.length < 2000);
+  await assert.rejects(decodeFragment('#v1:' + deep), (e) => e instanceof LinkError && /nests deeper than 64 levels/.test(e.message));
 });
 
 test('a deflate bomb at the link length cap is refused before it is inflated in full', async () => {
@@ -130,4 +135,14 @@ test('CSV columns and case paths', () => {
   assert.equal(getPath(o, 'oscillators[0].md_m'), 900);
   setPath(o, 'numerics.analysis_start_s', undefined);
   assert.equal('analysis_start_s' in o.numerics, false);
+});
+
+test('a "__proto__" key in a link stays a plain key and does not replace the prototype', () => {
+  const d = JSON.parse('{"well": {"__proto__": {"polluted": true}}, "__proto__": {"x": 1}}');
+  const out = patch(base, d);
+  assert.equal(Object.getPrototypeOf(out), Object.prototype);
+  assert.equal(Object.getPrototypeOf(out.well), Object.prototype);
+  assert.deepEqual(Object.keys(out.well), ['td_md_m', 'trajectory', '__proto__']);
+  assert.equal(out.well.polluted, undefined);
+  assert.equal({}.polluted, undefined);
 });
