@@ -456,7 +456,12 @@ export class Studies {
       document.body.dataset.studyState = 'invalid';
       return;
     }
-    const dims = this.params.filter((p) => p.id !== 'none').map((p) => ({ ...SWEEP_PARAMS[p.id], id: p.id }));
+    // Form names as the page offers them (the study's own labels do not tell duties apart).
+    const dims = this.params.filter((p) => p.id !== 'none').map((p) => ({
+      ...SWEEP_PARAMS[p.id],
+      id: p.id,
+      formLabels: p.forms ? [...p.forms].map((f) => `${FORMS[f].label}, ${formatReadout(p.frequency)} Hz`) : null,
+    }));
     // Each point needs its twin without oscillators; equal cases (the twins of an amplitude
     // sweep, or a point that has no oscillators) run once.
     const runs = [];
@@ -544,7 +549,7 @@ export class Studies {
       const tr = el('tr', { 'data-done': p.row ? 'true' : p.error ? 'error' : 'false' });
       const labels = String(p.label).split(/\s*[×,;]\s*/);
       s.dims.forEach((d, k) => {
-        const text = d.type === 'forms' ? (labels[k] ?? String(p.coordinates[k])) : formatReadout(this.coordShown(d, p.coordinates[k]), 5);
+        const text = d.type === 'forms' ? (d.formLabels?.[p.coordinates[k]] ?? labels[k] ?? String(p.coordinates[k])) : formatReadout(this.coordShown(d, p.coordinates[k]), 5);
         tr.append(el('td', { text }));
       });
       for (const o of OUTPUTS) {
@@ -575,7 +580,7 @@ export class Studies {
     const sys = this.system;
     const pts = done.map((p) => ({ x: this.coordShown(d, p.coordinates[0]), row: p.row })).sort((a, b) => a.x - b.x);
     const xs = new Float64Array(pts.map((p) => p.x));
-    const xName = d.type === 'forms' ? `waveform (${done.length ? [...new Set(done.sort((a, b) => a.coordinates[0] - b.coordinates[0]).map((p) => `${formatReadout(p.coordinates[0])} = ${p.label}`))].join(', ') : 'index'})` : withUnits(d.label, d.kind, sys);
+    const xName = d.type === 'forms' ? `waveform (${d.formLabels.map((l, i) => `${i} = ${l}`).join('; ')})` : withUnits(d.label, d.kind, sys);
     for (const o of OUTPUTS) {
       const canvas = this.canvasIn(box, `sweep-${o.key}`, `${o.label} against ${d.label}`);
       fitCanvas(canvas);
