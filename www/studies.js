@@ -123,6 +123,9 @@ export class Studies {
     this.$('sweep-run').addEventListener('click', () => this.runSweep());
     this.$('sweep-csv').addEventListener('click', () => this.exportSweep());
     this.$('limit-run').addEventListener('click', () => this.runLimit());
+    const save = (obj, what) => download(new Blob([JSON.stringify(obj, null, 2) + '\n'], { type: 'application/json' }), `${fileStem(obj.case.name)}-${what}.json`);
+    this.$('sweep-save').addEventListener('click', () => save(this.studyFile(), 'study'));
+    this.$('design-save').addEventListener('click', () => save(this.designFile(), 'design'));
     this.$('design-run').addEventListener('click', () => this.runDesign());
     this.$('sweep-heat-output').addEventListener('change', (ev) => {
       this.heatOutput = ev.target.value;

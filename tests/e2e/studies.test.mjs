@@ -71,6 +71,11 @@ test('a 3-point amplitude sweep runs in the pool, draws every output and exports
   assert.match(csv[0], /^oscillators\[\*\]\.amplitude_n,label,mean_hook_load_n,/);
   assert.equal(csv.length, 4);
   assert.equal(Number(csv[1].split(',')[0]), 10000);
+  // The same study as a file for `slidelab sweep`.
+  const [sf] = await Promise.all([page.waitForEvent('download'), page.click('#sweep-save')]);
+  const study = JSON.parse(fs.readFileSync(await sf.path(), 'utf8'));
+  assert.deepEqual(study.parameters, [{ kind: 'field', path: 'oscillators[*].amplitude_n', values: [10000, 30000, 50000] }]);
+  assert.equal(study.case.numerics.duration_s, 4);
   assert.deepEqual(page.errors, []);
   await page.close();
 });
