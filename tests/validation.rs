@@ -134,3 +134,27 @@ fn the_page_refuses_runs_that_would_keep_a_tab_busy_for_long() {
     assert!(e.message.contains("6e8"), "{}", e.message);
     assert_eq!(validate_with_limits(&paper_case(), &PAGE_LIMITS), vec![]);
 }
+
+#[test]
+fn values_the_model_would_silently_ignore_are_refused() {
+    let mut c = paper_case();
+    c.operation.wob = WobSchedule::Constant { force_n: -10e3 };
+    c.string[0].length_m = -5.0;
+    c.oscillators[0].start_time_s = 45.0;
+    c.numerics.record_interval_s = 31.0;
+    let errors = validate(&c);
+    for field in [
+        "operation.wob.force_n",
+        "string[0].length_m",
+        "oscillators[0].start_time_s",
+        "numerics.record_interval_s",
+    ] {
+        assert!(
+            fields(&errors).contains(&field),
+            "{field} missing: {errors:?}"
+        );
+    }
+    assert!(find(&errors, "oscillators[0].start_time_s")
+        .message
+        .contains("never work"));
+}

@@ -306,7 +306,9 @@ pub fn validate_with_limits(case: &Case, limits: &RunLimits) -> Vec<FieldError> 
             c.positive(&format!("{f}.length_m"), s.length_m, "m");
             below_top_m += s.length_m;
         } else {
-            c.finite(&format!("{f}.length_m"), s.length_m);
+            // The top section fills to surface; its length is not used, but a negative one is
+            // still a mistake worth saying.
+            c.non_negative(&format!("{f}.length_m"), s.length_m, "m");
         }
         let steel_area = s.linear_mass_kg_per_m / s.density_kg_m3;
         let od_area = std::f64::consts::PI / 4.0 * s.outer_diameter_m.powi(2);
@@ -421,7 +423,7 @@ pub fn validate_with_limits(case: &Case, limits: &RunLimits) -> Vec<FieldError> 
     }
     match &case.operation.wob {
         WobSchedule::Constant { force_n } => {
-            c.range("operation.wob.force_n", *force_n, -1e6, 1e6, "N")
+            c.range("operation.wob.force_n", *force_n, 0.0, 1e6, "N")
         }
         WobSchedule::Table { time_s, force_n } => {
             c.table("operation.wob", time_s, force_n, "time_s", "force_n")
@@ -446,6 +448,15 @@ pub fn validate_with_limits(case: &Case, limits: &RunLimits) -> Vec<FieldError> 
             "Hz",
         );
         c.non_negative(&format!("{f}.start_time_s"), o.start_time_s, "s");
+        if o.start_time_s.is_finite() && o.start_time_s >= case.numerics.duration_s {
+            c.err(
+                format!("{f}.start_time_s"),
+                format!(
+                    "{} s is after the end of the run ({} s): the tool would never work",
+                    o.start_time_s, case.numerics.duration_s
+                ),
+            );
+        }
         match &o.waveform {
             Waveform::HalfSinePulse { duty } => {
                 c.range(&format!("{f}.waveform.duty"), *duty, 0.01, 1.0, "")
@@ -501,6 +512,15 @@ pub fn validate_with_limits(case: &Case, limits: &RunLimits) -> Vec<FieldError> 
     }
     c.range("numerics.dt_safety", n.dt_safety, 0.05, 1.0, "");
     c.positive("numerics.record_interval_s", n.record_interval_s, "s");
+    if n.record_interval_s.is_finite()
+        && n.duration_s.is_finite()
+        && n.record_interval_s > n.duration_s
+    {
+        c.err(
+            "numerics.record_interval_s",
+            format!("must be shorter than the run ({} s)", n.duration_s),
+        );
+    }
     let (w0, w1) = case.analysis_window_s();
     if let Some(s) = n.analysis_start_s {
         c.range("numerics.analysis_start_s", s, 0.0, n.duration_s, "s");
