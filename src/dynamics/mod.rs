@@ -645,13 +645,26 @@ fn sweep<L: TransitionLaw, const ACCUMULATE: bool, const PLANAR: bool>(law: L, s
         let v_new = keep[i] * vi + gain[i] * force;
         v[i] = v_new;
         u[i] += dt * v_new;
-        if ACCUMULATE {
+    }
+    // The window sums in a second, simpler pass over the same nodes: folded into the loop
+    // above they keep it from vectorising, which made window steps about three times dearer.
+    if ACCUMULATE {
+        for i in 0..len {
+            let tn = 0.5 * (above[i] + below[i]);
+            let b = lat[i] - tn * build[i];
+            let normal = if PLANAR {
+                b.abs()
+            } else {
+                let a = tn * walk[i];
+                (a * a + b * b).sqrt()
+            };
+            let f = fr[i];
             fsum[i] += f;
             nsum[i] += normal;
             asum[i] += tn;
             amin[i] = amin[i].min(tn);
             amax[i] = amax[i].max(tn);
-            work[i] += f * v_new * dt;
+            work[i] += f * v[i] * dt;
         }
     }
 }
