@@ -15,19 +15,10 @@ fn preset_then_run_from_stdin_prints_the_summary() {
     // A shorter run keeps the test quick; the contract is the same.
     case["numerics"]["duration_s"] = serde_json::json!(4.0);
     let dir = std::env::temp_dir().join(format!("slidelab-cli-{}", std::process::id()));
-    let mut child = slidelab()
-        .args(["run", "-", "--out", dir.to_str().unwrap()])
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(case.to_string().as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
+    let out = run_with_stdin(
+        &["run", "-", "--out", dir.to_str().unwrap()],
+        &case.to_string(),
+    );
     assert!(out.status.success());
     let s: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     for key in [
@@ -57,20 +48,7 @@ fn an_invalid_case_exits_2_with_its_problems_on_stderr() {
     let mut case: serde_json::Value = serde_json::from_slice(&preset.stdout).unwrap();
     case["string"][0]["length_m"] = serde_json::json!(-10.0);
     case["string"][0]["inner_diameter_m"] = serde_json::json!(0.5);
-    let mut child = slidelab()
-        .args(["run", "-"])
-        .stdin(Stdio::piped())
-        .stderr(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(case.to_string().as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
+    let out = run_with_stdin(&["run", "-"], &case.to_string());
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("string[0].inner_diameter_m"), "{err}");
@@ -79,24 +57,12 @@ fn an_invalid_case_exits_2_with_its_problems_on_stderr() {
 
 #[test]
 fn garbage_input_is_a_message_not_a_crash() {
-    let mut child = slidelab()
-        .args(["run", "-"])
-        .stdin(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(b"\x00\xffnot a case")
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
+    let out = run_with_stdin(&["run", "-"], b"\x00\xffnot a case");
     assert_eq!(out.status.code(), Some(2));
     assert!(!out.stderr.is_empty());
 }
 
-fn run_with_stdin(args: &[&str], input: &str) -> std::process::Output {
+fn run_with_stdin(args: &[&str], input: impl AsRef<[u8]>) -> std::process::Output {
     let mut child = slidelab()
         .args(args)
         .stdin(Stdio::piped())
@@ -108,7 +74,7 @@ fn run_with_stdin(args: &[&str], input: &str) -> std::process::Output {
         .stdin
         .take()
         .unwrap()
-        .write_all(input.as_bytes())
+        .write_all(input.as_ref())
         .unwrap();
     child.wait_with_output().unwrap()
 }

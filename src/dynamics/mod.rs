@@ -607,6 +607,21 @@ unsafe fn sweep_avx2<L: TransitionLaw, const ACCUMULATE: bool, const PLANAR: boo
     sweep::<L, ACCUMULATE, PLANAR>(law, s)
 }
 
+/// `string::normal_force`, with the square root left out where the well has no walk.
+#[inline(always)]
+fn contact_force<const PLANAR: bool>(
+    lateral_weight_n: f64,
+    build: f64,
+    walk: f64,
+    tension_n: f64,
+) -> f64 {
+    if PLANAR {
+        (lateral_weight_n - tension_n * build).abs()
+    } else {
+        crate::string::normal_force(lateral_weight_n, build, walk, tension_n)
+    }
+}
+
 /// The inner loop: contact force from the node's axial force, μ(v), the Iwan element clipped
 /// to ±μN, then the leapfrog update. Branch-free so that it vectorises; no floating-point
 /// contraction, so every instruction set gives the same bits.
@@ -630,13 +645,7 @@ fn sweep<L: TransitionLaw, const ACCUMULATE: bool, const PLANAR: bool>(law: L, s
     let dt = s.dt;
     for i in 0..len {
         let tn = 0.5 * (above[i] + below[i]);
-        let b = lat[i] - tn * build[i];
-        let normal = if PLANAR {
-            b.abs()
-        } else {
-            let a = tn * walk[i];
-            (a * a + b * b).sqrt()
-        };
+        let normal = contact_force::<PLANAR>(lat[i], build[i], walk[i], tn);
         let vi = v[i];
         let fs = law.mu(mu_s[i], mu_d[i], vi.abs()) * normal;
         let f = (fr[i] + kpn[i] * normal * vi).max(-fs).min(fs);
@@ -651,13 +660,7 @@ fn sweep<L: TransitionLaw, const ACCUMULATE: bool, const PLANAR: bool>(law: L, s
     if ACCUMULATE {
         for i in 0..len {
             let tn = 0.5 * (above[i] + below[i]);
-            let b = lat[i] - tn * build[i];
-            let normal = if PLANAR {
-                b.abs()
-            } else {
-                let a = tn * walk[i];
-                (a * a + b * b).sqrt()
-            };
+            let normal = contact_force::<PLANAR>(lat[i], build[i], walk[i], tn);
             let f = fr[i];
             fsum[i] += f;
             nsum[i] += normal;
