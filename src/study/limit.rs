@@ -163,8 +163,9 @@ pub struct Search {
     pub evaluations: usize,
 }
 
-/// Bracket the limit with growing steps, then close in with the Illinois variant of regula
-/// falsi on the margin (nearly linear in depth), falling back to bisection when a side stalls.
+/// Bracket the limit (a first step of 500 m, then aimed where the margin extrapolates to zero),
+/// then close in with the Illinois variant of regula falsi on the margin, which is nearly
+/// linear in depth, with a bisection after any step that does not halve the bracket.
 pub fn search(case: &Case, settings: &LimitSettings) -> Result<Search, String> {
     let base = case.well.td_md_m;
     let bottom_sections: f64 = case.string[..case.string.len() - 1]
@@ -196,8 +197,16 @@ pub fn search(case: &Case, settings: &LimitSettings) -> Result<Search, String> {
             let e = eval(next)?;
             match e.failure {
                 None => {
+                    // The margin is nearly linear in depth: aim the next step just past
+                    // where the last two points say it crosses zero (at most 8 steps on).
+                    let slope = (e.margin_n - lo.1) / (next - lo.0);
                     lo = (next, e.margin_n);
-                    step *= 2.0;
+                    step = if slope < 0.0 {
+                        (-e.margin_n / slope + settings.tolerance_m)
+                            .clamp(settings.tolerance_m, 8.0 * step)
+                    } else {
+                        2.0 * step
+                    };
                 }
                 Some(f) => {
                     hi = (next, e.margin_n);
@@ -225,9 +234,15 @@ pub fn search(case: &Case, settings: &LimitSettings) -> Result<Search, String> {
                     break;
                 }
                 Some(f) => {
+                    let slope = (hi.1 - e.margin_n) / (hi.0 - next);
                     hi = (next, e.margin_n);
                     hi_failure = f;
-                    step *= 2.0;
+                    step = if slope < 0.0 {
+                        (e.margin_n / slope + settings.tolerance_m)
+                            .clamp(settings.tolerance_m, 8.0 * step)
+                    } else {
+                        2.0 * step
+                    };
                 }
             }
         }
@@ -258,13 +273,9 @@ pub fn search(case: &Case, settings: &LimitSettings) -> Result<Search, String> {
                 hi_weight = 1.0;
             }
         }
-        // A secant step that landed right next to one end: probe the other side of it.
-        if hi.0 - lo.0 > tol && hi.0 - lo.0 > 0.75 * width {
-            let mid = if x - lo.0 < hi.0 - x {
-                (lo.0 + tol).min(hi.0 - 0.25 * tol)
-            } else {
-                (hi.0 - tol).max(lo.0 + 0.25 * tol)
-            };
+        // Safeguard: a secant step that did not halve the bracket is followed by a bisection.
+        if hi.0 - lo.0 > tol && hi.0 - lo.0 > 0.5 * width {
+            let mid = 0.5 * (lo.0 + hi.0);
             let e = eval(mid)?;
             match e.failure {
                 None => lo = (mid, e.margin_n),
