@@ -17,7 +17,8 @@ pub struct Parabolic {
 impl TransitionLaw for Parabolic {
     #[inline(always)]
     fn mu(self, mu_static: f64, mu_dynamic: f64, speed_m_s: f64) -> f64 {
-        let r = 1.0 - (speed_m_s * self.inv_critical_velocity).min(1.0);
+        let x = speed_m_s * self.inv_critical_velocity;
+        let r = if x < 1.0 { 1.0 - x } else { 0.0 };
         mu_dynamic + (mu_static - mu_dynamic) * r * r
     }
 }

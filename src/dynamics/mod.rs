@@ -607,6 +607,19 @@ unsafe fn sweep_avx2<L: TransitionLaw, const ACCUMULATE: bool, const PLANAR: boo
     sweep::<L, ACCUMULATE, PLANAR>(law, s)
 }
 
+/// x clipped to ±limit (limit ≥ 0). Comparisons and selects rather than f64::min/max: the
+/// NaN and signed-zero rules of those cost several instructions each in WebAssembly, and a
+/// NaN here stops the run anyway.
+#[inline(always)]
+fn clip(x: f64, limit: f64) -> f64 {
+    let lower = if x < -limit { -limit } else { x };
+    if lower > limit {
+        limit
+    } else {
+        lower
+    }
+}
+
 /// `string::normal_force`, with the square root left out where the well has no walk.
 #[inline(always)]
 fn contact_force<const PLANAR: bool>(
@@ -648,7 +661,7 @@ fn sweep<L: TransitionLaw, const ACCUMULATE: bool, const PLANAR: bool>(law: L, s
         let normal = contact_force::<PLANAR>(lat[i], build[i], walk[i], tn);
         let vi = v[i];
         let fs = law.mu(mu_s[i], mu_d[i], vi.abs()) * normal;
-        let f = (fr[i] + kpn[i] * normal * vi).max(-fs).min(fs);
+        let f = clip(fr[i] + kpn[i] * normal * vi, fs);
         fr[i] = f;
         let force = below[i] - above[i] + steady[i] - f;
         let v_new = keep[i] * vi + gain[i] * force;
@@ -665,8 +678,8 @@ fn sweep<L: TransitionLaw, const ACCUMULATE: bool, const PLANAR: bool>(law: L, s
             fsum[i] += f;
             nsum[i] += normal;
             asum[i] += tn;
-            amin[i] = amin[i].min(tn);
-            amax[i] = amax[i].max(tn);
+            amin[i] = if tn < amin[i] { tn } else { amin[i] };
+            amax[i] = if tn > amax[i] { tn } else { amax[i] };
             work[i] += f * v[i] * dt;
         }
     }
