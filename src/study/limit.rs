@@ -167,22 +167,68 @@ pub struct Search {
 /// then close in with the Illinois variant of regula falsi on the margin, which is nearly
 /// linear in depth, with a bisection after any step that does not halve the bracket.
 pub fn search(case: &Case, settings: &LimitSettings) -> Result<Search, String> {
+    // First on a grid twice as coarse in space and time (a quarter of the work; halving the
+    // grid moves the paper case's mean hook load by 1e-5), to a bracket eight tolerances wide;
+    // then on the case's own grid from there.
+    let coarse_case = coarser(case);
+    let coarse_settings = LimitSettings {
+        tolerance_m: (8.0 * settings.tolerance_m).max(50.0),
+        ..settings.clone()
+    };
+    let mut evaluations = 0;
     let base = case.well.td_md_m;
+    let rough = search_from(
+        &coarse_case,
+        &coarse_settings,
+        base,
+        500.0,
+        &mut evaluations,
+    )?;
+    let (start, step) = match rough.limit {
+        Some(limit) => (limit, coarse_settings.tolerance_m),
+        None => (base, 500.0),
+    };
+    let mut fine = search_from(case, settings, start, step, &mut evaluations)?;
+    fine.evaluations = evaluations;
+    Ok(fine)
+}
+
+/// The case on a grid twice as coarse, with a time step to match.
+fn coarser(case: &Case) -> Case {
+    let mut c = case.clone();
+    let n = &mut c.numerics;
+    n.ds_m *= 2.0;
+    if let crate::case::TimeStep::Seconds(dt) = n.dt {
+        n.dt = crate::case::TimeStep::Seconds(2.0 * dt);
+    }
+    n.record_interval_s *= 2.0;
+    n.snapshot_times_s.clear();
+    c
+}
+
+/// One bracket-and-refine search from `start_md`, first stepping by `first_step_m`.
+fn search_from(
+    case: &Case,
+    settings: &LimitSettings,
+    start_md: f64,
+    first_step_m: f64,
+    evaluations: &mut usize,
+) -> Result<Search, String> {
+    let base = start_md;
     let bottom_sections: f64 = case.string[..case.string.len() - 1]
         .iter()
         .map(|s| s.length_m)
         .sum();
     let min_md = (bottom_sections + 4.0 * case.numerics.ds_m).max(10.0 * case.numerics.ds_m);
-    let mut evaluations = 0;
     let mut eval = |td: f64| -> Result<Evaluation, String> {
-        evaluations += 1;
+        *evaluations += 1;
         check(&at_depth(case, td), settings)
     };
     let first = eval(base)?;
     // (depth, margin) either side of the limit: lo slides, hi does not.
     let (mut lo, mut hi);
     let mut hi_failure;
-    let mut step = 500.0;
+    let mut step = first_step_m;
     if first.failure.is_none() {
         lo = (base, first.margin_n);
         loop {
@@ -191,7 +237,7 @@ pub fn search(case: &Case, settings: &LimitSettings) -> Result<Search, String> {
                 return Ok(Search {
                     limit: Some(lo.0),
                     failure: None,
-                    evaluations,
+                    evaluations: *evaluations,
                 });
             }
             let e = eval(next)?;
@@ -224,7 +270,7 @@ pub fn search(case: &Case, settings: &LimitSettings) -> Result<Search, String> {
                 return Ok(Search {
                     limit: None,
                     failure: Some(hi_failure),
-                    evaluations,
+                    evaluations: *evaluations,
                 });
             }
             let e = eval(next)?;
@@ -289,7 +335,7 @@ pub fn search(case: &Case, settings: &LimitSettings) -> Result<Search, String> {
     Ok(Search {
         limit: Some(lo.0),
         failure: Some(hi_failure),
-        evaluations,
+        evaluations: *evaluations,
     })
 }
 
