@@ -407,6 +407,20 @@ pub fn buckling_limits(case_value: JsValue) -> Result<JsValue, JsValue> {
     Ok(o.into())
 }
 
+/// Draw a chart on a canvas element (main thread only) and keep its pixel/data mapping.
+fn draw_on_canvas(
+    canvas: web_sys::HtmlCanvasElement,
+    draw: impl FnOnce(
+        &plotters::drawing::DrawingArea<CanvasBackend, plotters::coord::Shift>,
+    ) -> Result<plot::ChartView, String>,
+) -> Result<ChartViewJs, JsValue> {
+    let backend = CanvasBackend::with_canvas_object(canvas)
+        .ok_or_else(|| JsValue::from_str("no 2D context on the canvas"))?;
+    let root = backend.into_drawing_area();
+    let view = draw(&root).map_err(|e| JsValue::from_str(&e))?;
+    Ok(ChartViewJs { view })
+}
+
 /// A heat map of a two-parameter sweep.
 #[wasm_bindgen(js_name = HeatMap)]
 pub struct HeatMapJs {
@@ -440,11 +454,7 @@ impl HeatMapJs {
     }
 
     pub fn draw(&self, canvas: web_sys::HtmlCanvasElement) -> Result<ChartViewJs, JsValue> {
-        let backend = CanvasBackend::with_canvas_object(canvas)
-            .ok_or_else(|| JsValue::from_str("no 2D context on the canvas"))?;
-        let root = backend.into_drawing_area();
-        let view = self.map.draw(&root).map_err(|e| JsValue::from_str(&e))?;
-        Ok(ChartViewJs { view })
+        draw_on_canvas(canvas, |root| self.map.draw(root))
     }
 
     #[wasm_bindgen(js_name = toSvg)]
@@ -500,11 +510,7 @@ impl LineChartJs {
 
     /// Draw on a canvas element; returns the view for hover read-outs.
     pub fn draw(&self, canvas: web_sys::HtmlCanvasElement) -> Result<ChartViewJs, JsValue> {
-        let backend = CanvasBackend::with_canvas_object(canvas)
-            .ok_or_else(|| JsValue::from_str("no 2D context on the canvas"))?;
-        let root = backend.into_drawing_area();
-        let view = self.chart.draw(&root).map_err(|e| JsValue::from_str(&e))?;
-        Ok(ChartViewJs { view })
+        draw_on_canvas(canvas, |root| self.chart.draw(root))
     }
 
     /// The chart as an SVG document.

@@ -5,6 +5,7 @@
 // set with textContent / value, never as HTML.
 import { getPath, setPath, ancestors } from './casepath.js';
 import { toDisplay, fromDisplay, unitLabel, formatNumber } from './units.js';
+import { el } from './dom.js';
 
 // ------------------------------------------------------------------ descriptions
 
@@ -258,18 +259,6 @@ export const GROUPS = [
 let uid = 0;
 const nextId = (p) => `f${++uid}-${p.replace(/[^a-z0-9]+/gi, '-')}`;
 
-function el(tag, props = {}, ...children) {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(props)) {
-    if (v === undefined || v === null || v === false) continue;
-    if (k === 'class') e.className = v;
-    else if (k === 'text') e.textContent = v;
-    else if (k in e && typeof v !== 'string') e[k] = v;
-    else e.setAttribute(k, v === true ? '' : v);
-  }
-  for (const c of children) if (c) e.append(c);
-  return e;
-}
 
 export class Editor {
   /**

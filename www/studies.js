@@ -8,23 +8,13 @@ import { WorkerPool, twinWithoutOscillators } from './jobs.js';
 import { fitCanvas } from './charts.js';
 import { toDisplay, fromDisplay, unitLabel, formatNumber, formatReadout, withUnit, seriesToDisplay } from './units.js';
 import { download, fileStem } from './exporter.js';
+import { el } from './dom.js';
 
 const COLOR_A = '#0072b2';
 const COLOR_B = '#d55e00';
 const COLOR_C = '#009e73';
 const COLOR_D = '#cc79a7';
 
-function el(tag, props = {}, ...children) {
-  const e = document.createElement(tag);
-  for (const [k, v] of Object.entries(props)) {
-    if (v === undefined || v === null || v === false) continue;
-    if (k === 'class') e.className = v;
-    else if (k === 'text') e.textContent = v;
-    else e.setAttribute(k, v === true ? '' : v);
-  }
-  for (const c of children) if (c) e.append(c);
-  return e;
-}
 
 /** "field: message; …" from a thrown [{field, message}] list (or anything else thrown). */
 function problemsText(p) {

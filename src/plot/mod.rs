@@ -52,6 +52,26 @@ pub struct ChartView {
 }
 
 impl ChartView {
+    /// The mapping of a plot area drawn over the given pixel ranges and data ranges.
+    fn new(
+        (px, py): (std::ops::Range<i32>, std::ops::Range<i32>),
+        (x_min, x_max): (f64, f64),
+        (y_min, y_max): (f64, f64),
+        y_reversed: bool,
+    ) -> ChartView {
+        ChartView {
+            plot_left_px: px.start as f64,
+            plot_top_px: py.start as f64,
+            plot_width_px: (px.end - px.start) as f64,
+            plot_height_px: (py.end - py.start) as f64,
+            x_min,
+            x_max,
+            y_min,
+            y_max,
+            y_reversed,
+        }
+    }
+
     /// Data coordinates under a pixel, or None outside the plot area.
     pub fn to_data(&self, px: f64, py: f64) -> Option<(f64, f64)> {
         let fx = (px - self.plot_left_px) / self.plot_width_px;
@@ -300,27 +320,17 @@ impl LineChart {
                 .map_err(err)?;
         }
         root.present().map_err(err)?;
-        Ok(ChartView {
-            plot_left_px: px_range.start as f64,
-            plot_top_px: py_range.start as f64,
-            plot_width_px: (px_range.end - px_range.start) as f64,
-            plot_height_px: (py_range.end - py_range.start) as f64,
-            x_min: x0,
-            x_max: x1,
-            y_min: y0,
-            y_max: y1,
-            y_reversed: self.y_reversed,
-        })
+        Ok(ChartView::new(
+            (px_range, py_range),
+            (x0, x1),
+            (y0, y1),
+            self.y_reversed,
+        ))
     }
 
     /// The chart as an SVG document.
     pub fn to_svg(&self, width: u32, height: u32) -> Result<String, String> {
-        let mut out = String::new();
-        {
-            let root = SVGBackend::with_string(&mut out, (width, height)).into_drawing_area();
-            self.draw(&root)?;
-        }
-        Ok(out)
+        svg_document(width, height, |root| self.draw(root))
     }
 
     /// The plot corner with the fewest data points under it, for the legend, so that it does
@@ -365,6 +375,20 @@ impl LineChart {
             _ => SeriesLabelPosition::LowerLeft,
         }
     }
+}
+
+/// Render a chart into an SVG document of the given size.
+fn svg_document(
+    width: u32,
+    height: u32,
+    draw: impl FnOnce(&DrawingArea<SVGBackend, Shift>) -> Result<ChartView, String>,
+) -> Result<String, String> {
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (width, height)).into_drawing_area();
+        draw(&root)?;
+    }
+    Ok(out)
 }
 
 /// Compact tick labels: 1.2e5 reads worse than 120000 on a hook-load axis, so keep plain
@@ -526,26 +550,11 @@ impl HeatMap {
             .map_err(err)?;
         }
         root.present().map_err(err)?;
-        Ok(ChartView {
-            plot_left_px: px.start as f64,
-            plot_top_px: py.start as f64,
-            plot_width_px: (px.end - px.start) as f64,
-            plot_height_px: (py.end - py.start) as f64,
-            x_min: x0,
-            x_max: x1,
-            y_min: y0,
-            y_max: y1,
-            y_reversed: false,
-        })
+        Ok(ChartView::new((px, py), (x0, x1), (y0, y1), false))
     }
 
     pub fn to_svg(&self, width: u32, height: u32) -> Result<String, String> {
-        let mut out = String::new();
-        {
-            let root = SVGBackend::with_string(&mut out, (width, height)).into_drawing_area();
-            self.draw(&root)?;
-        }
-        Ok(out)
+        svg_document(width, height, |root| self.draw(root))
     }
 }
 
