@@ -120,7 +120,8 @@ proptest! {
     fn the_static_state_balances_the_hook_load(case in valid_case()) {
         let model = slidelab::string::StringModel::new(&case);
         let st = slidelab::dynamics::initial_state(&case, &model);
-        let weight: f64 = model.axial_weight_n.iter().sum();
+        // Weight along the hole less the return flow's drag, as the statics and dynamics take it.
+        let weight: f64 = (0..model.n_nodes()).map(|i| model.steady_axial_force_n(i)).sum();
         let friction: f64 = st.friction_n.iter().sum();
         let wob = case.operation.wob.force_n(0.0);
         let balance = weight - wob - friction;

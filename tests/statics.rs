@@ -138,3 +138,32 @@ fn sections_add_their_own_buoyed_weights_and_join_continuously() {
     // Stiffness changes at the joint: EA/Δs of the BHA segment is larger.
     assert!(model.segment_stiffness_n_per_m[j] > model.segment_stiffness_n_per_m[j - 1]);
 }
+
+/// The static state includes the return flow's drag the dynamics apply: with the hook still
+/// and 30 L/s circulating, the held-still run's mean hook load is the static one. (Coulomb
+/// friction, μs = μd: with μs > μd the verge of sliding is metastable and a held string may
+/// slip into another equilibrium.)
+#[test]
+fn the_static_state_carries_the_return_flow_drag() {
+    let mut case = slidelab::case::paper_case();
+    case.oscillators.clear();
+    case.friction.mu_dynamic = case.friction.mu_static;
+    case.fluid.flow_rate_m3_per_s = 0.03;
+    case.operation.hook = slidelab::case::HookMotion::ConstantSpeed { speed_m_per_s: 0.0 };
+    case.numerics.ds_m = 6.0;
+    case.numerics.dt = slidelab::case::TimeStep::Keyword("auto".into());
+    case.numerics.duration_s = 5.0;
+    case.numerics.snapshot_times_s.clear();
+    let run = slidelab::study::run_case(&case).unwrap();
+    let d = &run.digest;
+    assert!(
+        rel(d.mean_hook_load_n, d.static_hook_load_n) < 1e-6,
+        "held still {} N, static {} N",
+        d.mean_hook_load_n,
+        d.static_hook_load_n
+    );
+    // And the drag is there: without the flow the static hook load is higher.
+    case.fluid.flow_rate_m3_per_s = 0.0;
+    let still = slidelab::study::run_case(&case).unwrap();
+    assert!(still.digest.static_hook_load_n > d.static_hook_load_n + 1e3);
+}

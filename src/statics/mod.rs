@@ -2,7 +2,8 @@
 //!
 //! Node i balances the segment forces either side, its weight along the hole and its friction:
 //! T_i − T_{i−1} + W_i − F_i = 0, with T_n = −WOB below the bit and F_i = dir·μ_i·N_i(T),
-//! so the dynamic solver starts in exact discrete equilibrium.
+//! so the dynamic solver starts in exact discrete equilibrium. W_i is the weight along the hole
+//! less the return flow's drag (`StringModel::steady_axial_force_n`), as in the dynamics.
 
 pub mod buckling;
 
@@ -51,7 +52,7 @@ pub fn solve(model: &StringModel, wob_n: f64, mu: &[f64], motion: Motion) -> Sta
     let mut below = -wob_n;
     let mut hook_load_n = 0.0;
     for i in (0..n).rev() {
-        let w = model.axial_weight_n[i];
+        let w = model.steady_axial_force_n(i);
         // Fixed point for the force above (the contact force depends on the mean of the two).
         // It contracts by μ·κ·ℓ/2 per pass, a tiny number, so a few passes reach round-off.
         let mut above = below + w;

@@ -33,6 +33,11 @@ pub struct StringModel {
     /// Multipliers of the node's axial force in the contact force: dθ/ds·ℓ and sin θ·dφ/ds·ℓ.
     pub build_factor: Vec<f64>,
     pub walk_factor: Vec<f64>,
+    /// The trajectory's dθ/ds and sin θ·dφ/ds at each node, and the buoyed weight per metre
+    /// q_e, whatever contact model the dynamics use (buckling needs them).
+    pub build_rate_rad_per_m: Vec<f64>,
+    pub walk_rate_rad_per_m: Vec<f64>,
+    pub buoyed_weight_n_per_m: Vec<f64>,
     /// Viscous drag coefficient π·D_o·C·ℓ of Eq. 6 (N per m/s).
     pub viscous_n_s_per_m: Vec<f64>,
     /// Upward speed of the annular return flow at the node.
@@ -137,6 +142,9 @@ impl StringModel {
             lateral_weight_n: vec![0.0; n_nodes],
             build_factor: vec![0.0; n_nodes],
             walk_factor: vec![0.0; n_nodes],
+            build_rate_rad_per_m: vec![0.0; n_nodes],
+            walk_rate_rad_per_m: vec![0.0; n_nodes],
+            buoyed_weight_n_per_m: vec![0.0; n_nodes],
             viscous_n_s_per_m: vec![0.0; n_nodes],
             annular_velocity_m_s: vec![0.0; n_nodes],
             mu_static: vec![0.0; n_nodes],
@@ -190,6 +198,9 @@ impl StringModel {
             m.tributary_m[i] = len;
             m.mass_kg[i] = mass;
             m.axial_weight_n[i] = q_e * cos_t;
+            m.build_rate_rad_per_m[i] = p.build_rate_rad_per_m;
+            m.walk_rate_rad_per_m[i] = p.walk_rate_rad_per_m;
+            m.buoyed_weight_n_per_m[i] = q_e / len;
             match case.friction.normal_force {
                 NormalForceModel::SoftString => {
                     m.lateral_weight_n[i] = q_e * sin_t;
@@ -211,6 +222,13 @@ impl StringModel {
             m.steel_area_m2[i] = sec.steel_area_m2;
         }
         m
+    }
+
+    /// Weight along the hole minus the return flow's drag on a string at rest: the steady
+    /// axial load of node i, the same in the static state and in the dynamics.
+    #[inline]
+    pub fn steady_axial_force_n(&self, i: usize) -> f64 {
+        self.axial_weight_n[i] - self.viscous_n_s_per_m[i] * self.annular_velocity_m_s[i]
     }
 
     pub fn n_nodes(&self) -> usize {
