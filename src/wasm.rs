@@ -270,25 +270,81 @@ pub fn study_point(
     )))
 }
 
-/// Search the sliding limit of a case as it is (run it once with and once without
-/// oscillators, in two workers). `settings`: `{min_hook_load_n, tolerance_m, max_md_m,
-/// basis: "mean"|"envelope"}`, all optional. Blocks the worker for the whole search.
+/// Search the sliding limit of a case as it is (the page runs it once with and once without
+/// oscillators, in two workers, and joins them with `combineSlidingLimit`). `settings`:
+/// `{min_hook_load_n, tolerance_m, max_md_m, basis: "mean"|"envelope", min_bit_speed_fraction,
+/// criteria}`, all optional. Blocks the worker for the whole search. Throws `[{field, message}]`
+/// for bad inputs, and `{kind: "invalid"|"diverged", td_m, message, fields?}` for a depth that
+/// could not be judged.
 #[wasm_bindgen(js_name = searchSlidingLimit)]
 pub fn search_sliding_limit(case_value: JsValue, settings: JsValue) -> Result<JsValue, JsValue> {
     let c = case_from_js(case_value).map_err(|e| errors_to_js(&e))?;
-    let errors = case::validate(&c);
+    let settings = limit_settings_from_js(settings)?;
+    let mut errors = case::validate(&c);
+    errors.extend(crate::study::limit::check_settings(&settings));
     if !errors.is_empty() {
         return Err(errors_to_js(&errors));
     }
-    let settings: crate::study::limit::LimitSettings =
-        if settings.is_undefined() || settings.is_null() {
-            Default::default()
-        } else {
-            serde_wasm_bindgen::from_value(settings)?
-        };
     crate::study::limit::search(&c, &settings)
         .map(|s| to_js(&s))
-        .map_err(|e| JsValue::from_str(&e))
+        .map_err(|e| {
+            use crate::study::limit::CheckError;
+            #[derive(serde::Serialize)]
+            struct DepthError<'a> {
+                kind: &'static str,
+                td_m: f64,
+                message: String,
+                fields: &'a [FieldError],
+            }
+            let message = e.to_string();
+            match &e {
+                CheckError::Invalid { td_m, errors } => to_js(&DepthError {
+                    kind: "invalid",
+                    td_m: *td_m,
+                    message,
+                    fields: errors,
+                }),
+                CheckError::Diverged { td_m, .. } => to_js(&DepthError {
+                    kind: "diverged",
+                    td_m: *td_m,
+                    message,
+                    fields: &[],
+                }),
+            }
+        })
+}
+
+fn limit_settings_from_js(
+    settings: JsValue,
+) -> Result<crate::study::limit::LimitSettings, JsValue> {
+    if settings.is_undefined() || settings.is_null() {
+        Ok(Default::default())
+    } else {
+        serde_wasm_bindgen::from_value(settings).map_err(|e| {
+            errors_to_js(&[FieldError::new("settings", format!("not limit settings: {e}"))])
+        })
+    }
+}
+
+/// The two searches of `searchSlidingLimit` (with and without oscillators) as one result: the
+/// limits, what governs, and every criterion with and without the tools, as the command line
+/// prints them.
+#[wasm_bindgen(js_name = combineSlidingLimit)]
+pub fn combine_sliding_limit(
+    with: JsValue,
+    without: JsValue,
+    settings: JsValue,
+) -> Result<JsValue, JsValue> {
+    let settings = limit_settings_from_js(settings)?;
+    let decode = |v: JsValue| -> Result<crate::study::limit::Search, JsValue> {
+        serde_wasm_bindgen::from_value(v)
+            .map_err(|e| JsValue::from_str(&format!("not a limit search: {e}")))
+    };
+    Ok(to_js(&crate::study::limit::combine(
+        &decode(with)?,
+        &decode(without)?,
+        &settings,
+    )))
 }
 
 /// The designs of a design file to run, each `{count, spacing_m, case}`, and the base case

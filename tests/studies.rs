@@ -2,7 +2,6 @@
 
 use slidelab::case::*;
 use slidelab::study::design::{optimise, Design};
-use slidelab::study::limit::{at_depth, check, sliding_limit, LimitSettings};
 use slidelab::study::sweep::{self, Form, Parameter, Study};
 
 fn study(parameters: Vec<Parameter>) -> Study {
@@ -134,50 +133,6 @@ fn field_paths_set_what_they_name_and_report_what_they_cannot() {
     assert!(
         err[0].field.starts_with("points[1].friction.mu_dynamic"),
         "{err:?}"
-    );
-}
-
-#[test]
-fn sliding_limit_is_bracketed_and_oscillators_do_not_shorten_it() {
-    let case = paper_case();
-    let settings = LimitSettings::default();
-    let r = sliding_limit(&case, &settings).unwrap();
-    let limit = r.limit_md_m.expect("the paper case slides somewhere");
-    let limit_no = r.limit_md_no_osc_m.expect("slides without tools somewhere");
-    assert!(limit >= limit_no, "{r:?}");
-    let shallower = check(&at_depth(&case, limit - 50.0), &settings).unwrap();
-    let deeper = check(&at_depth(&case, limit + 50.0), &settings).unwrap();
-    assert!(shallower.failure.is_none(), "{shallower:?}");
-    assert!(deeper.failure.is_some(), "{deeper:?}");
-    let twin = case.without_oscillators();
-    assert!(check(&at_depth(&twin, limit_no - 50.0), &settings)
-        .unwrap()
-        .failure
-        .is_none());
-    assert!(check(&at_depth(&twin, limit_no + 50.0), &settings)
-        .unwrap()
-        .failure
-        .is_some());
-}
-
-#[test]
-fn a_higher_minimum_hook_load_makes_the_hook_load_govern_sooner() {
-    let mut case = paper_case();
-    case.numerics.duration_s = 10.0;
-    case.numerics.snapshot_times_s.clear();
-    let loose = sliding_limit(&case, &LimitSettings::default()).unwrap();
-    let strict = sliding_limit(
-        &case,
-        &LimitSettings {
-            min_hook_load_n: 150e3,
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    assert!(strict.limit_md_m.unwrap() < loose.limit_md_m.unwrap());
-    assert_eq!(
-        strict.governing,
-        slidelab::study::limit::Criterion::HookLoad
     );
 }
 

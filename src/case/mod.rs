@@ -231,6 +231,43 @@ pub struct Numerics {
     #[serde(default)]
     pub snapshot_times_s: Vec<f64>,
     pub record_interval_s: f64,
+    /// Run on past `duration_s` until the analysis window has settled (see `Settle`); without
+    /// it the run lasts exactly `duration_s`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settle: Option<Settle>,
+}
+
+/// When a run has settled: the mean hook loads of the two halves of its analysis window agree
+/// within `tolerance` of the larger of the mean hook load and the string's mean friction, and
+/// over the window the bit moves at the hook's speed (least-squares speeds, within 10 % of the
+/// hook's, or 0.1 mm/s when the hook is still). Until then the run goes on by half a window at
+/// a time, the window moving with it, up to `max_duration_s`.
+#[derive(Serialize, Deserialize, Clone, Copy, Debug, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Settle {
+    #[serde(default = "default_settle_tolerance")]
+    pub tolerance: f64,
+    pub max_duration_s: f64,
+}
+
+/// The bit's speed over the window may differ from the hook's by this fraction of it
+/// (plus `SETTLE_STILL_SPEED_M_S`).
+pub const SETTLE_BIT_FOLLOW_FRACTION: f64 = 0.1;
+pub const SETTLE_STILL_SPEED_M_S: f64 = 1e-4;
+
+pub fn default_settle_tolerance() -> f64 {
+    0.02
+}
+
+impl Settle {
+    /// What the studies use when the case sets none: up to four times the case's duration
+    /// (at least 60 s, at most 600 s).
+    pub fn for_studies(duration_s: f64) -> Settle {
+        Settle {
+            tolerance: default_settle_tolerance(),
+            max_duration_s: (4.0 * duration_s).clamp(60.0_f64.max(duration_s), 600.0_f64.max(duration_s)),
+        }
+    }
 }
 
 fn default_dt_safety() -> f64 {
@@ -253,6 +290,22 @@ impl Case {
             tool.amplitude_n = 0.0;
         }
         twin
+    }
+
+    /// The case as the studies run it: settling on, unless the case already sets it.
+    pub fn settling(&self) -> Case {
+        let mut c = self.clone();
+        if c.numerics.settle.is_none() {
+            c.numerics.settle = Some(Settle::for_studies(c.numerics.duration_s));
+        }
+        c
+    }
+
+    /// The longest the run can last: `duration_s`, or the settling rule's maximum.
+    pub fn max_duration_s(&self) -> f64 {
+        let n = &self.numerics;
+        n.settle
+            .map_or(n.duration_s, |s| s.max_duration_s.max(n.duration_s))
     }
 
     /// Analysis window in seconds, resolved against the duration.

@@ -93,6 +93,7 @@ pub fn paper_case() -> Case {
             probe_md_m: vec![600.0, 1430.0, 2500.0],
             snapshot_times_s: vec![8.0, 15.0, 30.0],
             record_interval_s: 2e-3,
+            settle: None,
         },
     }
 }

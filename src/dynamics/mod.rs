@@ -9,7 +9,7 @@
 pub mod friction;
 mod recorder;
 
-pub use recorder::{ProbeSeries, RunDigest, RunOutput, Snapshot};
+pub use recorder::{BucklingMargin, ProbeSeries, RunDigest, RunOutput, Snapshot};
 
 use crate::case::{Case, FrictionTransition, HookMotion, TimeStep, Waveform, WobSchedule};
 use crate::statics::{self, Motion, StaticState};
@@ -90,13 +90,18 @@ pub struct Simulation {
     model: StringModel,
     transition: FrictionTransition,
     inv_slip_m: f64,
-    hook: HookMotion,
     wob: WobSchedule,
     drives: Vec<Drive>,
     dt_s: f64,
     n_steps: u64,
     step: u64,
+    /// The analysis window [start, end) and its middle, in steps.
     window_steps: (u64, u64),
+    window_mid_step: u64,
+    /// Settling: the tolerance and the most steps the run may take.
+    settle: Option<(f64, u64)>,
+    settled_at_s: Option<f64>,
+    hook: HookMotion,
     // State: displacement at step j, velocity at j − 1/2, friction at j − 1.
     displacement_m: Vec<f64>,
     velocity_m_s: Vec<f64>,
@@ -111,6 +116,8 @@ pub struct Simulation {
     audit: Option<Box<EnergyAudit>>,
     initial: StaticState,
     diverged_at_s: Option<f64>,
+    /// Helical buckling load of each node, for the lock-up and buckling margins.
+    helical_n: Vec<f64>,
 }
 
 /// Why a run stopped early.
@@ -162,6 +169,11 @@ impl Simulation {
             .collect();
         let (w0, w1) = case.analysis_window_s();
         let window_steps = ((w0 / dt).round() as u64, (w1 / dt).round() as u64);
+        // Settling moves the window on only when it ends with the run.
+        let settle = case.numerics.settle.filter(|_| window_steps.1 >= choice.n_steps).map(|s| {
+            let max_steps = ((s.max_duration_s / dt).round() as u64).max(choice.n_steps);
+            (s.tolerance, max_steps)
+        });
         let probe_nodes: Vec<usize> = case
             .numerics
             .probe_md_m
@@ -198,7 +210,10 @@ impl Simulation {
             dt_s: dt,
             n_steps: choice.n_steps,
             step: 0,
+            window_mid_step: (window_steps.0 + window_steps.1) / 2,
             window_steps,
+            settle,
+            settled_at_s: None,
             displacement_m: initial.displacement_m.clone(),
             velocity_m_s: vec![0.0; n],
             friction_n: initial.friction_n.clone(),
@@ -209,6 +224,7 @@ impl Simulation {
             recorder,
             audit: None,
             diverged_at_s: None,
+            helical_n: crate::statics::buckling::limits(case, &model).helical_n,
             initial,
             model,
         }
@@ -275,7 +291,7 @@ impl Simulation {
 
     /// Run up to `max_steps` more steps; returns true when the run is complete.
     pub fn advance(&mut self, max_steps: u64) -> bool {
-        let end = (self.step + max_steps).min(self.n_steps);
+        let end = self.step.saturating_add(max_steps).min(self.n_steps);
         match self.transition {
             FrictionTransition::Parabolic {
                 critical_velocity_m_s,
@@ -308,9 +324,58 @@ impl Simulation {
         if let Some(e) = self.error() {
             return Err(e);
         }
-        Ok(self
-            .recorder
-            .finish(&self.model, &self.initial, self.n_steps))
+        let (settled, hook_advance_m) = self.settled();
+        let mut out = self.recorder.finish(
+            &self.model,
+            &self.initial,
+            self.n_steps,
+            settled,
+            self.settled_at_s,
+            hook_advance_m,
+        );
+        let m = &self.model;
+        let lockup_angle = crate::statics::buckling::LOCKUP_MIN_INCLINATION_DEG.to_radians();
+        let inclined = |i: usize| m.inclination_rad[i] > lockup_angle;
+        let margin = |axial: &[f64], pick: &dyn Fn(usize) -> bool| {
+            recorder::buckling_margin(&self.helical_n, axial, &m.md_m, pick)
+        };
+        let d = &mut out.digest;
+        d.lockup = margin(&out.axial_force_mean_n, &inclined);
+        d.lockup_envelope = margin(&out.axial_force_min_n, &inclined);
+        d.vertical_buckling = margin(&out.axial_force_mean_n, &|i| !inclined(i));
+        d.vertical_buckling_envelope = margin(&out.axial_force_min_n, &|i| !inclined(i));
+        Ok(out)
+    }
+
+    /// Whether the window has settled (see `case::Settle`), and the hook's advance over it.
+    fn settled(&self) -> (bool, f64) {
+        let (t0, t1) = (
+            self.window_steps.0 as f64 * self.dt_s,
+            self.window_steps.1.min(self.n_steps) as f64 * self.dt_s,
+        );
+        let hook_advance = self.hook.position_m(t1) - self.hook.position_m(t0);
+        let tolerance = self.settle.map_or(crate::case::default_settle_tolerance(), |s| s.0);
+        (self.recorder.window_settled(tolerance), hook_advance)
+    }
+
+    /// At the end of the planned steps: stop if settled (or out of time), else go on by half a
+    /// window and move the window with it.
+    fn settle_or_extend(&mut self) {
+        let Some((_, max_steps)) = self.settle else {
+            return;
+        };
+        if self.settled().0 {
+            self.settled_at_s = Some(self.step as f64 * self.dt_s);
+            return;
+        }
+        let half = self.window_steps.1 - self.window_mid_step;
+        if half == 0 || self.n_steps + half > max_steps {
+            return;
+        }
+        self.n_steps += half;
+        self.window_steps = (self.window_mid_step, self.n_steps);
+        self.window_mid_step = self.window_steps.0 + half;
+        self.recorder.extend(self.n_steps);
     }
 
     fn run_until<L: TransitionLaw>(&mut self, end: u64, law: L) {
@@ -373,6 +438,9 @@ impl Simulation {
         if self.step == self.window_steps.0 {
             self.recorder.note_window_start(self.displacement_m[bit]);
         }
+        if self.step == self.window_mid_step && self.step > self.window_steps.0 {
+            self.recorder.split_window(self.displacement_m[bit]);
+        }
 
         // Segment forces from u^j.
         {
@@ -396,6 +464,16 @@ impl Simulation {
             let ks = m.mu_static[0] * normal * self.inv_slip_m;
             let f = (self.friction_n[0] + ks * dt * v0).max(-fs).min(fs);
             self.friction_n[0] = f;
+            if ACCUMULATE {
+                // The hook node is outside the sweep; its window sums are kept here.
+                let w = &mut self.recorder.window;
+                w.friction_sum_n[0] += f;
+                w.normal_sum_n[0] += normal;
+                w.axial_sum_n[0] += tn;
+                w.axial_min_n[0] = w.axial_min_n[0].min(tn);
+                w.axial_max_n[0] = w.axial_max_n[0].max(tn);
+                w.friction_work_j[0] += f * v0 * dt;
+            }
             let accel = (v0_next - v0) / dt;
             self.segment_force_n[0] + self.coefficients.steady_force_n[0]
                 - f
@@ -496,6 +574,10 @@ impl Simulation {
         if ACCUMULATE {
             self.recorder.window.steps += 1;
             let w = &mut self.recorder.window;
+            w.add_positions(t + dt, self.displacement_m[bit], self.displacement_m[0]);
+            let long = &mut self.recorder.since_first_window;
+            long.steps += 1;
+            long.add_positions(t + dt, self.displacement_m[bit], self.displacement_m[0]);
             w.hook_load_sum_n += hook_load_n;
             w.hook_load_min_n = w.hook_load_min_n.min(hook_load_n);
             w.hook_load_max_n = w.hook_load_max_n.max(hook_load_n);
@@ -503,6 +585,7 @@ impl Simulation {
         self.step += 1;
         if self.step == self.n_steps {
             self.recorder.final_state(&self.displacement_m);
+            self.settle_or_extend();
         }
     }
 }
@@ -528,9 +611,7 @@ impl NodeCoefficients {
             spring_per_normal: (0..n).map(|i| m.mu_static[i] * dt / slip_m).collect(),
             keep: (0..n).map(|i| m.mass_kg[i] / damped(i)).collect(),
             gain: (0..n).map(|i| dt / damped(i)).collect(),
-            steady_force_n: (0..n)
-                .map(|i| m.axial_weight_n[i] - m.viscous_n_s_per_m[i] * m.annular_velocity_m_s[i])
-                .collect(),
+            steady_force_n: (0..n).map(|i| m.steady_axial_force_n(i)).collect(),
         }
     }
 }

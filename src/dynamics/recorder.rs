@@ -40,6 +40,10 @@ pub struct WindowSums {
     pub axial_max_n: Vec<f64>,
     pub friction_work_j: Vec<f64>,
     pub oscillator_work_j: f64,
+    /// Σt, Σt², Σu_bit, Σt·u_bit, Σu_hook, Σt·u_hook over the window's steps: least-squares
+    /// speeds of the bit and the hook, which stick-slip bursts do not throw off the way the
+    /// displacements at the window's two ends are.
+    pub speed_fit: [f64; 6],
 }
 
 /// The scalar results of a run: what a summary and its warnings need, small enough to pass
@@ -73,6 +77,56 @@ pub struct RunDigest {
     /// Mean hook load over the second half of the window minus that over the first half: far
     /// from zero when the run has not settled.
     pub hook_load_drift_n: f64,
+    /// The halves of the window agree and the bit follows the hook (`case::Settle`), judged
+    /// for every run; with settling on, the time it happened.
+    pub settled: bool,
+    pub settled_at_s: Option<f64>,
+    /// How long the run lasted (longer than asked when it went on to settle).
+    pub duration_s: f64,
+    /// Hook advance over the analysis window.
+    pub hook_advance_m: f64,
+    /// Least-squares speeds of the bit and the hook from the start of the first analysis window
+    /// to the end of the run (m/s).
+    pub bit_speed_m_s: f64,
+    pub hook_speed_m_s: f64,
+    /// The smallest margin of the compression to the helical buckling load, in hole inclined
+    /// more than `statics::buckling::LOCKUP_MIN_INCLINATION_DEG` (lock-up) and in the
+    /// near-vertical hole above (vertical buckling), on the window means and on the most
+    /// compressed instant. None where the string has no such hole.
+    pub lockup: Option<BucklingMargin>,
+    pub lockup_envelope: Option<BucklingMargin>,
+    pub vertical_buckling: Option<BucklingMargin>,
+    pub vertical_buckling_envelope: Option<BucklingMargin>,
+}
+
+/// Helical load minus compression (N; negative when buckled) at the node where it is least.
+#[derive(Clone, Copy, Debug, Serialize, serde::Deserialize, PartialEq)]
+pub struct BucklingMargin {
+    pub margin_n: f64,
+    pub md_m: f64,
+}
+
+/// The smallest helical-load margin over the nodes `include` selects.
+pub fn buckling_margin(
+    helical_n: &[f64],
+    axial_n: &[f64],
+    md_m: &[f64],
+    include: impl Fn(usize) -> bool,
+) -> Option<BucklingMargin> {
+    let mut best: Option<BucklingMargin> = None;
+    for i in 0..helical_n.len().min(axial_n.len()) {
+        if !include(i) || !axial_n[i].is_finite() {
+            continue;
+        }
+        let m = helical_n[i] + axial_n[i];
+        if best.is_none_or(|b| m < b.margin_n) {
+            best = Some(BucklingMargin {
+                margin_n: m,
+                md_m: md_m[i],
+            });
+        }
+    }
+    best
 }
 
 /// Everything a run produces.
@@ -113,9 +167,95 @@ pub struct Recorder {
     probes: Vec<ProbeSeries>,
     snapshots: Vec<Snapshot>,
     initial_displacement_m: Vec<f64>,
-    window_bit_start_m: Option<f64>,
+    /// Bit displacement at the start of the window's first half and of its current half.
+    first_half_bit_start_m: Option<f64>,
+    current_half_bit_start_m: Option<f64>,
     bit_end_m: f64,
+    /// Sums over the current half of the analysis window (the time loop adds to these) and
+    /// over the half before it: the halves tell whether the run has settled, and a settling
+    /// run moves its window on by dropping the older half.
     pub window: WindowSums,
+    first_half: Option<WindowSums>,
+    /// The bit and hook speed fit from the start of the first analysis window to the end of
+    /// the run (the window may have moved on): the longest baseline against stick-slip.
+    pub since_first_window: WindowSums,
+}
+
+impl WindowSums {
+    fn new(n_nodes: usize) -> WindowSums {
+        WindowSums {
+            steps: 0,
+            hook_load_sum_n: 0.0,
+            hook_load_min_n: f64::INFINITY,
+            hook_load_max_n: f64::NEG_INFINITY,
+            friction_sum_n: vec![0.0; n_nodes],
+            normal_sum_n: vec![0.0; n_nodes],
+            axial_sum_n: vec![0.0; n_nodes],
+            axial_min_n: vec![f64::INFINITY; n_nodes],
+            axial_max_n: vec![f64::NEG_INFINITY; n_nodes],
+            friction_work_j: vec![0.0; n_nodes],
+            oscillator_work_j: 0.0,
+            speed_fit: [0.0; 6],
+        }
+    }
+
+    /// Add one step's bit and hook positions to the speed fit.
+    #[inline]
+    pub fn add_positions(&mut self, t_s: f64, bit_m: f64, hook_m: f64) {
+        let f = &mut self.speed_fit;
+        f[0] += t_s;
+        f[1] += t_s * t_s;
+        f[2] += bit_m;
+        f[3] += t_s * bit_m;
+        f[4] += hook_m;
+        f[5] += t_s * hook_m;
+    }
+
+    /// Least-squares speeds (bit, hook) over the steps summed, m/s.
+    pub fn fitted_speeds_m_s(&self) -> (f64, f64) {
+        let n = self.steps as f64;
+        let f = &self.speed_fit;
+        let denominator = n * f[1] - f[0] * f[0];
+        if self.steps < 2 || denominator <= 0.0 {
+            return (0.0, 0.0);
+        }
+        (
+            (n * f[3] - f[0] * f[2]) / denominator,
+            (n * f[5] - f[0] * f[4]) / denominator,
+        )
+    }
+
+    /// Both halves as one window.
+    fn merged(mut self, other: &WindowSums) -> WindowSums {
+        self.steps += other.steps;
+        self.hook_load_sum_n += other.hook_load_sum_n;
+        self.hook_load_min_n = self.hook_load_min_n.min(other.hook_load_min_n);
+        self.hook_load_max_n = self.hook_load_max_n.max(other.hook_load_max_n);
+        let add = |a: &mut [f64], b: &[f64]| a.iter_mut().zip(b).for_each(|(x, y)| *x += y);
+        add(&mut self.friction_sum_n, &other.friction_sum_n);
+        add(&mut self.normal_sum_n, &other.normal_sum_n);
+        add(&mut self.axial_sum_n, &other.axial_sum_n);
+        add(&mut self.friction_work_j, &other.friction_work_j);
+        for (a, b) in self.axial_min_n.iter_mut().zip(&other.axial_min_n) {
+            *a = a.min(*b);
+        }
+        for (a, b) in self.axial_max_n.iter_mut().zip(&other.axial_max_n) {
+            *a = a.max(*b);
+        }
+        self.oscillator_work_j += other.oscillator_work_j;
+        for (a, b) in self.speed_fit.iter_mut().zip(&other.speed_fit) {
+            *a += b;
+        }
+        self
+    }
+
+    fn mean_hook_load_n(&self) -> f64 {
+        self.hook_load_sum_n / self.steps.max(1) as f64
+    }
+
+    fn mean_string_friction_n(&self) -> f64 {
+        self.friction_sum_n.iter().sum::<f64>() / self.steps.max(1) as f64
+    }
 }
 
 impl Recorder {
@@ -155,21 +295,12 @@ impl Recorder {
             hook_load_n: series(),
             wob_n: series(),
             initial_displacement_m: Vec::new(),
-            window_bit_start_m: None,
+            first_half_bit_start_m: None,
+            current_half_bit_start_m: None,
             bit_end_m: 0.0,
-            window: WindowSums {
-                steps: 0,
-                hook_load_sum_n: 0.0,
-                hook_load_min_n: f64::INFINITY,
-                hook_load_max_n: f64::NEG_INFINITY,
-                friction_sum_n: vec![0.0; n_nodes],
-                normal_sum_n: vec![0.0; n_nodes],
-                axial_sum_n: vec![0.0; n_nodes],
-                axial_min_n: vec![f64::INFINITY; n_nodes],
-                axial_max_n: vec![f64::NEG_INFINITY; n_nodes],
-                friction_work_j: vec![0.0; n_nodes],
-                oscillator_work_j: 0.0,
-            },
+            window: WindowSums::new(n_nodes),
+            first_half: None,
+            since_first_window: WindowSums::new(0),
         }
     }
 
@@ -286,13 +417,60 @@ impl Recorder {
     }
 
     pub fn note_window_start(&mut self, bit_m: f64) {
-        if self.window_bit_start_m.is_none() {
-            self.window_bit_start_m = Some(bit_m);
+        if self.current_half_bit_start_m.is_none() {
+            self.current_half_bit_start_m = Some(bit_m);
         }
     }
 
-    pub fn finish(self, model: &StringModel, initial: &StaticState, n_steps: u64) -> RunOutput {
-        let w = &self.window;
+    /// The current half of the window ends here (at the window's middle, or at the end of a
+    /// settling run that goes on): it becomes the first half, and a new one starts.
+    pub fn split_window(&mut self, bit_m: f64) {
+        let fresh = WindowSums::new(self.n_nodes);
+        self.first_half = Some(std::mem::replace(&mut self.window, fresh));
+        self.first_half_bit_start_m = self.current_half_bit_start_m;
+        self.current_half_bit_start_m = Some(bit_m);
+    }
+
+    /// A settling run goes on to `n_steps`: the window now ends there and starts at the middle
+    /// of the old one; the end state is taken at the new last step.
+    pub fn extend(&mut self, n_steps: u64) {
+        let half_s = 0.5 * (self.window_s.1 - self.window_s.0);
+        self.window_s = (self.window_s.0 + half_s, n_steps as f64 * self.dt_s);
+        self.snapshot_steps.push(n_steps - 1);
+    }
+
+    /// The settling test of `case::Settle` on the two halves of the window so far.
+    pub fn window_settled(&self, tolerance: f64) -> bool {
+        let Some(first) = &self.first_half else {
+            return false;
+        };
+        let (a, b) = (first.mean_hook_load_n(), self.window.mean_hook_load_n());
+        let friction = 0.5 * (first.mean_string_friction_n() + self.window.mean_string_friction_n());
+        let scale = a.abs().max(b.abs()).max(friction.abs()).max(1.0);
+        let (bit, hook) = first.clone().merged(&self.window).fitted_speeds_m_s();
+        let follow = (bit - hook).abs()
+            <= crate::case::SETTLE_BIT_FOLLOW_FRACTION * hook.abs() + crate::case::SETTLE_STILL_SPEED_M_S;
+        (b - a).abs() <= tolerance * scale && follow
+    }
+
+    pub fn finish(
+        self,
+        model: &StringModel,
+        initial: &StaticState,
+        n_steps: u64,
+        settled: bool,
+        settled_at_s: Option<f64>,
+        hook_advance_m: f64,
+    ) -> RunOutput {
+        let hook_load_drift_n = self
+            .first_half
+            .as_ref()
+            .map_or(0.0, |f| self.window.mean_hook_load_n() - f.mean_hook_load_n());
+        let window = match &self.first_half {
+            Some(first) => first.clone().merged(&self.window),
+            None => self.window.clone(),
+        };
+        let w = &window;
         let steps = w.steps.max(1) as f64;
         let n = self.n_nodes;
         let mut mean_friction = Vec::with_capacity(n);
@@ -330,23 +508,6 @@ impl Recorder {
                 build_compression = Some((model.md_m[i], tn));
             }
         }
-        // Settling: compare the two halves of the window in the recorded hook load.
-        let (w0, w1) = self.window_s;
-        let mid = 0.5 * (w0 + w1);
-        let half_mean = |a: f64, b: f64| {
-            let (sum, count) = self
-                .time_s
-                .iter()
-                .zip(&self.hook_load_n)
-                .filter(|(t, _)| **t >= a && **t < b)
-                .fold((0.0, 0usize), |(s, c), (_, h)| (s + h, c + 1));
-            if count > 0 {
-                sum / count as f64
-            } else {
-                0.0
-            }
-        };
-        let hook_load_drift_n = half_mean(mid, w1) - half_mean(w0, mid);
         let digest = RunDigest {
             dt_s: self.dt_s,
             n_steps,
@@ -361,7 +522,21 @@ impl Recorder {
             string_avg_friction_coefficient: ratio(string_friction, string_contact),
             friction_work_j: w.friction_work_j.iter().sum(),
             oscillator_work_j: w.oscillator_work_j,
-            bit_advance_m: self.bit_end_m - self.window_bit_start_m.unwrap_or(0.0),
+            bit_advance_m: self.bit_end_m
+                - self
+                    .first_half_bit_start_m
+                    .or(self.current_half_bit_start_m)
+                    .unwrap_or(0.0),
+            settled,
+            settled_at_s,
+            duration_s: n_steps as f64 * self.dt_s,
+            hook_advance_m,
+            bit_speed_m_s: self.since_first_window.fitted_speeds_m_s().0,
+            hook_speed_m_s: self.since_first_window.fitted_speeds_m_s().1,
+            lockup: None,
+            lockup_envelope: None,
+            vertical_buckling: None,
+            vertical_buckling_envelope: None,
             build_compression,
             peak_alternating_force_n,
             peak_alternating_md_m,

@@ -1,21 +1,35 @@
 //! The sliding drilling limit: the deepest TD (extending the last hole section and the top
-//! string section) at which the string still slides with the set WOB.
+//! string section) at which the string still slides with the set WOB, criterion by criterion.
 //!
-//! A depth "slides" when, over the analysis window, the hook load stays at or above the
-//! user's minimum and the compressive axial force nowhere exceeds the helical buckling load
-//! (`statics::buckling`), judged on the window means or on the vibration's extremes. The string's layout is kept relative to the bit, so oscillators
-//! and the BHA move down with it as the well gets deeper.
+//! Each depth tried is a settled run (`Case::settling`), judged on four criteria, each on the
+//! window means or (with `basis: envelope`) on the vibration's extremes:
+//! - `hook_load`: the hook load stays at or above the minimum slack-off weight;
+//! - `sliding_to_bottom`: the bit advances at least `min_bit_speed_fraction` of the hook's
+//!   advance over the window, so the WOB can be kept;
+//! - `lockup`: compression stays below the helical buckling load in hole inclined more than
+//!   `statics::buckling::LOCKUP_MIN_INCLINATION_DEG` (build, lateral, drop, turn);
+//! - `vertical_buckling`: the same in the near-vertical hole above; advice, not governing
+//!   unless selected.
+//!
+//! Every run gives the margins of all four, so one search serves them all: each criterion
+//! keeps its own bracket (deepest pass shallower than its shallowest failure) and the next
+//! depth goes to the shallowest criterion not yet resolved. A first guess for each comes from
+//! the soft-string statics with the friction the dynamic run at the case's own TD mobilised,
+//! offset so that it matches that run. The string's layout is kept relative to the bit, so
+//! oscillators and the BHA move down with it as the well gets deeper.
 
 use super::parallel;
 use crate::case::{validate, Case, FieldError};
-use crate::dynamics::Simulation;
-use crate::statics::buckling;
-use serde::Serialize;
+use crate::dynamics::{RunDigest, Simulation};
+use crate::statics::{self, buckling, Motion};
+use crate::string::StringModel;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 
-#[derive(Clone, Debug, Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LimitSettings {
-    /// The hook load must stay at or above this (N).
+    /// The hook load must stay at or above this (N): the minimum slack-off weight.
     pub min_hook_load_n: f64,
     /// Resolution of the search (m).
     pub tolerance_m: f64,
@@ -23,10 +37,16 @@ pub struct LimitSettings {
     pub max_md_m: f64,
     /// Judge the window means (default) or the extremes of the vibration.
     pub basis: Basis,
+    /// Sliding to bottom: the bit's mean speed must be at least this fraction of the hook's.
+    pub min_bit_speed_fraction: f64,
+    /// The criteria that decide the limit (`governing`).
+    pub criteria: Vec<Criterion>,
+    /// The criteria searched and reported beside them; by default all the others.
+    pub also_report: Option<Vec<Criterion>>,
 }
 
 /// Which forces the criteria are applied to.
-#[derive(Clone, Copy, Debug, Serialize, serde::Deserialize, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Basis {
     /// Mean hook load and mean axial force over the analysis window: whether the string
@@ -44,45 +64,108 @@ impl Default for LimitSettings {
             tolerance_m: 10.0,
             max_md_m: 12_000.0,
             basis: Basis::Mean,
+            min_bit_speed_fraction: 0.9,
+            criteria: DEFAULT_CRITERIA.to_vec(),
+            also_report: None,
         }
     }
 }
 
 /// What stops the string sliding.
-#[derive(Clone, Copy, Debug, Serialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq, PartialOrd, Ord, Hash)]
 #[serde(rename_all = "snake_case")]
 pub enum Criterion {
     HookLoad,
-    HelicalBuckling,
-    /// The search reached its deepest or shallowest bound first.
-    None,
+    SlidingToBottom,
+    Lockup,
+    VerticalBuckling,
 }
 
-#[derive(Clone, Debug, Serialize, PartialEq)]
-pub struct Failure {
-    pub criterion: Criterion,
-    /// Where it binds: 0 for the hook load, the node's MD for buckling.
+pub const ALL_CRITERIA: [Criterion; 4] = [
+    Criterion::HookLoad,
+    Criterion::SlidingToBottom,
+    Criterion::Lockup,
+    Criterion::VerticalBuckling,
+];
+pub const DEFAULT_CRITERIA: [Criterion; 3] =
+    [Criterion::HookLoad, Criterion::SlidingToBottom, Criterion::Lockup];
+
+impl Criterion {
+    fn index(self) -> usize {
+        self as usize
+    }
+    /// The criterion in words, for messages.
+    pub fn words(self) -> &'static str {
+        match self {
+            Criterion::HookLoad => "hook load below the minimum",
+            Criterion::SlidingToBottom => "the bit no longer follows the hook",
+            Criterion::Lockup => "helical buckling in inclined hole (lock-up)",
+            Criterion::VerticalBuckling => "helical buckling in near-vertical hole",
+        }
+    }
+}
+
+/// A criterion's margin at one depth: positive while it holds. Hook load and buckling in N,
+/// sliding to bottom as the bit's share of the hook's advance minus the required share.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq, Deserialize)]
+pub struct Margin {
+    pub margin: f64,
+    /// Where along the string it binds (0 for the hook and the bit-follow criterion).
     pub md_m: f64,
-    /// How far past the criterion: hook load below the minimum (N), or compression over the
-    /// helical load (N).
-    pub excess_n: f64,
 }
 
-#[derive(Clone, Debug, Serialize, PartialEq)]
-pub struct LimitResult {
-    /// Deepest TD that slides, or None if even the shallowest searched depth does not.
-    pub limit_md_m: Option<f64>,
-    pub limit_md_no_osc_m: Option<f64>,
-    pub governing: Criterion,
-    pub governing_md_m: f64,
-    pub governing_no_osc: Criterion,
-    pub governing_md_no_osc_m: f64,
-    /// How much deeper the oscillators let the well be slid.
-    pub extension_m: Option<f64>,
-    pub evaluations: usize,
-    pub tolerance_m: f64,
-    pub min_hook_load_n: f64,
-    pub basis: Basis,
+/// How one depth fares.
+#[derive(Clone, Debug, Serialize, PartialEq, Deserialize)]
+pub struct Evaluation {
+    pub td_m: f64,
+    /// Indexed like `ALL_CRITERIA`; None where a criterion does not apply (no hook motion,
+    /// no hole of that inclination).
+    pub margins: [Option<Margin>; 4],
+    pub settled: bool,
+    pub duration_s: f64,
+}
+
+impl Evaluation {
+    pub fn margin(&self, c: Criterion) -> Option<Margin> {
+        self.margins[c.index()]
+    }
+    fn passes(&self, c: Criterion) -> bool {
+        self.margin(c).is_none_or(|m| m.margin >= 0.0)
+    }
+}
+
+/// The margins of every criterion from a run's digest.
+pub fn margins(digest: &RunDigest, settings: &LimitSettings) -> [Option<Margin>; 4] {
+    let envelope = settings.basis == Basis::Envelope;
+    let hook = if envelope {
+        digest.min_hook_load_n
+    } else {
+        digest.mean_hook_load_n
+    };
+    let buckle = |m: Option<crate::dynamics::BucklingMargin>| {
+        m.map(|b| Margin {
+            margin: b.margin_n,
+            md_m: b.md_m,
+        })
+    };
+    let (lockup, vertical) = if envelope {
+        (digest.lockup_envelope, digest.vertical_buckling_envelope)
+    } else {
+        (digest.lockup, digest.vertical_buckling)
+    };
+    let follow = (digest.hook_speed_m_s > 1e-7).then(|| Margin {
+        margin: digest.bit_speed_m_s / digest.hook_speed_m_s - settings.min_bit_speed_fraction,
+        md_m: 0.0,
+    });
+    [
+        Some(Margin {
+            margin: hook - settings.min_hook_load_n,
+            md_m: 0.0,
+        }),
+        follow,
+        buckle(lockup),
+        buckle(vertical),
+    ]
 }
 
 /// The case drilled on (or pulled back) to `td_m`, its string layout kept from the bit.
@@ -110,233 +193,590 @@ pub fn at_depth(case: &Case, td_m: f64) -> Case {
     c
 }
 
-/// How one depth fares: the smallest margin over both criteria (N; negative when it fails)
-/// and, when it fails, what binds.
+/// Why a depth could not be judged.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Evaluation {
-    pub margin_n: f64,
-    pub failure: Option<Failure>,
+pub enum CheckError {
+    /// The case at that depth does not validate (its fields named).
+    Invalid { td_m: f64, errors: Vec<FieldError> },
+    /// The run at that depth became non-finite.
+    Diverged { td_m: f64, message: String },
 }
 
-/// Run the case at its own TD and measure its margin to each criterion.
-pub fn check(case: &Case, settings: &LimitSettings) -> Result<Evaluation, String> {
-    let errors = validate(case);
-    if !errors.is_empty() {
-        return Err(errors
-            .iter()
-            .map(FieldError::to_string)
-            .collect::<Vec<_>>()
-            .join("; "));
-    }
-    let sim = Simulation::new(case);
-    let model = sim.model().clone();
-    let out = sim.run().map_err(|e| e.to_string())?;
-    let (hook, axial) = match settings.basis {
-        Basis::Mean => (out.digest.mean_hook_load_n, &out.axial_force_mean_n),
-        Basis::Envelope => (out.digest.min_hook_load_n, &out.axial_force_min_n),
-    };
-    let mut margin = hook - settings.min_hook_load_n;
-    let mut binding = (Criterion::HookLoad, 0.0);
-    let limits = buckling::limits(case, &model);
-    for i in 0..model.n_nodes() {
-        let m = limits.helical_n[i] + axial[i];
-        if m < margin {
-            margin = m;
-            binding = (Criterion::HelicalBuckling, model.md_m[i]);
+impl std::fmt::Display for CheckError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            CheckError::Invalid { td_m, errors } => {
+                write!(f, "at TD {td_m:.1} m the case is not valid: ")?;
+                let list: Vec<String> = errors.iter().map(FieldError::to_string).collect();
+                write!(f, "{}", list.join("; "))
+            }
+            CheckError::Diverged { td_m, message } => write!(f, "at TD {td_m:.1} m {message}"),
         }
     }
-    Ok(Evaluation {
-        margin_n: margin,
-        failure: (margin < 0.0).then_some(Failure {
-            criterion: binding.0,
-            md_m: binding.1,
-            excess_n: -margin,
-        }),
-    })
 }
 
-/// One search: the deepest sliding TD and what stops the string just below it.
-#[derive(Clone, Debug, Serialize, PartialEq)]
+/// Run the case at its own TD (as it is: the caller decides on settling) and measure its
+/// margin to each criterion. Also returns the digest.
+pub fn check(case: &Case, settings: &LimitSettings) -> Result<(Evaluation, RunDigest), CheckError> {
+    let td_m = case.well.td_md_m;
+    let errors = validate(case);
+    if !errors.is_empty() {
+        return Err(CheckError::Invalid { td_m, errors });
+    }
+    let out = Simulation::new(case)
+        .run()
+        .map_err(|e| CheckError::Diverged {
+            td_m,
+            message: e.to_string(),
+        })?;
+    let d = out.digest;
+    Ok((
+        Evaluation {
+            td_m,
+            margins: margins(&d, settings),
+            settled: d.settled,
+            duration_s: d.duration_s,
+        },
+        d,
+    ))
+}
+
+/// One criterion's result in one search.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq, Deserialize)]
+pub struct CriterionSearch {
+    /// Deepest TD found to hold (None: it fails even at the shallowest depth searched, or it
+    /// holds to the deepest; `bound` says which).
+    pub limit_md_m: Option<f64>,
+    /// Shallowest TD found to fail, and where along the string it binds there.
+    pub first_fails_md_m: Option<f64>,
+    pub binds_at_md_m: Option<f64>,
+    pub bound: Option<Bound>,
+    /// Width of the final bracket: the tolerance on the case's own grid for the criteria that
+    /// may govern, the coarse grid's resolution for the others.
+    pub resolution_m: Option<f64>,
+    pub on_case_grid: bool,
+}
+
+/// Which end of the search a criterion reached without being bracketed.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Bound {
+    /// It still holds at `max_md_m`.
+    Deepest,
+    /// It fails even at the shallowest TD the string's layout allows.
+    Shallowest,
+    /// It never applies (no hole of that inclination, or the hook does not move).
+    NotApplicable,
+}
+
+/// One search (with or without the oscillators).
+#[derive(Clone, Debug, Serialize, PartialEq, Deserialize)]
 pub struct Search {
+    /// Deepest TD at which every selected criterion holds; None if one fails at the
+    /// shallowest depth searched.
     pub limit: Option<f64>,
-    pub failure: Option<Failure>,
+    /// The selected criterion that binds first, and where along the string.
+    pub governing: Option<Criterion>,
+    pub governing_md_m: Option<f64>,
+    pub criteria: BTreeMap<Criterion, CriterionSearch>,
     pub evaluations: usize,
+    /// Depths whose run reached its maximum duration without settling.
+    pub unsettled_td_m: Vec<f64>,
+    /// Every depth tried, in order.
+    pub tried: Vec<Evaluation>,
 }
 
-/// Bracket the limit (a first step of 500 m, then aimed where the margin extrapolates to zero),
-/// then close in with the Illinois variant of regula falsi on the margin, which is nearly
-/// linear in depth, with a bisection after any step that does not halve the bracket.
-pub fn search(case: &Case, settings: &LimitSettings) -> Result<Search, String> {
-    // First on a grid twice as coarse in space and time (a quarter of the work; halving the
-    // grid moves the paper case's mean hook load by 1e-5), to a bracket eight tolerances wide;
-    // then on the case's own grid from there.
-    let coarse_case = coarser(case);
-    let coarse_settings = LimitSettings {
-        tolerance_m: (8.0 * settings.tolerance_m).max(50.0),
-        ..settings.clone()
+/// The statics' view of a depth: margins from the soft-string state at a uniform friction
+/// coefficient, for a first guess of where each criterion binds.
+fn static_margins(case: &Case, mu: f64, settings: &LimitSettings) -> [Option<f64>; 4] {
+    let model = StringModel::new(case);
+    let mu_nodes = vec![mu; model.n_nodes()];
+    let st = statics::solve(&model, case.operation.wob.force_n(0.0), &mu_nodes, Motion::Down);
+    let b = buckling::limits(case, &model);
+    let angle = buckling::LOCKUP_MIN_INCLINATION_DEG.to_radians();
+    let pick = |inclined: bool| {
+        (0..model.n_nodes())
+            .filter(|&i| (model.inclination_rad[i] > angle) == inclined)
+            .map(|i| b.helical_n[i] + st.node_force_n[i])
+            .reduce(f64::min)
     };
-    let mut evaluations = 0;
-    let base = case.well.td_md_m;
-    let rough = search_from(
-        &coarse_case,
-        &coarse_settings,
-        base,
-        500.0,
-        &mut evaluations,
-    )?;
-    let (start, step) = match rough.limit {
-        Some(limit) => (limit, coarse_settings.tolerance_m),
-        None => (base, 500.0),
-    };
-    let mut fine = search_from(case, settings, start, step, &mut evaluations)?;
-    fine.evaluations = evaluations;
-    Ok(fine)
+    let hook = st.hook_load_n - settings.min_hook_load_n;
+    // The bit stops following about where the hook load runs out; the statics say no more.
+    let follow = Some(st.hook_load_n);
+    [Some(hook), follow, pick(true), pick(false)]
 }
 
-/// The case on a grid twice as coarse, with a time step to match.
+/// Depth where a margin that is `m0` at `d0` crosses zero, by the statics offset to match:
+/// bisection on the static margin between `lo` and `hi`. None if it does not cross there.
+fn static_guess(
+    case: &Case,
+    criterion: Criterion,
+    mu: f64,
+    settings: &LimitSettings,
+    offset: f64,
+    lo: f64,
+    hi: f64,
+) -> Option<f64> {
+    let m = |td: f64| {
+        static_margins(&at_depth(case, td), mu, settings)[criterion.index()].map(|x| x + offset)
+    };
+    let (mut a, mut b) = (lo, hi);
+    let (ma, mb) = (m(a)?, m(b)?);
+    if ma < 0.0 || mb >= 0.0 {
+        return None;
+    }
+    while b - a > 0.25 * settings.tolerance_m {
+        let mid = 0.5 * (a + b);
+        match m(mid) {
+            Some(x) if x >= 0.0 => a = mid,
+            Some(_) => b = mid,
+            None => return None,
+        }
+    }
+    Some(0.5 * (a + b))
+}
+
+/// A criterion's bracket among the depths tried: its shallowest failure, and the deepest
+/// pass shallower than that (so a noisy margin cannot put the limit past a failure).
+struct Bracket {
+    pass: Option<(f64, f64)>,
+    fail: Option<(f64, f64, f64)>,
+    applies: bool,
+}
+
+fn bracket(tried: &[Evaluation], c: Criterion) -> Bracket {
+    let mut fail: Option<(f64, f64, f64)> = None;
+    let mut applies = false;
+    for e in tried {
+        if let Some(m) = e.margin(c) {
+            applies = true;
+            if m.margin < 0.0 && fail.is_none_or(|f| e.td_m < f.0) {
+                fail = Some((e.td_m, m.margin, m.md_m));
+            }
+        }
+    }
+    let mut pass: Option<(f64, f64)> = None;
+    for e in tried {
+        if let Some(m) = e.margin(c) {
+            let below_fail = fail.is_none_or(|f| e.td_m < f.0);
+            if m.margin >= 0.0 && below_fail && pass.is_none_or(|p| e.td_m > p.0) {
+                pass = Some((e.td_m, m.margin));
+            }
+        }
+    }
+    Bracket {
+        pass,
+        fail,
+        applies,
+    }
+}
+
+/// The most evaluations one search may make (a guard; the paper case needs about thirty).
+const MAX_EVALUATIONS: usize = 80;
+
+/// The case on a grid twice as coarse, its time step chosen for that grid ("auto": a fixed
+/// step of the case's own may be past the coarse grid's stability limit). A quarter of the
+/// work; the paper case's mean hook load moves by about 1e-5 relatively.
 fn coarser(case: &Case) -> Case {
     let mut c = case.clone();
     let n = &mut c.numerics;
     n.ds_m *= 2.0;
-    if let crate::case::TimeStep::Seconds(dt) = n.dt {
-        n.dt = crate::case::TimeStep::Seconds(2.0 * dt);
-    }
+    n.dt = crate::case::TimeStep::Keyword("auto".into());
     n.record_interval_s *= 2.0;
     n.snapshot_times_s.clear();
+    n.probe_md_m.clear();
     c
 }
 
-/// One bracket-and-refine search from `start_md`, first stepping by `first_step_m`.
-fn search_from(
-    case: &Case,
-    settings: &LimitSettings,
-    start_md: f64,
-    first_step_m: f64,
-    evaluations: &mut usize,
-) -> Result<Search, String> {
-    let base = start_md;
+/// The depths one search may try, and how it runs each.
+struct Searcher<'a> {
+    case: Case,
+    settings: &'a LimitSettings,
+    min_md: f64,
+    max_md: f64,
+}
+
+impl Searcher<'_> {
+    fn eval(&self, td: f64, tried: &mut Vec<Evaluation>) -> Result<(), CheckError> {
+        if tried.iter().any(|e| (e.td_m - td).abs() < 1e-6) {
+            return Ok(());
+        }
+        let (e, _) = check(&at_depth(&self.case, td), self.settings)?;
+        tried.push(e);
+        Ok(())
+    }
+
+    /// Bracket each criterion in `order` to `tol` among `tried` (adding runs as needed).
+    fn resolve(
+        &self,
+        order: &[Criterion],
+        tol: f64,
+        guesses: &mut [Option<f64>; 4],
+        tried: &mut Vec<Evaluation>,
+        budget: &mut usize,
+    ) -> Result<(), CheckError> {
+        let (min_md, max_md) = (self.min_md, self.max_md);
+        'criteria: for &c in order {
+            let mut step = 500.0_f64.max(4.0 * tol);
+            let mut last_width = f64::INFINITY;
+            let mut guess = guesses[c.index()].take();
+            loop {
+                if *budget == 0 {
+                    return Ok(());
+                }
+                let b = bracket(tried, c);
+                if !b.applies {
+                    continue 'criteria;
+                }
+                let next = match (b.pass, b.fail) {
+                    (Some(p), Some(f)) => {
+                        let width = f.0 - p.0;
+                        if width <= tol {
+                            continue 'criteria;
+                        }
+                        let x = if width > 0.5 * last_width {
+                            // The last step did not halve the bracket: bisect.
+                            0.5 * (p.0 + f.0)
+                        } else if let Some(g) = guess.take().filter(|g| *g > p.0 && *g < f.0) {
+                            g
+                        } else if p.1 - f.1 > 0.0 {
+                            // Regula falsi on the margin, which is nearly linear in depth.
+                            p.0 + width * p.1 / (p.1 - f.1)
+                        } else {
+                            0.5 * (p.0 + f.0)
+                        };
+                        last_width = width;
+                        x.clamp(p.0 + 0.25 * tol, f.0 - 0.25 * tol)
+                    }
+                    (Some(p), None) => {
+                        if p.0 >= max_md {
+                            continue 'criteria;
+                        }
+                        match guess.take().filter(|g| *g > p.0) {
+                            // Aim just past the guess so that one run brackets it.
+                            Some(g) => (g + 0.5 * tol).min(max_md),
+                            None => {
+                                let x = (p.0 + step).min(max_md);
+                                step *= 2.0;
+                                x
+                            }
+                        }
+                    }
+                    (None, Some(f)) => {
+                        if f.0 <= min_md {
+                            continue 'criteria;
+                        }
+                        match guess.take().filter(|g| *g < f.0) {
+                            Some(g) => (g - 0.5 * tol).max(min_md),
+                            None => {
+                                let x = (f.0 - step).max(min_md);
+                                step *= 2.0;
+                                x
+                            }
+                        }
+                    }
+                    (None, None) => continue 'criteria,
+                };
+                if tried.iter().any(|e| (e.td_m - next).abs() < 1e-6) {
+                    continue 'criteria; // nothing new to learn there
+                }
+                *budget -= 1;
+                self.eval(next, tried)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Search the limit of every criterion for one case, on settled runs (`Case::settling`).
+///
+/// First on a grid twice as coarse, every criterion to a resolution of eight tolerances (at
+/// least 50 m); then on the case's own grid, from the coarse brackets, the selected criteria
+/// that may govern (those failing within one coarse resolution of the shallowest) to the
+/// tolerance. The others keep the coarse resolution, which each result states.
+pub fn search(case: &Case, settings: &LimitSettings) -> Result<Search, CheckError> {
+    let case = case.settling();
+    let tol = settings.tolerance_m;
+    let coarse_tol = (8.0 * tol).max(50.0);
     let bottom_sections: f64 = case.string[..case.string.len() - 1]
         .iter()
         .map(|s| s.length_m)
         .sum();
-    let min_md = (bottom_sections + 4.0 * case.numerics.ds_m).max(10.0 * case.numerics.ds_m);
-    let mut eval = |td: f64| -> Result<Evaluation, String> {
-        *evaluations += 1;
-        check(&at_depth(case, td), settings)
+    let min_md = (bottom_sections + 8.0 * case.numerics.ds_m).max(20.0 * case.numerics.ds_m);
+    let max_md = settings.max_md_m.max(min_md);
+    let base = case.well.td_md_m.clamp(min_md, max_md);
+    let mut budget = MAX_EVALUATIONS;
+
+    // Coarse: every criterion, first guesses from the statics.
+    let coarse = Searcher {
+        case: coarser(&case),
+        settings,
+        min_md,
+        max_md,
     };
-    let first = eval(base)?;
-    // (depth, margin) either side of the limit: lo slides, hi does not.
-    let (mut lo, mut hi);
-    let mut hi_failure;
-    let mut step = first_step_m;
-    if first.failure.is_none() {
-        lo = (base, first.margin_n);
-        loop {
-            let next = (lo.0 + step).min(settings.max_md_m);
-            if next <= lo.0 {
-                return Ok(Search {
-                    limit: Some(lo.0),
-                    failure: None,
-                    evaluations: *evaluations,
-                });
-            }
-            let e = eval(next)?;
-            match e.failure {
-                None => {
-                    // The margin is nearly linear in depth: aim the next step just past
-                    // where the last two points say it crosses zero (at most 8 steps on).
-                    let slope = (e.margin_n - lo.1) / (next - lo.0);
-                    lo = (next, e.margin_n);
-                    step = if slope < 0.0 {
-                        (-e.margin_n / slope + settings.tolerance_m)
-                            .clamp(settings.tolerance_m, 8.0 * step)
-                    } else {
-                        2.0 * step
-                    };
-                }
-                Some(f) => {
-                    hi = (next, e.margin_n);
-                    hi_failure = f;
-                    break;
-                }
-            }
-        }
-    } else {
-        hi = (base, first.margin_n);
-        hi_failure = first.failure.expect("failed");
-        loop {
-            let next = (hi.0 - step).max(min_md);
-            if next >= hi.0 {
-                return Ok(Search {
-                    limit: None,
-                    failure: Some(hi_failure),
-                    evaluations: *evaluations,
-                });
-            }
-            let e = eval(next)?;
-            match e.failure {
-                None => {
-                    lo = (next, e.margin_n);
-                    break;
-                }
-                Some(f) => {
-                    let slope = (hi.1 - e.margin_n) / (hi.0 - next);
-                    hi = (next, e.margin_n);
-                    hi_failure = f;
-                    step = if slope < 0.0 {
-                        (e.margin_n / slope + settings.tolerance_m)
-                            .clamp(settings.tolerance_m, 8.0 * step)
-                    } else {
-                        2.0 * step
-                    };
-                }
-            }
-        }
-    }
-    let tol = settings.tolerance_m;
-    let (mut lo_weight, mut hi_weight) = (1.0, 1.0);
-    while hi.0 - lo.0 > tol {
-        let width = hi.0 - lo.0;
-        let (ml, mh) = (lo.1 * lo_weight, hi.1 * hi_weight);
-        let secant = if ml - mh > 0.0 {
-            lo.0 + width * ml / (ml - mh)
-        } else {
-            lo.0 + 0.5 * width
+    let (first, digest) = check(&at_depth(&coarse.case, base), settings)?;
+    let mut coarse_tried = vec![first.clone()];
+    let mu = digest.string_avg_friction_coefficient.abs();
+    let statics_here = static_margins(&at_depth(&case, base), mu, settings);
+    let mut guesses: [Option<f64>; 4] = [None; 4];
+    for c in ALL_CRITERIA {
+        let (Some(dynamic), Some(stat)) = (first.margin(c), statics_here[c.index()]) else {
+            continue;
         };
-        // Stay a little inside the bracket so that every step shrinks it.
-        let x = secant.clamp(lo.0 + 0.25 * tol, hi.0 - 0.25 * tol);
-        let e = eval(x)?;
-        match e.failure {
-            None => {
-                lo = (x, e.margin_n);
-                hi_weight *= 0.5; // Illinois: the stale end counts half
-                lo_weight = 1.0;
+        // The statics know nothing of the bit following the hook; they guess it with the
+        // hook load's own crossing.
+        let offset = if c == Criterion::SlidingToBottom {
+            0.0
+        } else {
+            dynamic.margin - stat
+        };
+        let (lo, hi) = if dynamic.margin >= 0.0 {
+            (base, max_md)
+        } else {
+            (min_md, base)
+        };
+        guesses[c.index()] = static_guess(&case, c, mu, settings, offset, lo, hi);
+    }
+    let others: Vec<Criterion> = match &settings.also_report {
+        Some(list) => list.clone(),
+        None => ALL_CRITERIA.to_vec(),
+    };
+    let order: Vec<Criterion> = settings
+        .criteria
+        .iter()
+        .copied()
+        .chain(others.into_iter().filter(|c| !settings.criteria.contains(c)))
+        .collect();
+    coarse.resolve(&order, coarse_tol, &mut guesses, &mut coarse_tried, &mut budget)?;
+
+    // Fine: the selected criteria that may govern, from their coarse brackets.
+    let shallowest_fail = settings
+        .criteria
+        .iter()
+        .filter_map(|&c| bracket(&coarse_tried, c).fail.map(|f| f.0))
+        .reduce(f64::min);
+    let fine = Searcher {
+        case,
+        settings,
+        min_md,
+        max_md,
+    };
+    let mut fine_tried: Vec<Evaluation> = Vec::new();
+    let mut refined = Vec::new();
+    if let Some(shallowest) = shallowest_fail {
+        for &c in &settings.criteria {
+            let b = bracket(&coarse_tried, c);
+            let Some(f) = b.fail else { continue };
+            if f.0 > shallowest + coarse_tol {
+                continue;
             }
-            Some(f) => {
-                hi = (x, e.margin_n);
-                hi_failure = f;
-                lo_weight *= 0.5;
-                hi_weight = 1.0;
-            }
-        }
-        // Safeguard: a secant step that did not halve the bracket is followed by a bisection.
-        if hi.0 - lo.0 > tol && hi.0 - lo.0 > 0.5 * width {
-            let mid = 0.5 * (lo.0 + hi.0);
-            let e = eval(mid)?;
-            match e.failure {
-                None => lo = (mid, e.margin_n),
-                Some(f) => {
-                    hi = (mid, e.margin_n);
-                    hi_failure = f;
+            refined.push(c);
+            for td in [b.pass.map(|p| p.0), Some(f.0)].into_iter().flatten() {
+                if budget > 0 {
+                    budget -= 1;
+                    fine.eval(td, &mut fine_tried)?;
                 }
             }
         }
+        let mut no_guesses = [None; 4];
+        fine.resolve(&refined, tol, &mut no_guesses, &mut fine_tried, &mut budget)?;
     }
-    Ok(Search {
-        limit: Some(lo.0),
-        failure: Some(hi_failure),
-        evaluations: *evaluations,
-    })
+    Ok(summarise_search(
+        &coarse_tried,
+        &fine_tried,
+        &refined,
+        settings,
+        coarse_tol,
+    ))
+}
+
+fn summarise_search(
+    coarse: &[Evaluation],
+    fine: &[Evaluation],
+    refined: &[Criterion],
+    settings: &LimitSettings,
+    coarse_tol: f64,
+) -> Search {
+    let mut criteria = BTreeMap::new();
+    for c in ALL_CRITERIA {
+        let on_fine = refined.contains(&c);
+        let b = bracket(if on_fine { fine } else { coarse }, c);
+        let bound = if !b.applies {
+            Some(Bound::NotApplicable)
+        } else if b.fail.is_none() {
+            Some(Bound::Deepest)
+        } else if b.pass.is_none() {
+            Some(Bound::Shallowest)
+        } else {
+            None
+        };
+        criteria.insert(
+            c,
+            CriterionSearch {
+                limit_md_m: if bound.is_none() { b.pass.map(|p| p.0) } else { None },
+                first_fails_md_m: b.fail.map(|f| f.0),
+                binds_at_md_m: b.fail.map(|f| f.2),
+                bound,
+                resolution_m: match (b.pass, b.fail) {
+                    (Some(p), Some(f)) => Some(f.0 - p.0),
+                    _ => None,
+                },
+                on_case_grid: on_fine,
+            },
+        );
+    }
+    let _ = coarse_tol;
+    // Governing: the selected criterion that fails shallowest.
+    let first_fail = |c: &Criterion| criteria[c].first_fails_md_m.unwrap_or(f64::INFINITY);
+    let governing = settings
+        .criteria
+        .iter()
+        .filter(|c| criteria[*c].first_fails_md_m.is_some())
+        .min_by(|a, b| first_fail(a).total_cmp(&first_fail(b)))
+        .copied();
+    // The limit: the deepest depth below every selected criterion's first failure at which
+    // all of them hold; the deepest searched when none fails.
+    let all: Vec<&Evaluation> = fine.iter().chain(coarse).collect();
+    let ceiling = settings
+        .criteria
+        .iter()
+        .map(first_fail)
+        .fold(f64::INFINITY, f64::min);
+    let limit = match governing {
+        None => all
+            .iter()
+            .filter(|e| settings.criteria.iter().all(|&c| e.passes(c)))
+            .map(|e| e.td_m)
+            .reduce(f64::max),
+        Some(g) => criteria[&g].limit_md_m.filter(|l| *l < ceiling),
+    };
+    let mut tried: Vec<Evaluation> = coarse.to_vec();
+    tried.extend_from_slice(fine);
+    Search {
+        limit,
+        governing,
+        governing_md_m: governing.and_then(|g| criteria[&g].binds_at_md_m),
+        criteria,
+        evaluations: tried.len(),
+        unsettled_td_m: tried.iter().filter(|e| !e.settled).map(|e| e.td_m).collect(),
+        tried,
+    }
+}
+
+/// One criterion with and without the oscillators.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct CriterionLimit {
+    pub limit_md_m: Option<f64>,
+    pub limit_md_no_osc_m: Option<f64>,
+    pub binds_at_md_m: Option<f64>,
+    pub binds_at_md_no_osc_m: Option<f64>,
+    pub first_fails_md_m: Option<f64>,
+    pub first_fails_md_no_osc_m: Option<f64>,
+    pub bound: Option<Bound>,
+    pub bound_no_osc: Option<Bound>,
+    pub resolution_m: Option<f64>,
+    pub resolution_no_osc_m: Option<f64>,
+    /// Whether it decides `governing` (the user's selection).
+    pub selected: bool,
+}
+
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct LimitResult {
+    /// Deepest TD at which every selected criterion holds, or None if even the shallowest
+    /// searched depth fails one.
+    pub limit_md_m: Option<f64>,
+    pub limit_md_no_osc_m: Option<f64>,
+    /// The selected criterion that binds first ("none" when every one holds to the deepest
+    /// depth searched), and where along the string.
+    pub governing: Option<Criterion>,
+    pub governing_md_m: Option<f64>,
+    pub governing_no_osc: Option<Criterion>,
+    pub governing_md_no_osc_m: Option<f64>,
+    /// How much deeper the oscillators let the well be slid.
+    pub extension_m: Option<f64>,
+    pub criteria: BTreeMap<Criterion, CriterionLimit>,
+    pub evaluations: usize,
+    /// Depths whose runs reached the maximum duration unsettled, with and without tools.
+    pub unsettled_td_m: Vec<f64>,
+    pub unsettled_td_no_osc_m: Vec<f64>,
+    pub tolerance_m: f64,
+    pub min_hook_load_n: f64,
+    pub min_bit_speed_fraction: f64,
+    pub lockup_min_inclination_deg: f64,
+    pub basis: Basis,
+    /// Every depth tried with and without the tools, its margins and whether it settled.
+    pub tried: Vec<Evaluation>,
+    pub tried_no_osc: Vec<Evaluation>,
+}
+
+/// The two searches as one result.
+pub fn combine(with: &Search, without: &Search, settings: &LimitSettings) -> LimitResult {
+    let criteria = ALL_CRITERIA
+        .iter()
+        .map(|&c| {
+            let (a, b) = (&with.criteria[&c], &without.criteria[&c]);
+            (
+                c,
+                CriterionLimit {
+                    limit_md_m: a.limit_md_m,
+                    limit_md_no_osc_m: b.limit_md_m,
+                    binds_at_md_m: a.binds_at_md_m,
+                    binds_at_md_no_osc_m: b.binds_at_md_m,
+                    first_fails_md_m: a.first_fails_md_m,
+                    first_fails_md_no_osc_m: b.first_fails_md_m,
+                    bound: a.bound,
+                    bound_no_osc: b.bound,
+                    resolution_m: a.resolution_m,
+                    resolution_no_osc_m: b.resolution_m,
+                    selected: settings.criteria.contains(&c),
+                },
+            )
+        })
+        .collect();
+    LimitResult {
+        limit_md_m: with.limit,
+        limit_md_no_osc_m: without.limit,
+        governing: with.governing,
+        governing_md_m: with.governing_md_m,
+        governing_no_osc: without.governing,
+        governing_md_no_osc_m: without.governing_md_m,
+        extension_m: match (with.limit, without.limit) {
+            (Some(a), Some(b)) => Some(a - b),
+            _ => None,
+        },
+        criteria,
+        evaluations: with.evaluations + without.evaluations,
+        unsettled_td_m: with.unsettled_td_m.clone(),
+        unsettled_td_no_osc_m: without.unsettled_td_m.clone(),
+        tolerance_m: settings.tolerance_m,
+        min_hook_load_n: settings.min_hook_load_n,
+        min_bit_speed_fraction: settings.min_bit_speed_fraction,
+        lockup_min_inclination_deg: buckling::LOCKUP_MIN_INCLINATION_DEG,
+        basis: settings.basis,
+        tried: with.tried.clone(),
+        tried_no_osc: without.tried.clone(),
+    }
+}
+
+/// Problems with the search settings, by field.
+pub fn check_settings(s: &LimitSettings) -> Vec<FieldError> {
+    let mut e = Vec::new();
+    if !(s.min_hook_load_n.is_finite() && s.min_hook_load_n.abs() <= 1e7) {
+        e.push(FieldError::new("min_hook_load_n", "must be a number of newtons within ±1e7"));
+    }
+    if !(s.tolerance_m.is_finite() && (0.1..=1000.0).contains(&s.tolerance_m)) {
+        e.push(FieldError::new("tolerance_m", "must be between 0.1 and 1000 m"));
+    }
+    if !(s.max_md_m.is_finite() && s.max_md_m > 0.0 && s.max_md_m <= 20_000.0) {
+        e.push(FieldError::new("max_md_m", "must be between 0 and 20000 m"));
+    }
+    if !(s.min_bit_speed_fraction.is_finite() && (0.0..=1.0).contains(&s.min_bit_speed_fraction)) {
+        e.push(FieldError::new("min_bit_speed_fraction", "must be between 0 and 1"));
+    }
+    if s.criteria.is_empty() {
+        e.push(FieldError::new("criteria", "select at least one criterion"));
+    }
+    e
 }
 
 /// The sliding limit with the case's oscillators and without them (searched in parallel).
@@ -344,36 +784,15 @@ pub fn sliding_limit(
     case: &Case,
     settings: &LimitSettings,
 ) -> Result<LimitResult, super::StudyError> {
-    let errors = validate(case);
+    let mut errors = validate(case);
+    errors.extend(check_settings(settings));
     if !errors.is_empty() {
         return Err(super::StudyError::Invalid(errors));
     }
     let variants = [case.clone(), case.without_oscillators()];
     let found = parallel::map(&variants, |c| search(c, settings));
     let mut it = found.into_iter();
-    let with = it.next().expect("two").map_err(super::StudyError::Search)?;
-    let without = it.next().expect("two").map_err(super::StudyError::Search)?;
-    let crit = |s: &Search| {
-        s.failure
-            .as_ref()
-            .map_or((Criterion::None, 0.0), |f| (f.criterion, f.md_m))
-    };
-    let (governing, governing_md_m) = crit(&with);
-    let (governing_no_osc, governing_md_no_osc_m) = crit(&without);
-    Ok(LimitResult {
-        limit_md_m: with.limit,
-        limit_md_no_osc_m: without.limit,
-        governing,
-        governing_md_m,
-        governing_no_osc,
-        governing_md_no_osc_m,
-        extension_m: match (with.limit, without.limit) {
-            (Some(a), Some(b)) => Some(a - b),
-            _ => None,
-        },
-        evaluations: with.evaluations + without.evaluations,
-        tolerance_m: settings.tolerance_m,
-        min_hook_load_n: settings.min_hook_load_n,
-        basis: settings.basis,
-    })
+    let with = it.next().expect("two").map_err(super::StudyError::Limit)?;
+    let without = it.next().expect("two").map_err(super::StudyError::Limit)?;
+    Ok(combine(&with, &without, settings))
 }

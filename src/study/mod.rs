@@ -37,7 +37,45 @@ pub struct Summary {
     pub n_steps: u64,
     pub n_nodes: usize,
     pub analysis_window_s: (f64, f64),
+    /// Whether each run settled (`case::Settle`: the halves of the window agree and the bit
+    /// follows the hook), when it did if it went on to settle, and how long it lasted.
+    pub settled: bool,
+    pub settled_no_osc: bool,
+    pub settled_at_s: Option<f64>,
+    pub settled_at_no_osc_s: Option<f64>,
+    pub duration_s: f64,
+    pub duration_no_osc_s: f64,
+    /// Net friction pushes the string down (friction reduction above 100 % or a negative
+    /// average friction coefficient): the oscillators ratchet the string, and the friction
+    /// reduction is not a reduction.
+    pub ratchet: bool,
+    /// The margin to every sliding-limit criterion at this TD, with and without the tools
+    /// (window means, no minimum hook load): positive while it holds.
+    pub margins: CriteriaMargins,
+    pub margins_no_osc: CriteriaMargins,
     pub warnings: Vec<String>,
+}
+
+/// The margins of `limit::margins` by name (None where a criterion does not apply).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct CriteriaMargins {
+    pub hook_load: Option<limit::Margin>,
+    pub sliding_to_bottom: Option<limit::Margin>,
+    pub lockup: Option<limit::Margin>,
+    pub vertical_buckling: Option<limit::Margin>,
+}
+
+impl CriteriaMargins {
+    pub fn of(digest: &RunDigest) -> CriteriaMargins {
+        let [hook_load, sliding_to_bottom, lockup, vertical_buckling] =
+            limit::margins(digest, &limit::LimitSettings::default());
+        CriteriaMargins {
+            hook_load,
+            sliding_to_bottom,
+            lockup,
+            vertical_buckling,
+        }
+    }
 }
 
 /// Both runs of a comparison.
@@ -51,8 +89,10 @@ pub struct PairOutput {
 pub enum StudyError {
     Invalid(Vec<FieldError>),
     Run(RunError),
-    /// A search stopped on a depth or design that could not run.
+    /// A search stopped on a design that could not run.
     Search(String),
+    /// The limit search stopped on a depth that could not be judged.
+    Limit(limit::CheckError),
 }
 
 impl std::fmt::Display for StudyError {
@@ -66,6 +106,7 @@ impl std::fmt::Display for StudyError {
             }
             StudyError::Run(e) => write!(f, "{e}"),
             StudyError::Search(e) => write!(f, "{e}"),
+            StudyError::Limit(e) => write!(f, "{e}"),
         }
     }
 }
@@ -146,8 +187,28 @@ pub fn summarise(case: &Case, with: &RunDigest, without: &RunDigest) -> Summary 
         n_steps: with.n_steps,
         n_nodes: with.n_nodes,
         analysis_window_s: with.analysis_window_s,
+        settled: with.settled,
+        settled_no_osc: without.settled,
+        settled_at_s: with.settled_at_s,
+        settled_at_no_osc_s: without.settled_at_s,
+        duration_s: with.duration_s,
+        duration_no_osc_s: without.duration_s,
+        ratchet: is_ratchet(case, with, without),
+        margins: CriteriaMargins::of(with),
+        margins_no_osc: CriteriaMargins::of(without),
         warnings: warnings(case, with, without),
     }
+}
+
+/// Net friction acts down: more than all the twin's friction removed, or a negative average
+/// friction coefficient.
+pub fn is_ratchet(case: &Case, with: &RunDigest, without: &RunDigest) -> bool {
+    let reduction = if without.string_friction_n.abs() > 1e-9 {
+        1.0 - with.string_friction_n / without.string_friction_n
+    } else {
+        0.0
+    };
+    !case.oscillators.is_empty() && (reduction > 1.0 || with.string_avg_friction_coefficient < 0.0)
 }
 
 /// Plain-words warnings for an engineer.
@@ -178,30 +239,52 @@ pub fn warnings(case: &Case, with: &RunDigest, without: &RunDigest) -> Vec<Strin
             -f / 1e3
         ));
     }
-    let (w0, w1) = with.analysis_window_s;
-    let hook_advance = case.operation.hook.position_m(w1) - case.operation.hook.position_m(w0);
-    if hook_advance > 1e-4 {
-        for (label, d) in [("With", with), ("Without", without)] {
-            if label == "With" && case.oscillators.is_empty() {
+    for (label, d) in [("with", with), ("without", without)] {
+        if label == "with" && case.oscillators.is_empty() {
+            continue;
+        }
+        if !d.settled {
+            w.push(format!(
+                "The run {label} oscillators has not settled by {:.0} s: its mean hook load changed by {:.1} kN between the two halves of the analysis window, or the bit did not keep the hook's pace. Its means are not yet the steady sliding values: simulate longer (numerics.duration_s) or let the run go on until it settles (numerics.settle).",
+                d.duration_s,
+                d.hook_load_drift_n / 1e3
+            ));
+        }
+    }
+    if is_ratchet(case, with, without) {
+        w.push("Net friction pushes the string down (the friction reduction is above 100 % or the average friction coefficient is negative): the tools ratchet the string along the hole like a Coulomb ratchet, so the friction reduction is not a reduction and the hook load gains more than friction can explain. The model allows this; treat the figure as a sign that the pulses are too strong for the string, not as a result.".into());
+    }
+    // The sliding-limit criteria at this TD, so that the calculator and the limit study agree.
+    let defaults = limit::LimitSettings::default();
+    for (label, d) in [("with", with), ("without", without)] {
+        if label == "with" && case.oscillators.is_empty() {
+            continue;
+        }
+        let m = limit::margins(d, &defaults);
+        for c in limit::DEFAULT_CRITERIA {
+            // Whether the bit keeps the hook's pace is judged on settled runs only: while the
+            // string still relaxes from its static state the bit may lag or lead the hook.
+            if c == limit::Criterion::SlidingToBottom && !d.settled {
                 continue;
             }
-            if d.bit_advance_m < 0.5 * hook_advance {
+            if let Some(x) = m[c as usize].filter(|x| x.margin < 0.0) {
+                let at = if x.md_m > 0.0 {
+                    format!(" at {:.0} m MD", x.md_m)
+                } else {
+                    String::new()
+                };
                 w.push(format!(
-                    "{label} oscillators the bit moved {:.1} mm in the analysis window while the hook moved {:.1} mm: the string is not sliding to bottom.",
-                    1e3 * d.bit_advance_m,
-                    1e3 * hook_advance
+                    "This TD is past the sliding limit {label} oscillators: {}{at}.",
+                    c.words()
                 ));
             }
         }
-    }
-    for (label, d) in [("with", with), ("without", without)] {
-        let swing = (d.max_hook_load_n - d.min_hook_load_n).max(1e3);
-        if d.hook_load_drift_n.abs() > 0.25 * swing
-            && d.hook_load_drift_n.abs() > 0.02 * d.mean_hook_load_n.abs()
-        {
+        if let Some(x) = m[limit::Criterion::VerticalBuckling as usize].filter(|x| x.margin < 0.0) {
             w.push(format!(
-                "The run {label} oscillators has not settled: its mean hook load changed by {:.0} kN between the two halves of the analysis window. Simulate longer (numerics.duration_s).",
-                d.hook_load_drift_n / 1e3
+                "{} oscillators the pipe in the near-vertical hole is helically buckled at {:.0} m MD ({:.0} kN past the helical load). It does not stop sliding (the helix adds little wall contact there), but it wears the pipe: heavier pipe above the kick-off point or less WOB avoids it.",
+                if label == "with" { "With" } else { "Without" },
+                x.md_m,
+                -x.margin / 1e3
             ));
         }
     }

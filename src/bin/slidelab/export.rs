@@ -164,21 +164,50 @@ pub fn write_design(
 
 pub fn write_limit(dir: &Path, r: &slidelab::study::limit::LimitResult) -> std::io::Result<()> {
     let opt = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
-    let crit = |c| {
-        serde_json::to_value(c)
-            .ok()
-            .and_then(|v| v.as_str().map(String::from))
-            .unwrap_or_default()
-    };
-    let s = format!(
-        "limit_md_m,limit_md_no_osc_m,governing,governing_md_m,governing_no_osc,governing_md_no_osc_m,extension_m\n{},{},{},{},{},{},{}\n",
+    let name = |v: &dyn erased::Name| v.name();
+    let mut s = String::from(
+        "criterion,selected,limit_md_m,limit_md_no_osc_m,binds_at_md_m,binds_at_md_no_osc_m,first_fails_md_m,first_fails_md_no_osc_m,bound,bound_no_osc\n",
+    );
+    for (c, l) in &r.criteria {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{}",
+            name(c),
+            l.selected,
+            opt(l.limit_md_m),
+            opt(l.limit_md_no_osc_m),
+            opt(l.binds_at_md_m),
+            opt(l.binds_at_md_no_osc_m),
+            opt(l.first_fails_md_m),
+            opt(l.first_fails_md_no_osc_m),
+            l.bound.as_ref().map_or(String::new(), |b| name(b)),
+            l.bound_no_osc.as_ref().map_or(String::new(), |b| name(b)),
+        );
+    }
+    let _ = writeln!(
+        s,
+        "governing,true,{},{},{},{},,,{},{}",
         opt(r.limit_md_m),
         opt(r.limit_md_no_osc_m),
-        crit(r.governing),
-        r.governing_md_m,
-        crit(r.governing_no_osc),
-        r.governing_md_no_osc_m,
-        opt(r.extension_m)
+        opt(r.governing_md_m),
+        opt(r.governing_md_no_osc_m),
+        r.governing.as_ref().map_or("none".into(), |g| name(g)),
+        r.governing_no_osc.as_ref().map_or("none".into(), |g| name(g)),
     );
     std::fs::write(dir.join("limit.csv"), s)
+}
+
+/// The snake_case name serde gives an enum value.
+mod erased {
+    pub trait Name {
+        fn name(&self) -> String;
+    }
+    impl<T: serde::Serialize> Name for T {
+        fn name(&self) -> String {
+            serde_json::to_value(self)
+                .ok()
+                .and_then(|v| v.as_str().map(String::from))
+                .unwrap_or_default()
+        }
+    }
 }

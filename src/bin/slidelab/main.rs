@@ -31,7 +31,8 @@ const USAGE: &str = "usage:
   slidelab run CASE.json|- [--out DIR]
   slidelab validate CASE.json|-
   slidelab sweep STUDY.json|- [--out DIR]
-  slidelab limit CASE.json|- [--min-hook-load-n N] [--tolerance-m M] [--max-md-m M] [--envelope] [--out DIR]
+  slidelab limit CASE.json|- [--min-hook-load-n N] [--tolerance-m M] [--max-md-m M] [--envelope]
+                 [--min-bit-speed-fraction F] [--criteria hook_load,sliding_to_bottom,lockup,vertical_buckling] [--out DIR]
   slidelab optimize DESIGN.json|- [--out DIR]
   slidelab bench [--repeat N]";
 
@@ -169,6 +170,21 @@ fn run(args: &[String]) -> Result<ExitCode, ExitCode> {
             }
             if args.iter().any(|a| a == "--envelope") {
                 settings.basis = study::limit::Basis::Envelope;
+            }
+            if let Some(v) = flag_f64(args, "--min-bit-speed-fraction")? {
+                settings.min_bit_speed_fraction = v;
+            }
+            if let Some(list) = flag_value(args, "--criteria") {
+                settings.criteria = list
+                    .split(',')
+                    .map(|name| {
+                        serde_json::from_value(serde_json::Value::String(name.trim().into()))
+                            .map_err(|_| {
+                                eprintln!("--criteria: \"{name}\" is not one of hook_load, sliding_to_bottom, lockup, vertical_buckling");
+                                ExitCode::from(2)
+                            })
+                    })
+                    .collect::<Result<_, _>>()?;
             }
             let result = study::limit::sliding_limit(&c, &settings);
             finish(args, result, |r| r, export::write_limit)

@@ -1,0 +1,150 @@
+//! The sliding limit, criterion by criterion, against the statics and against itself.
+
+mod common;
+use common::rel;
+use slidelab::case::*;
+use slidelab::statics::{solve, Motion};
+use slidelab::string::StringModel;
+use slidelab::study::limit::{
+    at_depth, search, sliding_limit, Bound, Criterion, LimitSettings, ALL_CRITERIA,
+};
+
+/// The paper case made cheap for a search: a 6 m grid and 20 s runs.
+fn quick_paper() -> Case {
+    let mut c = paper_case();
+    c.numerics.ds_m = 6.0;
+    c.numerics.dt = TimeStep::Keyword("auto".into());
+    c.numerics.duration_s = 20.0;
+    c.numerics.snapshot_times_s.clear();
+    c.numerics.probe_md_m.clear();
+    c.numerics.record_interval_s = 0.01;
+    c
+}
+
+/// With Coulomb friction (μs = μd, so no stick-slip), no oscillators and no viscous drag, a
+/// string sliding down steadily carries exactly the soft-string load at the verge of sliding:
+/// the hook-load limit is where the statics' hook load reaches the minimum.
+#[test]
+fn the_hook_load_limit_of_a_coulomb_case_is_the_statics_limit() {
+    let mut case = quick_paper();
+    case.oscillators.clear();
+    case.friction.mu_static = 0.25;
+    case.friction.mu_dynamic = 0.25;
+    case.fluid.viscosity_pa_s = 0.0;
+    let settings = LimitSettings {
+        min_hook_load_n: 20e3,
+        tolerance_m: 10.0,
+        criteria: vec![Criterion::HookLoad],
+        also_report: Some(vec![]),
+        ..Default::default()
+    };
+    let found = search(&case, &settings).unwrap();
+    let limit = found.limit.expect("a limit within the search");
+    assert_eq!(found.governing, Some(Criterion::HookLoad));
+    // The statics' own limit, by bisection on the TD.
+    let hook = |td: f64| {
+        let c = at_depth(&case, td);
+        let m = StringModel::new(&c);
+        solve(&m, c.operation.wob.force_n(0.0), &m.mu_static, Motion::Down).hook_load_n
+    };
+    let (mut lo, mut hi) = (3000.0, 8000.0);
+    assert!(hook(lo) > 20e3 && hook(hi) < 20e3);
+    while hi - lo > 0.5 {
+        let mid = 0.5 * (lo + hi);
+        if hook(mid) >= 20e3 {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    eprintln!("hook-load limit: search {limit:.1} m, statics {lo:.1} m");
+    assert!(rel(limit, lo) < 0.01, "search {limit} m, statics {lo} m");
+}
+
+/// Oscillators only take friction away, so no criterion's limit comes out shallower with
+/// them than without (within the resolution each was found to).
+#[test]
+fn oscillators_never_shorten_any_criterion() {
+    let case = quick_paper();
+    let settings = LimitSettings {
+        tolerance_m: 25.0,
+        ..Default::default()
+    };
+    let r = sliding_limit(&case, &settings).unwrap();
+    for c in ALL_CRITERIA {
+        let l = &r.criteria[&c];
+        eprintln!("{c:?}: {l:?}");
+        // A criterion that holds to the deepest TD with the tools cannot fail sooner.
+        if l.bound_no_osc == Some(Bound::Deepest) {
+            assert_eq!(l.bound, Some(Bound::Deepest), "{c:?}: {l:?}");
+        }
+        if let (Some(with), Some(without)) = (l.first_fails_md_m, l.first_fails_md_no_osc_m) {
+            let slack = l.resolution_m.unwrap_or(0.0) + l.resolution_no_osc_m.unwrap_or(0.0);
+            assert!(with + slack >= without, "{c:?}: {l:?}");
+        }
+    }
+    let (with, without) = (r.limit_md_m.unwrap(), r.limit_md_no_osc_m.unwrap());
+    assert!(with > without + 500.0, "{with} vs {without}");
+    // Vertical buckling is reported but does not govern by default.
+    assert!(r.governing != Some(Criterion::VerticalBuckling));
+    assert!(r.criteria[&Criterion::VerticalBuckling].first_fails_md_m.is_some());
+}
+
+/// A fixed time step that is stable on the case's grid: the search's coarse grid picks its
+/// own step rather than doubling it past that grid's stability limit.
+#[test]
+fn a_fixed_time_step_with_a_stiff_friction_spring_searches() {
+    let mut case = quick_paper();
+    case.friction.slip_displacement_m = 1e-6;
+    // Below the stability limit on the 6 m grid, but not twice over on a 12 m one.
+    case.numerics.dt = TimeStep::Seconds(4e-4);
+    assert!(validate(&case).is_empty(), "{:?}", validate(&case));
+    let settings = LimitSettings {
+        tolerance_m: 50.0,
+        max_md_m: 8000.0,
+        criteria: vec![Criterion::HookLoad],
+        also_report: Some(vec![]),
+        ..Default::default()
+    };
+    let r = sliding_limit(&case, &settings).unwrap();
+    assert!(r.limit_md_m.is_some(), "{r:?}");
+}
+
+/// A settled run goes on past its duration, and reports when it settled.
+#[test]
+fn a_settling_run_goes_on_until_its_window_settles() {
+    let case = quick_paper().without_oscillators().settling();
+    let out = slidelab::study::run_case(&case).unwrap();
+    let d = &out.digest;
+    assert!(d.duration_s >= case.numerics.duration_s - 1e-9);
+    assert!(d.duration_s <= case.max_duration_s() + 1e-9);
+    if d.settled {
+        assert_eq!(d.settled_at_s.map(|t| (t - d.duration_s).abs() < 1e-6), Some(true));
+        // The window ends with the run and keeps its length.
+        let (w0, w1) = d.analysis_window_s;
+        assert!((w1 - d.duration_s).abs() < 1e-6);
+        assert!((w1 - w0 - 0.5 * case.numerics.duration_s).abs() < 1e-6);
+    } else {
+        assert!((d.duration_s - case.max_duration_s()).abs() < 1.0);
+    }
+    // A fixed-duration run of the same case is the first part of it, bit for bit.
+    let fixed = quick_paper().without_oscillators();
+    let short = slidelab::study::run_case(&fixed).unwrap();
+    let n = short.hook_load_n.len();
+    assert_eq!(&out.hook_load_n[..n], &short.hook_load_n[..]);
+}
+
+/// Settled means converge under grid refinement: Δs 6 → 3 m moves the settled mean hook
+/// load of the paper case with its tools by less than 1 %.
+#[test]
+fn settled_means_converge_with_the_grid() {
+    let coarse = quick_paper().settling();
+    let mut fine = coarse.clone();
+    fine.numerics.ds_m = 3.0;
+    let a = slidelab::study::run_case(&coarse).unwrap().digest;
+    let b = slidelab::study::run_case(&fine).unwrap().digest;
+    assert!(a.settled && b.settled, "{a:?} {b:?}");
+    eprintln!("settled mean hook load: Δs 6 m {:.0} N, Δs 3 m {:.0} N", a.mean_hook_load_n, b.mean_hook_load_n);
+    assert!(rel(a.mean_hook_load_n, b.mean_hook_load_n) < 0.01);
+    assert!(rel(a.string_friction_n, b.string_friction_n) < 0.02);
+}
