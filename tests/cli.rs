@@ -132,3 +132,27 @@ fn limit_sweep_and_optimize_print_their_json() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("parameters[0]"));
 }
+
+#[test]
+fn a_tiny_space_step_is_refused_by_field_not_a_panic() {
+    // Issue 15: `numerics.ds_m` = 1e-300 or 5e-324 exited 101 with a backtrace.
+    for ds in ["1e-300", "5e-324"] {
+        let mut case = short_paper_case();
+        case["numerics"]["ds_m"] = serde_json::from_str(ds).unwrap();
+        for cmd in ["validate", "run", "limit"] {
+            let out = run_with_stdin(&[cmd, "-"], case.to_string());
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(out.status.code(), Some(2), "{cmd} with Δs = {ds}: {err}");
+            assert!(
+                err.contains("numerics.ds_m: ") && err.contains("nodes is more than"),
+                "{err}"
+            );
+        }
+        let study = serde_json::json!({"schema_version": 1, "case": short_paper_case(),
+            "parameters": [{"kind": "field", "path": "numerics.ds_m", "values": [case["numerics"]["ds_m"]]}]});
+        let out = run_with_stdin(&["sweep", "-"], study.to_string());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(err.contains("points[0].numerics.ds_m: "), "{err}");
+    }
+}

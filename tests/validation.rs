@@ -158,3 +158,35 @@ fn values_the_model_would_silently_ignore_are_refused() {
         .message
         .contains("never work"));
 }
+
+#[test]
+fn a_space_step_too_small_to_count_nodes_is_refused_by_name() {
+    // Issue 15: a mistyped exponent made the node count wrap around and the grid's allocation
+    // panic inside validation.
+    for ds in [1e-300, 5e-324, 1e-9] {
+        let mut c = paper_case();
+        c.numerics.ds_m = ds;
+        for errors in [validate(&c), validate_with_limits(&c, &PAGE_LIMITS)] {
+            let e = find(&errors, "numerics.ds_m");
+            assert!(e.message.contains("nodes is more than"), "{}", e.message);
+            assert_eq!(errors.len(), 1, "{errors:?}");
+        }
+    }
+    let mut c = paper_case();
+    c.numerics.ds_m = 1e-300;
+    let e = validate_with_limits(&c, &PAGE_LIMITS).remove(0);
+    assert!(e.message.starts_with("3.000e303 nodes"), "{}", e.message);
+    // The smallest step the page takes for this well is named.
+    assert!(e.message.contains("0.060 m"), "{}", e.message);
+}
+
+#[test]
+fn a_time_step_too_small_to_count_steps_is_refused_by_name() {
+    let mut c = paper_case();
+    c.numerics.dt = TimeStep::Seconds(5e-324);
+    c.numerics.record_interval_s = 5e-324;
+    let errors = validate(&c);
+    assert!(find(&errors, "numerics.duration_s")
+        .message
+        .contains("node-steps"));
+}

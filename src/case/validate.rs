@@ -556,17 +556,21 @@ pub fn validate_with_limits(case: &Case, limits: &RunLimits) -> Vec<FieldError> 
 }
 
 /// Checks that need the grid: the time step against the stability limit, and the run's size.
+/// Every size is first worked out from the inputs alone in f64 (which cannot wrap around) and
+/// compared with the limits; the grid is built only when it is known to fit.
 fn check_size_and_stability(case: &Case, limits: &RunLimits, c: &mut Checker) {
     let (max_nodes, max_node_steps, max_bytes) =
         (limits.max_nodes, limits.max_node_steps, limits.max_bytes);
     let n = &case.numerics;
-    let segments = crate::string::segment_count(case.well.td_md_m, n.ds_m);
-    if segments + 1 > max_nodes {
+    let td = case.well.td_md_m;
+    let nodes = crate::string::segment_count_f64(td, n.ds_m) + 1.0;
+    if nodes > max_nodes as f64 {
         c.err(
             "numerics.ds_m",
             format!(
-                "{} nodes is more than the {max_nodes} a run can hold: use a larger step",
-                segments + 1
+                "{} nodes is more than the {max_nodes} a run can hold: use a step of at least {:.3} m",
+                count_text(nodes),
+                td / (max_nodes - 1) as f64
             ),
         );
         return;
@@ -574,6 +578,16 @@ fn check_size_and_stability(case: &Case, limits: &RunLimits, c: &mut Checker) {
     let model = crate::string::StringModel::new(case);
     let initial = crate::dynamics::initial_state(case, &model);
     let choice = crate::dynamics::choose_time_step(case, &model, &initial);
+    if !(choice.limit_s.is_finite() && choice.limit_s > 0.0) {
+        c.err(
+            "numerics.dt",
+            format!(
+                "the stability limit of this string works out as {:e} s, which no time step can meet: check the string's mass, stiffness and the slip displacement",
+                choice.limit_s
+            ),
+        );
+        return;
+    }
     if let TimeStep::Seconds(dt) = n.dt {
         if dt > choice.limit_s {
             c.err(
@@ -586,24 +600,27 @@ fn check_size_and_stability(case: &Case, limits: &RunLimits, c: &mut Checker) {
             return;
         }
     }
-    if n.record_interval_s < choice.dt_s * 0.999 {
+    let dt = choice.dt_s;
+    if n.record_interval_s < dt * 0.999 {
         c.err(
             "numerics.record_interval_s",
-            format!("must be at least the time step ({:.3e} s)", choice.dt_s),
+            format!("must be at least the time step ({dt:.3e} s)"),
         );
     }
+    // The solver's step counts are these, rounded to whole numbers; here they stay in f64.
+    let steps = (n.duration_s / dt).round().max(1.0);
     let nodes = model.n_nodes() as f64;
-    let node_steps = nodes * choice.n_steps as f64;
+    let node_steps = nodes * steps;
     if node_steps > max_node_steps {
         c.err(
             "numerics.duration_s",
             format!(
                 "the run is {nodes} nodes × {} steps = {node_steps:.2e} node-steps, more than the {max_node_steps:.0e} allowed: shorten it or use a larger Δs",
-                choice.n_steps
+                count_text(steps)
             ),
         );
     }
-    let bytes = estimated_bytes(case, nodes, choice.n_steps as f64, choice.dt_s);
+    let bytes = estimated_bytes(case, nodes, steps, dt);
     if bytes > max_bytes {
         c.err(
             "numerics.record_interval_s",
@@ -613,6 +630,15 @@ fn check_size_and_stability(case: &Case, limits: &RunLimits, c: &mut Checker) {
                 max_bytes / 1e6
             ),
         );
+    }
+}
+
+/// A count for a message: whole below a trillion, in scientific notation above.
+fn count_text(x: f64) -> String {
+    if x < 1e12 {
+        format!("{x:.0}")
+    } else {
+        format!("{x:.3e}")
     }
 }
 

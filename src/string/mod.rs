@@ -47,9 +47,26 @@ pub struct StringModel {
     pub path: WellPath,
 }
 
+/// Segment count for a string of `length_m` at a requested step, in f64 so that no step can
+/// overflow it (a step of 1e-300 m gives about 3e303): validation compares this with its node
+/// limit before any grid is built.
+pub fn segment_count_f64(length_m: f64, ds_m: f64) -> f64 {
+    let n = (length_m / ds_m).round();
+    if n.is_nan() {
+        2.0
+    } else {
+        n.max(2.0)
+    }
+}
+
+/// The largest segment count `segment_count` returns. Validation refuses far fewer nodes; the
+/// bound only keeps `count + 1` and the grid's byte sizes from wrapping around for a case that
+/// was not validated.
+pub const MAX_SEGMENTS: usize = i32::MAX as usize;
+
 /// Segment count for a string of `length_m` at a requested step; the step is then length/count.
 pub fn segment_count(length_m: f64, ds_m: f64) -> usize {
-    ((length_m / ds_m).round() as usize).max(2)
+    segment_count_f64(length_m, ds_m).min(MAX_SEGMENTS as f64) as usize
 }
 
 /// Per-metre properties of one string section in its hole and fluid.
@@ -261,4 +278,24 @@ pub fn normal_force(lateral_weight_n: f64, build: f64, walk: f64, tension_n: f64
 fn hole_section_at(case: &Case, md_m: f64) -> &crate::case::HoleSection {
     let k = case.hole.partition_point(|h| h.bottom_md_m < md_m);
     &case.hole[k.min(case.hole.len() - 1)]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn segment_counts_of_any_step_stay_in_range() {
+        assert_eq!(segment_count(3000.0, 3.0), 1000);
+        assert_eq!(segment_count(3000.0, 2000.0), 2);
+        // A denormal or tiny step saturates instead of wrapping (issue 15).
+        assert_eq!(segment_count_f64(3000.0, 1e-300), 3e303);
+        assert_eq!(segment_count(3000.0, 1e-300), MAX_SEGMENTS);
+        assert_eq!(segment_count(3000.0, 5e-324), MAX_SEGMENTS);
+        assert!(segment_count(3000.0, 5e-324).checked_add(1).is_some());
+        for ds in [0.0, -1.0, f64::NAN, f64::INFINITY, -0.0] {
+            let n = segment_count(3000.0, ds);
+            assert!((2..=MAX_SEGMENTS).contains(&n), "Δs = {ds}: {n}");
+        }
+    }
 }
