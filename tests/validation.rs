@@ -190,3 +190,19 @@ fn a_time_step_too_small_to_count_steps_is_refused_by_name() {
         .message
         .contains("node-steps"));
 }
+
+#[test]
+fn an_analysis_window_shorter_than_a_time_step_is_refused() {
+    // The window's averages would be 0/0, and its extremes ±∞.
+    let mut c = paper_case();
+    c.numerics.analysis_start_s = Some(29.9999);
+    let errors = validate(&c);
+    let e = find(&errors, "numerics.analysis_end_s");
+    assert!(
+        e.message.contains("at least one time step"),
+        "{}",
+        e.message
+    );
+    c.numerics.analysis_start_s = Some(29.999);
+    assert_eq!(validate(&c), vec![]);
+}

@@ -631,6 +631,16 @@ fn check_size_and_stability(case: &Case, limits: &RunLimits, c: &mut Checker) {
             ),
         );
     }
+    // The window's averages need at least one step in it, or they would be 0/0.
+    let (w0, w1) = case.analysis_window_s();
+    if (w1 / dt).round() - (w0 / dt).round() < 1.0 {
+        c.err(
+            "numerics.analysis_end_s",
+            format!(
+                "the analysis window ({w0} s to {w1} s) must hold at least one time step ({dt:.3e} s)"
+            ),
+        );
+    }
 }
 
 /// A count for a message: whole below a trillion, in scientific notation above.
