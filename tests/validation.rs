@@ -206,3 +206,34 @@ fn an_analysis_window_shorter_than_a_time_step_is_refused() {
     c.numerics.analysis_start_s = Some(29.999);
     assert_eq!(validate(&c), vec![]);
 }
+
+#[test]
+fn tables_of_hook_position_and_wob_keep_the_constant_forms_limits() {
+    // A WOB table of 2^53 N was accepted (the constant WOB stops at 1e6 N) and made a valid
+    // run of two billion node-steps; a hook table may not move the hook faster than 1 m/s.
+    let mut c = paper_case();
+    c.operation.wob = WobSchedule::Table {
+        time_s: vec![0.0, 30.0],
+        force_n: vec![40e3, 9_007_199_254_740_992.0],
+    };
+    c.operation.hook = HookMotion::Table {
+        time_s: vec![0.0, 10.0, 10.5],
+        position_m: vec![0.0, 0.04, 1.0],
+    };
+    let errors = validate(&c);
+    assert!(find(&errors, "operation.wob.force_n[1]")
+        .message
+        .contains("between 0 and 1000000 N"));
+    let e = find(&errors, "operation.hook.position_m[2]");
+    assert!(e.message.contains("at 1.920 m/s"), "{}", e.message);
+    assert_eq!(errors.len(), 2, "{errors:?}");
+    c.operation.wob = WobSchedule::Table {
+        time_s: vec![0.0, 30.0],
+        force_n: vec![40e3, 1e6],
+    };
+    c.operation.hook = HookMotion::Table {
+        time_s: vec![0.0, 10.0, 11.0],
+        position_m: vec![0.0, 0.04, -0.96],
+    };
+    assert_eq!(validate(&c), vec![]);
+}

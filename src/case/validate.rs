@@ -419,6 +419,22 @@ pub fn validate_with_limits(case: &Case, limits: &RunLimits) -> Vec<FieldError> 
                     "must be 0: positions are measured from the hook's start",
                 );
             }
+            // Between points, the same speed limit as a constant hook speed.
+            for k in 1..time_s.len().min(position_m.len()) {
+                let (t0, t1) = (time_s[k - 1], time_s[k]);
+                let (p0, p1) = (position_m[k - 1], position_m[k]);
+                let finite = [t0, t1, p0, p1].iter().all(|x| x.is_finite());
+                let speed = (p1 - p0) / (t1 - t0);
+                if finite && t1 > t0 && speed.abs() > 1.0 {
+                    c.err(
+                        format!("operation.hook.position_m[{k}]"),
+                        format!(
+                            "moves the hook at {} m/s from the point before, faster than 1 m/s",
+                            number_text(speed)
+                        ),
+                    );
+                }
+            }
         }
     }
     match &case.operation.wob {
@@ -426,7 +442,16 @@ pub fn validate_with_limits(case: &Case, limits: &RunLimits) -> Vec<FieldError> 
             c.range("operation.wob.force_n", *force_n, 0.0, 1e6, "N")
         }
         WobSchedule::Table { time_s, force_n } => {
-            c.table("operation.wob", time_s, force_n, "time_s", "force_n")
+            c.table("operation.wob", time_s, force_n, "time_s", "force_n");
+            // The same range as a constant WOB (finiteness is the table's check).
+            for (k, f) in force_n.iter().enumerate() {
+                if f.is_finite() && !(0.0..=1e6).contains(f) {
+                    c.err(
+                        format!("operation.wob.force_n[{k}]"),
+                        format!("must be between 0 and 1000000 N, got {f}"),
+                    );
+                }
+            }
         }
     }
 
@@ -640,6 +665,15 @@ fn check_size_and_stability(case: &Case, limits: &RunLimits, c: &mut Checker) {
                 "the analysis window ({w0} s to {w1} s) must hold at least one time step ({dt:.3e} s)"
             ),
         );
+    }
+}
+
+/// A number for a message: three decimals in the everyday range, scientific notation outside.
+fn number_text(x: f64) -> String {
+    if (1e-3..1e6).contains(&x.abs()) {
+        format!("{x:.3}")
+    } else {
+        format!("{x:.3e}")
     }
 }
 
