@@ -208,6 +208,18 @@ fn an_analysis_window_shorter_than_a_time_step_is_refused() {
 }
 
 #[test]
+fn more_oscillators_than_a_case_may_have_are_refused() {
+    let mut c = paper_case();
+    let tool = c.oscillators[0].clone();
+    c.oscillators = vec![tool; MAX_OSCILLATORS + 1];
+    let errors = validate(&c);
+    let e = find(&errors, "oscillators");
+    assert!(e.message.contains("101 oscillators"), "{}", e.message);
+    c.oscillators.pop();
+    assert_eq!(validate(&c), vec![]);
+}
+
+#[test]
 fn tables_of_hook_position_and_wob_keep_the_constant_forms_limits() {
     // A WOB table of 2^53 N was accepted (the constant WOB stops at 1e6 N) and made a valid
     // run of two billion node-steps; a hook table may not move the hook faster than 1 m/s.

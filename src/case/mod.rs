@@ -10,7 +10,8 @@ mod validate;
 pub use presets::{paper_case, preset, preset_names};
 pub use survey::{parse_survey_csv, MAX_SURVEY_BYTES, MAX_SURVEY_ROWS};
 pub use validate::{
-    validate, validate_with_limits, FieldError, RunLimits, NATIVE_LIMITS, PAGE_LIMITS,
+    validate, validate_with_limits, FieldError, RunLimits, MAX_OSCILLATORS, NATIVE_LIMITS,
+    PAGE_LIMITS,
 };
 
 use serde::{Deserialize, Serialize};

@@ -61,6 +61,10 @@ pub const PAGE_LIMITS: RunLimits = RunLimits {
     max_nodes: 50_000,
 };
 
+/// The most oscillators a case may have: each one costs every time step, and no string carries
+/// more than a handful.
+pub const MAX_OSCILLATORS: usize = 100;
+
 struct Checker {
     errors: Vec<FieldError>,
 }
@@ -456,6 +460,15 @@ pub fn validate_with_limits(case: &Case, limits: &RunLimits) -> Vec<FieldError> 
     }
 
     // Oscillators.
+    if case.oscillators.len() > MAX_OSCILLATORS {
+        c.err(
+            "oscillators",
+            format!(
+                "{} oscillators is more than the {MAX_OSCILLATORS} a case may have",
+                case.oscillators.len()
+            ),
+        );
+    }
     for (k, o) in case.oscillators.iter().enumerate() {
         let f = format!("oscillators[{k}]");
         if c.finite(&format!("{f}.md_m"), o.md_m) && (o.md_m <= 0.0 || o.md_m > td) {

@@ -169,7 +169,9 @@ pub fn expand(study: &Study) -> Result<Vec<StudyCase>, Vec<FieldError>> {
             errors.push(FieldError::new(format!("parameters[{k}]"), "has no values"));
         }
         if let Parameter::OscillatorCount {
-            from_md_m, to_md_m, ..
+            values,
+            from_md_m,
+            to_md_m,
         } = p
         {
             if base.oscillators.is_empty() {
@@ -178,11 +180,28 @@ pub fn expand(study: &Study) -> Result<Vec<StudyCase>, Vec<FieldError>> {
                     "the base case needs one oscillator to copy",
                 ));
             }
-            if !(from_md_m.is_finite() && to_md_m.is_finite() && from_md_m <= to_md_m) {
+            if !from_md_m.is_finite() {
+                errors.push(FieldError::new(
+                    format!("parameters[{k}].from_md_m"),
+                    format!("must be a finite number, got {from_md_m}"),
+                ));
+            } else if !(to_md_m.is_finite() && from_md_m <= to_md_m) {
                 errors.push(FieldError::new(
                     format!("parameters[{k}].to_md_m"),
-                    "must be finite and not above from_md_m",
+                    format!("must be a finite number not less than from_md_m ({from_md_m} m), got {to_md_m}"),
                 ));
+            }
+            // Checked before any tools are made: a count is a size.
+            for (j, &n) in values.iter().enumerate() {
+                if n > case::MAX_OSCILLATORS {
+                    errors.push(FieldError::new(
+                        format!("parameters[{k}].values[{j}]"),
+                        format!(
+                            "{n} oscillators is more than the {} a case may have",
+                            case::MAX_OSCILLATORS
+                        ),
+                    ));
+                }
             }
         }
         if let Parameter::EqualImpulse { .. } = p {
@@ -194,7 +213,11 @@ pub fn expand(study: &Study) -> Result<Vec<StudyCase>, Vec<FieldError>> {
             }
         }
     }
-    let total: usize = study.parameters.iter().map(Parameter::len).product();
+    let total = study
+        .parameters
+        .iter()
+        .map(Parameter::len)
+        .fold(1usize, usize::saturating_mul);
     if total > MAX_POINTS {
         errors.push(FieldError::new(
             "parameters",
