@@ -276,16 +276,17 @@ pub fn study_point(
 #[wasm_bindgen(js_name = searchSlidingLimit)]
 pub fn search_sliding_limit(case_value: JsValue, settings: JsValue) -> Result<JsValue, JsValue> {
     let c = case_from_js(case_value).map_err(|e| errors_to_js(&e))?;
-    let errors = case::validate(&c);
-    if !errors.is_empty() {
-        return Err(errors_to_js(&errors));
-    }
     let settings: crate::study::limit::LimitSettings =
         if settings.is_undefined() || settings.is_null() {
             Default::default()
         } else {
             serde_wasm_bindgen::from_value(settings)?
         };
+    let mut errors = crate::study::limit_settings_check::validate_settings(&settings);
+    errors.extend(case::validate(&c));
+    if !errors.is_empty() {
+        return Err(errors_to_js(&errors));
+    }
     crate::study::limit::search(&c, &settings)
         .map(|s| to_js(&s))
         .map_err(|e| JsValue::from_str(&e))

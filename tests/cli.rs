@@ -156,3 +156,18 @@ fn a_tiny_space_step_is_refused_by_field_not_a_panic() {
         assert!(err.contains("points[0].numerics.ds_m: "), "{err}");
     }
 }
+
+#[test]
+fn limit_settings_out_of_range_are_refused_by_field() {
+    // A NaN minimum hook load passed every depth; an infinite deepest TD had no end.
+    let case = short_paper_case().to_string();
+    for (flag, value, field) in [
+        ("--min-hook-load-n", "NaN", "min_hook_load_n: "),
+        ("--max-md-m", "inf", "max_md_m: "),
+    ] {
+        let out = run_with_stdin(&["limit", "-", flag, value], &case);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{flag} {value}: {err}");
+        assert!(err.contains(field), "{err}");
+    }
+}

@@ -167,6 +167,10 @@ pub struct Search {
 /// then close in with the Illinois variant of regula falsi on the margin, which is nearly
 /// linear in depth, with a bisection after any step that does not halve the bracket.
 pub fn search(case: &Case, settings: &LimitSettings) -> Result<Search, String> {
+    // Settings out of range hang or panic below (see limit_settings_check).
+    if let Some(e) = super::limit_settings_check::validate_settings(settings).first() {
+        return Err(e.to_string());
+    }
     // First on a grid twice as coarse in space and time (a quarter of the work; halving the
     // grid moves the paper case's mean hook load by 1e-5), to a bracket eight tolerances wide;
     // then on the case's own grid from there.
@@ -344,7 +348,8 @@ pub fn sliding_limit(
     case: &Case,
     settings: &LimitSettings,
 ) -> Result<LimitResult, super::StudyError> {
-    let errors = validate(case);
+    let mut errors = super::limit_settings_check::validate_settings(settings);
+    errors.extend(validate(case));
     if !errors.is_empty() {
         return Err(super::StudyError::Invalid(errors));
     }

@@ -3,6 +3,7 @@
 
 pub mod design;
 pub mod limit;
+pub mod limit_settings_check;
 pub mod parallel;
 pub mod sweep;
 
