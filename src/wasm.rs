@@ -331,6 +331,11 @@ pub fn evaluate_design(
         .unwrap_or(0.0);
     let c =
         case_from_js(Reflect::get(&design_case, &"case".into())?).map_err(|e| errors_to_js(&e))?;
+    // The grid is built below: only for a case that fits in one.
+    let errors = case::validate(&c);
+    if !errors.is_empty() {
+        return Err(errors_to_js(&errors));
+    }
     let digest: RunDigest =
         serde_wasm_bindgen::from_value(Reflect::get(&result, &"digest".into())?)?;
     let twin: RunDigest = serde_wasm_bindgen::from_value(twin_digest)?;

@@ -86,24 +86,73 @@ pub fn from_json(text: &str) -> Result<Design, Vec<FieldError>> {
     serde_path_to_error::deserialize(&mut de).map_err(|e| vec![FieldError::from_serde(e)])
 }
 
+/// The deepest MD any length of a design may reach (validation's limit on TD).
+const MAX_LENGTH_M: f64 = 20_000.0;
+
+/// An error unless 0 < x ≤ hi.
+fn positive(field: &str, x: f64, hi: f64, unit: &str) -> Option<FieldError> {
+    (!(x.is_finite() && x > 0.0 && x <= hi)).then(|| {
+        FieldError::new(
+            field,
+            format!("must be a finite number greater than 0 and at most {hi} {unit}, got {x}"),
+        )
+    })
+}
+
+/// An error unless lo ≤ x ≤ hi.
+fn within(field: &str, x: f64, lo: f64, hi: f64, unit: &str) -> Option<FieldError> {
+    (!(x.is_finite() && x >= lo && x <= hi)).then(|| {
+        FieldError::new(
+            field,
+            format!("must be between {lo} and {hi} {unit}, got {x}"),
+        )
+    })
+}
+
 fn check_inputs(d: &Design) -> Vec<FieldError> {
     let mut e = Vec::new();
-    let mut positive = |field: &str, x: f64| {
-        if !(x.is_finite() && x > 0.0) {
-            e.push(FieldError::new(
-                field,
-                format!("must be a finite number greater than 0, got {x}"),
-            ));
-        }
-    };
-    positive("pressure_budget_pa", d.pressure_budget_pa);
-    positive("pressure_drop_per_tool_pa", d.pressure_drop_per_tool_pa);
-    positive("endurance_limit_pa", d.endurance_limit_pa);
-    positive("ultimate_strength_pa", d.ultimate_strength_pa);
-    positive("stress_concentration_factor", d.stress_concentration_factor);
-    positive("lowest_tool_above_bit_m", d.lowest_tool_above_bit_m);
+    // The bounds keep the pressures and the Goodman utilisation finite and physical.
+    e.extend(positive(
+        "pressure_budget_pa",
+        d.pressure_budget_pa,
+        1e9,
+        "Pa",
+    ));
+    e.extend(positive(
+        "pressure_drop_per_tool_pa",
+        d.pressure_drop_per_tool_pa,
+        1e9,
+        "Pa",
+    ));
+    e.extend(within(
+        "endurance_limit_pa",
+        d.endurance_limit_pa,
+        1e6,
+        1e10,
+        "Pa",
+    ));
+    e.extend(within(
+        "ultimate_strength_pa",
+        d.ultimate_strength_pa,
+        1e6,
+        1e10,
+        "Pa",
+    ));
+    e.extend(within(
+        "stress_concentration_factor",
+        d.stress_concentration_factor,
+        1.0,
+        20.0,
+        "",
+    ));
+    e.extend(positive(
+        "lowest_tool_above_bit_m",
+        d.lowest_tool_above_bit_m,
+        MAX_LENGTH_M,
+        "m",
+    ));
     for (k, s) in d.spacings_m.iter().enumerate() {
-        positive(&format!("spacings_m[{k}]"), *s);
+        e.extend(positive(&format!("spacings_m[{k}]"), *s, MAX_LENGTH_M, "m"));
     }
     if d.counts.is_empty() || d.counts.contains(&0) || d.counts.iter().any(|&n| n > 30) {
         e.push(FieldError::new("counts", "give tool counts from 1 to 30"));
@@ -111,7 +160,7 @@ fn check_inputs(d: &Design) -> Vec<FieldError> {
     if d.spacings_m.is_empty() {
         e.push(FieldError::new("spacings_m", "give at least one spacing"));
     }
-    if d.counts.len() * d.spacings_m.len() > 200 {
+    if d.counts.len().saturating_mul(d.spacings_m.len()) > 200 {
         e.push(FieldError::new(
             "spacings_m",
             "at most 200 designs (counts × spacings)",
@@ -234,7 +283,7 @@ pub fn evaluate(
     envelope: Envelope,
     twin_string_friction_n: f64,
 ) -> Candidate {
-    let reduction = 1.0 - digest.string_friction_n / twin_string_friction_n;
+    let reduction = super::friction_reduction(digest.string_friction_n, twin_string_friction_n);
     let (u, u_md) = fatigue_utilisation(envelope, d);
     let pressure = dc.count as f64 * d.pressure_drop_per_tool_pa;
     Candidate {

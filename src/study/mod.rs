@@ -112,13 +112,19 @@ fn run_two(a: &Case, b: &Case) -> (Result<RunOutput, RunError>, Result<RunOutput
     (Simulation::new(a).run(), Simulation::new(b).run())
 }
 
-/// The summary of a case run (`with`) against its zero-amplitude twin (`without`).
-pub fn summarise(case: &Case, with: &RunDigest, without: &RunDigest) -> Summary {
-    let reduction = if without.string_friction_n.abs() > 1e-9 {
-        1.0 - with.string_friction_n / without.string_friction_n
+/// 1 − friction with / friction without; 0 when the twin has no friction to reduce (a
+/// vertical well, μ = 0), where the ratio would be 0/0.
+pub fn friction_reduction(with_n: f64, without_n: f64) -> f64 {
+    if without_n.abs() > 1e-9 {
+        1.0 - with_n / without_n
     } else {
         0.0
-    };
+    }
+}
+
+/// The summary of a case run (`with`) against its zero-amplitude twin (`without`).
+pub fn summarise(case: &Case, with: &RunDigest, without: &RunDigest) -> Summary {
+    let reduction = friction_reduction(with.string_friction_n, without.string_friction_n);
     Summary {
         friction_reduction: reduction,
         mean_hook_load_n: with.mean_hook_load_n,
