@@ -263,7 +263,7 @@ const nextId = (p) => `f${++uid}-${p.replace(/[^a-z0-9]+/gi, '-')}`;
 export class Editor {
   /**
    * @param root   the element to fill
-   * @param app    {getCase(), getSystem(), onEdit(structural: boolean)}
+   * @param app    {getCase(), getSystem(), onEdit(structural: boolean, path: string)}
    */
   constructor(root, app) {
     this.root = root;

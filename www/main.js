@@ -21,8 +21,11 @@ const params = new URLSearchParams(location.search);
 const EMBED = params.get('embed') === '1';
 const EMBED_CHARTS = (params.get('charts') || 'hook,friction').split(',').map((s) => s.trim()).filter((id) => CHART_SPECS[id]);
 // Test hooks: ?fault=throw makes the solver worker throw part-way through the first run;
-// ?fault=panic makes the wasm inside it panic (a real trap, through the debugPanic export).
+// ?fault=panic makes the wasm inside it panic (a real trap, through the debugPanic export);
+// ?fault=validate makes the page's own wasm panic in the first check after an edit.
 let pendingFault = params.get('fault');
+let validateFault = pendingFault === 'validate';
+if (validateFault) pendingFault = null;
 
 const CHART_TITLES = {
   hook: 'Hook load',
@@ -113,11 +116,22 @@ function describeProblems(problems) {
 
 // ------------------------------------------------------------------ validation and the Run button
 
+// The input edited last: a check that fails outright is reported on it.
+let lastEditPath = '';
+
 function validateNow() {
   try {
+    if (validateFault && lastEditPath) {
+      validateFault = false;
+      sl.debugPanic();
+    }
     state.errors = sl.validateCase(state.case) || [];
   } catch (e) {
-    state.errors = [{ field: '', message: `the case cannot be read: ${e.message || e}` }];
+    // validateCase returns the case's problems as a list; a throw is the solver itself failing
+    // (a wasm trap says only "unreachable", which tells a user nothing). Say it in words, on
+    // the input edited last, so that Run stays off and says which value to change.
+    console.error('SlideLab validation failed:', e);
+    state.errors = [{ field: lastEditPath, message: 'SlideLab could not check this value (the solver stopped with an internal error): try another value' }];
   }
   editor?.showErrors(state.errors);
   updateRunButton();
@@ -141,7 +155,8 @@ function updateRunButton() {
 
 // ------------------------------------------------------------------ edits, URL
 
-function onEdit(structural) {
+function onEdit(structural, path) {
+  if (path) lastEditPath = path;
   state.editVersion++;
   if (structural) editor.render();
   validateSoon();

@@ -1,6 +1,7 @@
 // Browser tests of robustness (issue 6): a real wasm trap in the solver worker, hostile text in
 // a link, the Content-Security-Policy, bad values in every numeric field, and the size limits
-// (a survey file with a bad cell, a case past the page's run limits).
+// (a survey file with a bad cell, a case past the page's run limits); inputs that once made the
+// validation itself panic (issue 15).
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import zlib from 'node:zlib';
@@ -195,5 +196,57 @@ test('a survey file with text in a number column names its row and column; a cas
   assert.equal(await page.evaluate(() => document.body.dataset.runState), 'done');
   assert.equal(page.workers().length, workersBefore);
   assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('a space step of 1e-300 is refused by name (never "unreachable"); corrected, Run works', async () => {
+  const frag = link({ p: 'paper', d: { numerics: { duration_s: 2 } } });
+  const page = await freshPage(`${b.url}${frag}`);
+  await waitForRun(page, 'done');
+  const ds = page.locator('[data-path="numerics.ds_m"]');
+  const dsError = '[data-field="numerics.ds_m"] .field-error';
+  // Typed as a user would, one key at a time (issue 15: the page's validation panicked).
+  await ds.fill('');
+  await ds.pressSequentially('1e-300');
+  await page.waitForFunction((sel) => /nodes is more than/.test(document.querySelector(sel)?.textContent || ''), dsError);
+  const shown = `${await page.textContent(dsError)} | ${await page.textContent('#run-reason')} | ${await page.textContent('#message')}`;
+  console.log(`Δs = 1e-300: ${shown}`);
+  assert.match(await page.textContent(dsError), /e\+?303 nodes is more than the 50000 a run can hold: use a step of at least 0\.06 m/);
+  assert.match(await page.textContent('#run-reason'), /^Run is off: .*numerics\.ds_m: /);
+  assert.doesNotMatch(shown, /unreachable|panick|internal error/i);
+  assert.equal(await page.isDisabled('#run'), true);
+  assert.equal((await caseOf(page)).numerics.ds_m, 1e-300);
+  // Corrected, the message goes and a run completes on the new grid.
+  await ds.fill('6');
+  await page.waitForFunction(() => !document.getElementById('run').disabled);
+  assert.equal(await page.textContent(dsError), '');
+  await page.click('#run');
+  await waitForRun(page, 'done');
+  assert.match(await page.textContent('#summary [data-key="Run"] dd'), /^501 nodes/);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('a check that fails inside the wasm (a real trap) is reported on the edited input, and the next edit checks again', async () => {
+  const frag = link({ p: 'paper', d: { numerics: { duration_s: 2 } } });
+  const page = await freshPage(`${b.url}?fault=validate${frag}`);
+  await waitForRun(page, 'done');
+  const ds = page.locator('[data-path="numerics.ds_m"]');
+  const dsError = '[data-field="numerics.ds_m"] .field-error';
+  await ds.fill('4');
+  await page.waitForFunction((sel) => /could not check this value/.test(document.querySelector(sel)?.textContent || ''), dsError);
+  const shown = `${await page.textContent(dsError)} | ${await page.textContent('#run-reason')}`;
+  assert.doesNotMatch(shown, /unreachable/);
+  assert.match(await page.textContent('#run-reason'), /numerics\.ds_m: SlideLab could not check this value/);
+  assert.equal(await page.isDisabled('#run'), true);
+  assert.ok(page.errors.some((e) => /SlideLab panicked: .*debugPanic/s.test(e)), `no panic report: ${page.errors}`);
+  assert.ok(page.errors.some((e) => /SlideLab validation failed/.test(e)), `no failure report: ${page.errors}`);
+  // The fault was one check: the next edit is checked normally and the case runs.
+  await ds.fill('6');
+  await page.waitForFunction(() => !document.getElementById('run').disabled);
+  assert.equal(await page.textContent(dsError), '');
+  await page.click('#run');
+  await waitForRun(page, 'done');
+  assert.match(await page.textContent('#summary [data-key="Run"] dd'), /^501 nodes/);
   await page.close();
 });
