@@ -158,3 +158,94 @@ fn values_the_model_would_silently_ignore_are_refused() {
         .message
         .contains("never work"));
 }
+
+#[test]
+fn a_space_step_too_small_to_count_nodes_is_refused_by_name() {
+    // Issue 15: a mistyped exponent made the node count wrap around and the grid's allocation
+    // panic inside validation.
+    for ds in [1e-300, 5e-324, 1e-9] {
+        let mut c = paper_case();
+        c.numerics.ds_m = ds;
+        for errors in [validate(&c), validate_with_limits(&c, &PAGE_LIMITS)] {
+            let e = find(&errors, "numerics.ds_m");
+            assert!(e.message.contains("nodes is more than"), "{}", e.message);
+            assert_eq!(errors.len(), 1, "{errors:?}");
+        }
+    }
+    let mut c = paper_case();
+    c.numerics.ds_m = 1e-300;
+    let e = validate_with_limits(&c, &PAGE_LIMITS).remove(0);
+    assert!(e.message.starts_with("3.000e303 nodes"), "{}", e.message);
+    // The smallest step the page takes for this well is named.
+    assert!(e.message.contains("0.060 m"), "{}", e.message);
+}
+
+#[test]
+fn a_time_step_too_small_to_count_steps_is_refused_by_name() {
+    let mut c = paper_case();
+    c.numerics.dt = TimeStep::Seconds(5e-324);
+    c.numerics.record_interval_s = 5e-324;
+    let errors = validate(&c);
+    assert!(find(&errors, "numerics.duration_s")
+        .message
+        .contains("node-steps"));
+}
+
+#[test]
+fn an_analysis_window_shorter_than_a_time_step_is_refused() {
+    // The window's averages would be 0/0, and its extremes ±∞.
+    let mut c = paper_case();
+    c.numerics.analysis_start_s = Some(29.9999);
+    let errors = validate(&c);
+    let e = find(&errors, "numerics.analysis_end_s");
+    assert!(
+        e.message.contains("at least one time step"),
+        "{}",
+        e.message
+    );
+    c.numerics.analysis_start_s = Some(29.999);
+    assert_eq!(validate(&c), vec![]);
+}
+
+#[test]
+fn more_oscillators_than_a_case_may_have_are_refused() {
+    let mut c = paper_case();
+    let tool = c.oscillators[0].clone();
+    c.oscillators = vec![tool; MAX_OSCILLATORS + 1];
+    let errors = validate(&c);
+    let e = find(&errors, "oscillators");
+    assert!(e.message.contains("101 oscillators"), "{}", e.message);
+    c.oscillators.pop();
+    assert_eq!(validate(&c), vec![]);
+}
+
+#[test]
+fn tables_of_hook_position_and_wob_keep_the_constant_forms_limits() {
+    // A WOB table of 2^53 N was accepted (the constant WOB stops at 1e6 N) and made a valid
+    // run of two billion node-steps; a hook table may not move the hook faster than 1 m/s.
+    let mut c = paper_case();
+    c.operation.wob = WobSchedule::Table {
+        time_s: vec![0.0, 30.0],
+        force_n: vec![40e3, 9_007_199_254_740_992.0],
+    };
+    c.operation.hook = HookMotion::Table {
+        time_s: vec![0.0, 10.0, 10.5],
+        position_m: vec![0.0, 0.04, 1.0],
+    };
+    let errors = validate(&c);
+    assert!(find(&errors, "operation.wob.force_n[1]")
+        .message
+        .contains("between 0 and 1000000 N"));
+    let e = find(&errors, "operation.hook.position_m[2]");
+    assert!(e.message.contains("at 1.920 m/s"), "{}", e.message);
+    assert_eq!(errors.len(), 2, "{errors:?}");
+    c.operation.wob = WobSchedule::Table {
+        time_s: vec![0.0, 30.0],
+        force_n: vec![40e3, 1e6],
+    };
+    c.operation.hook = HookMotion::Table {
+        time_s: vec![0.0, 10.0, 11.0],
+        position_m: vec![0.0, 0.04, -0.96],
+    };
+    assert_eq!(validate(&c), vec![]);
+}

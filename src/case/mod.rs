@@ -10,7 +10,8 @@ mod validate;
 pub use presets::{paper_case, preset, preset_names};
 pub use survey::{parse_survey_csv, MAX_SURVEY_BYTES, MAX_SURVEY_ROWS};
 pub use validate::{
-    validate, validate_with_limits, FieldError, RunLimits, NATIVE_LIMITS, PAGE_LIMITS,
+    validate, validate_with_limits, FieldError, RunLimits, MAX_OSCILLATORS, NATIVE_LIMITS,
+    PAGE_LIMITS,
 };
 
 use serde::{Deserialize, Serialize};
@@ -260,12 +261,12 @@ pub fn default_settle_tolerance() -> f64 {
 }
 
 impl Settle {
-    /// What the studies use when the case sets none: up to four times the case's duration
-    /// (at least 60 s, at most 600 s).
+    /// What the studies use when the case sets none: up to four times the case's duration,
+    /// at most 600 s.
     pub fn for_studies(duration_s: f64) -> Settle {
         Settle {
             tolerance: default_settle_tolerance(),
-            max_duration_s: (4.0 * duration_s).clamp(60.0_f64.max(duration_s), 600.0_f64.max(duration_s)),
+            max_duration_s: (4.0 * duration_s).min(600.0).max(duration_s),
         }
     }
 }

@@ -61,6 +61,10 @@ pub const PAGE_LIMITS: RunLimits = RunLimits {
     max_nodes: 50_000,
 };
 
+/// The most oscillators a case may have: each one costs every time step, and no string carries
+/// more than a handful.
+pub const MAX_OSCILLATORS: usize = 100;
+
 struct Checker {
     errors: Vec<FieldError>,
 }
@@ -419,6 +423,22 @@ pub fn validate_with_limits(case: &Case, limits: &RunLimits) -> Vec<FieldError> 
                     "must be 0: positions are measured from the hook's start",
                 );
             }
+            // Between points, the same speed limit as a constant hook speed.
+            for k in 1..time_s.len().min(position_m.len()) {
+                let (t0, t1) = (time_s[k - 1], time_s[k]);
+                let (p0, p1) = (position_m[k - 1], position_m[k]);
+                let finite = [t0, t1, p0, p1].iter().all(|x| x.is_finite());
+                let speed = (p1 - p0) / (t1 - t0);
+                if finite && t1 > t0 && speed.abs() > 1.0 {
+                    c.err(
+                        format!("operation.hook.position_m[{k}]"),
+                        format!(
+                            "moves the hook at {} m/s from the point before, faster than 1 m/s",
+                            number_text(speed)
+                        ),
+                    );
+                }
+            }
         }
     }
     match &case.operation.wob {
@@ -426,11 +446,29 @@ pub fn validate_with_limits(case: &Case, limits: &RunLimits) -> Vec<FieldError> 
             c.range("operation.wob.force_n", *force_n, 0.0, 1e6, "N")
         }
         WobSchedule::Table { time_s, force_n } => {
-            c.table("operation.wob", time_s, force_n, "time_s", "force_n")
+            c.table("operation.wob", time_s, force_n, "time_s", "force_n");
+            // The same range as a constant WOB (finiteness is the table's check).
+            for (k, f) in force_n.iter().enumerate() {
+                if f.is_finite() && !(0.0..=1e6).contains(f) {
+                    c.err(
+                        format!("operation.wob.force_n[{k}]"),
+                        format!("must be between 0 and 1000000 N, got {f}"),
+                    );
+                }
+            }
         }
     }
 
     // Oscillators.
+    if case.oscillators.len() > MAX_OSCILLATORS {
+        c.err(
+            "oscillators",
+            format!(
+                "{} oscillators is more than the {MAX_OSCILLATORS} a case may have",
+                case.oscillators.len()
+            ),
+        );
+    }
     for (k, o) in case.oscillators.iter().enumerate() {
         let f = format!("oscillators[{k}]");
         if c.finite(&format!("{f}.md_m"), o.md_m) && (o.md_m <= 0.0 || o.md_m > td) {
@@ -556,17 +594,21 @@ pub fn validate_with_limits(case: &Case, limits: &RunLimits) -> Vec<FieldError> 
 }
 
 /// Checks that need the grid: the time step against the stability limit, and the run's size.
+/// Every size is first worked out from the inputs alone in f64 (which cannot wrap around) and
+/// compared with the limits; the grid is built only when it is known to fit.
 fn check_size_and_stability(case: &Case, limits: &RunLimits, c: &mut Checker) {
     let (max_nodes, max_node_steps, max_bytes) =
         (limits.max_nodes, limits.max_node_steps, limits.max_bytes);
     let n = &case.numerics;
-    let segments = crate::string::segment_count(case.well.td_md_m, n.ds_m);
-    if segments + 1 > max_nodes {
+    let td = case.well.td_md_m;
+    let nodes = crate::string::segment_count_f64(td, n.ds_m) + 1.0;
+    if nodes > max_nodes as f64 {
         c.err(
             "numerics.ds_m",
             format!(
-                "{} nodes is more than the {max_nodes} a run can hold: use a larger step",
-                segments + 1
+                "{} nodes is more than the {max_nodes} a run can hold: use a step of at least {:.3} m",
+                count_text(nodes),
+                td / (max_nodes - 1) as f64
             ),
         );
         return;
@@ -574,6 +616,16 @@ fn check_size_and_stability(case: &Case, limits: &RunLimits, c: &mut Checker) {
     let model = crate::string::StringModel::new(case);
     let initial = crate::dynamics::initial_state(case, &model);
     let choice = crate::dynamics::choose_time_step(case, &model, &initial);
+    if !(choice.limit_s.is_finite() && choice.limit_s > 0.0) {
+        c.err(
+            "numerics.dt",
+            format!(
+                "the stability limit of this string works out as {:e} s, which no time step can meet: check the string's mass, stiffness and the slip displacement",
+                choice.limit_s
+            ),
+        );
+        return;
+    }
     if let TimeStep::Seconds(dt) = n.dt {
         if dt > choice.limit_s {
             c.err(
@@ -586,24 +638,27 @@ fn check_size_and_stability(case: &Case, limits: &RunLimits, c: &mut Checker) {
             return;
         }
     }
-    if n.record_interval_s < choice.dt_s * 0.999 {
+    let dt = choice.dt_s;
+    if n.record_interval_s < dt * 0.999 {
         c.err(
             "numerics.record_interval_s",
-            format!("must be at least the time step ({:.3e} s)", choice.dt_s),
+            format!("must be at least the time step ({dt:.3e} s)"),
         );
     }
+    // The solver's step counts are these, rounded to whole numbers; here they stay in f64.
+    let steps = (n.duration_s / dt).round().max(1.0);
     let nodes = model.n_nodes() as f64;
-    let node_steps = nodes * choice.n_steps as f64;
+    let node_steps = nodes * steps;
     if node_steps > max_node_steps {
         c.err(
             "numerics.duration_s",
             format!(
                 "the run is {nodes} nodes × {} steps = {node_steps:.2e} node-steps, more than the {max_node_steps:.0e} allowed: shorten it or use a larger Δs",
-                choice.n_steps
+                count_text(steps)
             ),
         );
     }
-    let bytes = estimated_bytes(case, nodes, choice.n_steps as f64, choice.dt_s);
+    let bytes = estimated_bytes(case, nodes, steps, dt);
     if bytes > max_bytes {
         c.err(
             "numerics.record_interval_s",
@@ -613,6 +668,34 @@ fn check_size_and_stability(case: &Case, limits: &RunLimits, c: &mut Checker) {
                 max_bytes / 1e6
             ),
         );
+    }
+    // The window's averages need at least one step in it, or they would be 0/0.
+    let (w0, w1) = case.analysis_window_s();
+    if (w1 / dt).round() - (w0 / dt).round() < 1.0 {
+        c.err(
+            "numerics.analysis_end_s",
+            format!(
+                "the analysis window ({w0} s to {w1} s) must hold at least one time step ({dt:.3e} s)"
+            ),
+        );
+    }
+}
+
+/// A number for a message: three decimals in the everyday range, scientific notation outside.
+fn number_text(x: f64) -> String {
+    if (1e-3..1e6).contains(&x.abs()) {
+        format!("{x:.3}")
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
+/// A count for a message: whole below a trillion, in scientific notation above.
+fn count_text(x: f64) -> String {
+    if x < 1e12 {
+        format!("{x:.0}")
+    } else {
+        format!("{x:.3e}")
     }
 }
 

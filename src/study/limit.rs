@@ -495,6 +495,14 @@ impl Searcher<'_> {
 /// that may govern (those failing within one coarse resolution of the shallowest) to the
 /// tolerance. The others keep the coarse resolution, which each result states.
 pub fn search(case: &Case, settings: &LimitSettings) -> Result<Search, CheckError> {
+    // Settings out of range could hang the search (a resolution of 0): refuse them first.
+    let problems = check_settings(settings);
+    if !problems.is_empty() {
+        return Err(CheckError::Invalid {
+            td_m: case.well.td_md_m,
+            errors: problems,
+        });
+    }
     let case = case.settling();
     let tol = settings.tolerance_m;
     let coarse_tol = (8.0 * tol).max(50.0);
@@ -758,20 +766,15 @@ pub fn combine(with: &Search, without: &Search, settings: &LimitSettings) -> Lim
     }
 }
 
-/// Problems with the search settings, by field.
+/// Problems with the search settings, by field: the ranges of `limit_settings_check`, and the
+/// criteria.
 pub fn check_settings(s: &LimitSettings) -> Vec<FieldError> {
-    let mut e = Vec::new();
-    if !(s.min_hook_load_n.is_finite() && s.min_hook_load_n.abs() <= 1e7) {
-        e.push(FieldError::new("min_hook_load_n", "must be a number of newtons within ±1e7"));
-    }
-    if !(s.tolerance_m.is_finite() && (0.1..=1000.0).contains(&s.tolerance_m)) {
-        e.push(FieldError::new("tolerance_m", "must be between 0.1 and 1000 m"));
-    }
-    if !(s.max_md_m.is_finite() && s.max_md_m > 0.0 && s.max_md_m <= 20_000.0) {
-        e.push(FieldError::new("max_md_m", "must be between 0 and 20000 m"));
-    }
+    let mut e = super::limit_settings_check::validate_settings(s);
     if !(s.min_bit_speed_fraction.is_finite() && (0.0..=1.0).contains(&s.min_bit_speed_fraction)) {
-        e.push(FieldError::new("min_bit_speed_fraction", "must be between 0 and 1"));
+        e.push(FieldError::new(
+            "min_bit_speed_fraction",
+            format!("must be between 0 and 1, got {}", s.min_bit_speed_fraction),
+        ));
     }
     if s.criteria.is_empty() {
         e.push(FieldError::new("criteria", "select at least one criterion"));
