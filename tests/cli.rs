@@ -171,3 +171,28 @@ fn limit_settings_out_of_range_are_refused_by_field() {
         assert!(err.contains(field), "{err}");
     }
 }
+
+#[test]
+fn check_grid_prints_every_figure_on_both_grids() {
+    let dir = std::env::temp_dir().join(format!("slidelab-grid-{}", std::process::id()));
+    let mut case = slidelab::case::paper_case();
+    case.numerics.ds_m = 12.0;
+    case.numerics.dt = slidelab::case::TimeStep::Keyword("auto".into());
+    case.numerics.duration_s = 10.0;
+    case.numerics.snapshot_times_s.clear();
+    let path = dir.with_extension("json");
+    std::fs::write(&path, serde_json::to_string(&case).unwrap()).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_slidelab"))
+        .args(["check-grid", path.to_str().unwrap(), "--out", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["refined_ds_m"].as_f64().unwrap(), 6.0);
+    assert!(v["rows"].as_array().unwrap().len() > 20);
+    let csv = std::fs::read_to_string(dir.join("grid_check.csv")).unwrap();
+    assert!(csv.starts_with("name,value,refined,relative_change,flagged,extreme\n"));
+    assert!(csv.contains("\nmean_hook_load_n,"));
+    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_file(&path);
+}

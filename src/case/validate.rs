@@ -705,7 +705,8 @@ pub fn estimated_bytes(case: &Case, nodes: f64, steps: f64, dt_s: f64) -> f64 {
     let record_every = (n.record_interval_s / dt_s).round().max(1.0);
     let samples = steps / record_every + 1.0;
     let series = 3.0 + 4.0 * n.probe_md_m.len() as f64;
-    let per_node_arrays = 40.0;
+    // The time loop's arrays and window sums, and the mean-cycle bins (16 a node, two halves).
+    let per_node_arrays = 40.0 + 32.0;
     let snapshot_arrays = 5.0 * (n.snapshot_times_s.len() as f64 + 1.0);
     8.0 * (samples * series + nodes * (per_node_arrays + snapshot_arrays))
 }

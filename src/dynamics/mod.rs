@@ -9,7 +9,7 @@
 pub mod friction;
 mod recorder;
 
-pub use recorder::{BucklingMargin, ProbeSeries, RunDigest, RunOutput, Snapshot};
+pub use recorder::{BucklingMargin, Cycle, ProbeSeries, RunDigest, RunOutput, Snapshot};
 
 use crate::case::{Case, FrictionTransition, HookMotion, TimeStep, Waveform, WobSchedule};
 use crate::statics::{self, Motion, StaticState};
@@ -200,6 +200,11 @@ impl Simulation {
             record_every,
             probe_nodes,
             snapshot_steps,
+            // The mean cycle at the first working tool's frequency.
+            case.oscillators
+                .iter()
+                .find(|o| o.amplitude_n > 0.0)
+                .map(|o| recorder::Cycle::new(o.frequency_hz, o.start_time_s, record_every as f64 * dt)),
         );
         Simulation {
             transition: case.friction.transition,

@@ -44,6 +44,13 @@ pub struct WindowSums {
     /// speeds of the bit and the hook, which stick-slip bursts do not throw off the way the
     /// displacements at the window's two ends are.
     pub speed_fit: [f64; 6],
+    /// The mean cycle at the tools' frequency: the axial force of each node (node-major, one
+    /// value per phase bin) and the hook load summed into phase bins at the recorded steps,
+    /// with the count of each bin. Transients that do not repeat with the tools average out,
+    /// so the cycle's amplitude converges with the grid where the window's extremes do not.
+    pub cycle_force_sum_n: Vec<f64>,
+    pub cycle_hook_sum_n: Vec<f64>,
+    pub cycle_count: Vec<u64>,
 }
 
 /// The scalar results of a run: what a summary and its warnings need, small enough to pass
@@ -74,6 +81,13 @@ pub struct RunDigest {
     pub peak_alternating_md_m: f64,
     /// Largest alternating axial stress amplitude over the window (force amplitude / steel area).
     pub peak_alternating_stress_pa: f64,
+    /// The same of the mean cycle at the tools' frequency (`WindowSums::cycle_amplitudes_n`):
+    /// the alternating load the tools impose cycle after cycle, which converges with the grid.
+    /// The hook-load swing of that cycle is peak to peak. Zero without tools.
+    pub peak_cycle_force_n: f64,
+    pub peak_cycle_md_m: f64,
+    pub peak_cycle_stress_pa: f64,
+    pub hook_load_cycle_swing_n: f64,
     /// Mean hook load over the second half of the window minus that over the first half: far
     /// from zero when the run has not settled.
     pub hook_load_drift_n: f64,
@@ -148,6 +162,9 @@ pub struct RunOutput {
     pub axial_force_mean_n: Vec<f64>,
     pub axial_force_min_n: Vec<f64>,
     pub axial_force_max_n: Vec<f64>,
+    /// Half the peak-to-peak of each node's mean cycle at the tools' frequency (empty without
+    /// tools): the alternating force for fatigue.
+    pub axial_force_cycle_amplitude_n: Vec<f64>,
     pub static_axial_force_n: Vec<f64>,
     pub static_contact_n_per_m: Vec<f64>,
 }
@@ -179,6 +196,33 @@ pub struct Recorder {
     /// The bit and hook speed fit from the start of the first analysis window to the end of
     /// the run (the window may have moved on): the longest baseline against stick-slip.
     pub since_first_window: WindowSums,
+    /// The tools' cycle: frequency, start time and phase bins (None without tools).
+    cycle: Option<Cycle>,
+}
+
+/// The cycle the mean-cycle sums fold time into.
+#[derive(Clone, Copy, Debug)]
+pub struct Cycle {
+    pub frequency_hz: f64,
+    pub start_time_s: f64,
+    pub bins: usize,
+}
+
+impl Cycle {
+    /// Phase bins for a tool of `frequency_hz` recorded every `record_interval_s`: 16, or
+    /// fewer so that each bin still gets a sample per cycle or two.
+    pub fn new(frequency_hz: f64, start_time_s: f64, record_interval_s: f64) -> Cycle {
+        let samples_per_cycle = 1.0 / (frequency_hz * record_interval_s);
+        Cycle {
+            frequency_hz,
+            start_time_s,
+            bins: (samples_per_cycle / 2.0).floor().clamp(2.0, 16.0) as usize,
+        }
+    }
+    fn bin(&self, t_s: f64) -> usize {
+        let cycles = (t_s - self.start_time_s) * self.frequency_hz;
+        (((cycles - cycles.floor()) * self.bins as f64) as usize).min(self.bins - 1)
+    }
 }
 
 impl WindowSums {
@@ -196,7 +240,49 @@ impl WindowSums {
             friction_work_j: vec![0.0; n_nodes],
             oscillator_work_j: 0.0,
             speed_fit: [0.0; 6],
+            cycle_force_sum_n: Vec::new(),
+            cycle_hook_sum_n: Vec::new(),
+            cycle_count: Vec::new(),
         }
+    }
+
+    fn with_cycle(mut self, bins: usize) -> WindowSums {
+        let n = self.friction_sum_n.len();
+        self.cycle_force_sum_n = vec![0.0; n * bins];
+        self.cycle_hook_sum_n = vec![0.0; bins];
+        self.cycle_count = vec![0; bins];
+        self
+    }
+
+    /// Half the peak-to-peak of the mean cycle of each node's axial force, and of the hook
+    /// load. Empty (and 0) without a cycle, or when a phase bin is still empty.
+    pub fn cycle_amplitudes_n(&self) -> (Vec<f64>, f64) {
+        let bins = self.cycle_count.len();
+        if bins == 0 || self.cycle_count.contains(&0) {
+            return (Vec::new(), 0.0);
+        }
+        let half_range = |values: &mut dyn Iterator<Item = f64>| {
+            let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+                (lo.min(x), hi.max(x))
+            });
+            0.5 * (hi - lo)
+        };
+        let counts = &self.cycle_count;
+        let nodes = self.cycle_force_sum_n.len() / bins;
+        let force = (0..nodes)
+            .map(|i| {
+                let row = &self.cycle_force_sum_n[i * bins..(i + 1) * bins];
+                half_range(&mut row.iter().zip(counts).map(|(s, c)| s / *c as f64))
+            })
+            .collect();
+        let hook = half_range(
+            &mut self
+                .cycle_hook_sum_n
+                .iter()
+                .zip(counts)
+                .map(|(s, c)| s / *c as f64),
+        );
+        (force, hook)
     }
 
     /// Add one step's bit and hook positions to the speed fit.
@@ -246,6 +332,11 @@ impl WindowSums {
         for (a, b) in self.speed_fit.iter_mut().zip(&other.speed_fit) {
             *a += b;
         }
+        add(&mut self.cycle_force_sum_n, &other.cycle_force_sum_n);
+        add(&mut self.cycle_hook_sum_n, &other.cycle_hook_sum_n);
+        for (a, b) in self.cycle_count.iter_mut().zip(&other.cycle_count) {
+            *a += b;
+        }
         self
     }
 
@@ -267,6 +358,7 @@ impl Recorder {
         record_every: u64,
         probe_nodes: Vec<usize>,
         mut snapshot_steps: Vec<u64>,
+        cycle: Option<Cycle>,
     ) -> Recorder {
         snapshot_steps.sort_unstable();
         snapshot_steps.dedup();
@@ -298,9 +390,10 @@ impl Recorder {
             first_half_bit_start_m: None,
             current_half_bit_start_m: None,
             bit_end_m: 0.0,
-            window: WindowSums::new(n_nodes),
+            window: WindowSums::new(n_nodes).with_cycle(cycle.map_or(0, |c| c.bins)),
             first_half: None,
             since_first_window: WindowSums::new(0),
+            cycle,
         }
     }
 
@@ -353,6 +446,20 @@ impl Recorder {
     ) {
         if self.initial_displacement_m.is_empty() {
             self.initial_displacement_m = u.to_vec();
+        }
+        let t_s = step as f64 * self.dt_s;
+        if let Some(cycle) = self.cycle {
+            let in_window = t_s >= self.window_s.0 && t_s < self.window_s.1;
+            if in_window && step.is_multiple_of(self.record_every) {
+                let b = cycle.bin(t_s);
+                let bins = cycle.bins;
+                let w = &mut self.window;
+                w.cycle_count[b] += 1;
+                w.cycle_hook_sum_n[b] += hook_load_n;
+                for i in 0..self.n_nodes {
+                    w.cycle_force_sum_n[i * bins + b] += node_force(segment_force, i, wob_n);
+                }
+            }
         }
         if step.is_multiple_of(self.record_every) {
             self.time_s.push(step as f64 * self.dt_s);
@@ -425,7 +532,7 @@ impl Recorder {
     /// The current half of the window ends here (at the window's middle, or at the end of a
     /// settling run that goes on): it becomes the first half, and a new one starts.
     pub fn split_window(&mut self, bit_m: f64) {
-        let fresh = WindowSums::new(self.n_nodes);
+        let fresh = WindowSums::new(self.n_nodes).with_cycle(self.cycle.map_or(0, |c| c.bins));
         self.first_half = Some(std::mem::replace(&mut self.window, fresh));
         self.first_half_bit_start_m = self.current_half_bit_start_m;
         self.current_half_bit_start_m = Some(bit_m);
@@ -500,6 +607,16 @@ impl Recorder {
                     peak_alternating_stress_pa.max(amp / model.steel_area_m2[i]);
             }
         }
+        let (cycle_force, hook_cycle) = w.cycle_amplitudes_n();
+        let (mut peak_cycle_force_n, mut peak_cycle_md_m, mut peak_cycle_stress_pa) =
+            (0.0_f64, 0.0, 0.0_f64);
+        for (i, &a) in cycle_force.iter().enumerate() {
+            if a > peak_cycle_force_n {
+                peak_cycle_force_n = a;
+                peak_cycle_md_m = model.md_m[i];
+            }
+            peak_cycle_stress_pa = peak_cycle_stress_pa.max(a / model.steel_area_m2[i]);
+        }
         let mut build_compression: Option<(f64, f64)> = None;
         for i in 0..n {
             let tn = initial.node_force_n[i];
@@ -541,6 +658,10 @@ impl Recorder {
             peak_alternating_force_n,
             peak_alternating_md_m,
             peak_alternating_stress_pa,
+            peak_cycle_force_n,
+            peak_cycle_md_m,
+            peak_cycle_stress_pa,
+            hook_load_cycle_swing_n: 2.0 * hook_cycle,
             hook_load_drift_n,
         };
         RunOutput {
@@ -557,6 +678,7 @@ impl Recorder {
             axial_force_mean_n: w.axial_sum_n.iter().map(|a| a / steps).collect(),
             axial_force_min_n: w.axial_min_n.clone(),
             axial_force_max_n: w.axial_max_n.clone(),
+            axial_force_cycle_amplitude_n: cycle_force,
             static_axial_force_n: initial.node_force_n.clone(),
             static_contact_n_per_m: initial
                 .normal_force_n

@@ -193,32 +193,36 @@ fn placed(base: &Case, d: &Design, count: usize, spacing: f64) -> Option<Case> {
     Some(c)
 }
 
-/// The axial force envelope of a run over its analysis window, node by node.
+/// What the fatigue check needs of a run, node by node: the window-mean axial force and the
+/// amplitude of the mean cycle at the tools' frequency. Both converge with the grid (halving
+/// Δs and Δt moves the paper case's figures by well under 2 %); the window's extremes do not,
+/// for they catch ever sharper wave fronts and stick-slip shocks as the grid is refined.
 #[derive(Clone, Copy, Debug)]
 pub struct Envelope<'a> {
     pub md_m: &'a [f64],
-    pub axial_force_min_n: &'a [f64],
-    pub axial_force_max_n: &'a [f64],
+    pub axial_force_mean_n: &'a [f64],
+    pub axial_force_cycle_amplitude_n: &'a [f64],
     pub steel_area_m2: &'a [f64],
 }
 
-/// Goodman utilisation of the worst node, and its MD.
+/// Goodman utilisation of the worst node, and its MD: σ_a/S_e + max(σ_m, 0)/S_u with the
+/// stress concentration factor on both.
 pub fn fatigue_utilisation(env: Envelope, d: &Design) -> (f64, f64) {
     let mut worst = (0.0, 0.0);
     let n = env
         .md_m
         .len()
-        .min(env.axial_force_min_n.len())
-        .min(env.axial_force_max_n.len())
+        .min(env.axial_force_mean_n.len())
+        .min(env.axial_force_cycle_amplitude_n.len())
         .min(env.steel_area_m2.len());
     for i in 0..n {
-        let (lo, hi) = (env.axial_force_min_n[i], env.axial_force_max_n[i]);
-        if !(lo.is_finite() && hi.is_finite()) {
+        let (mean, amplitude) = (env.axial_force_mean_n[i], env.axial_force_cycle_amplitude_n[i]);
+        if !(mean.is_finite() && amplitude.is_finite()) {
             continue;
         }
         let k = d.stress_concentration_factor / env.steel_area_m2[i];
-        let sa = 0.5 * (hi - lo) * k;
-        let sm = 0.5 * (hi + lo) * k;
+        let sa = amplitude * k;
+        let sm = mean * k;
         let u = sa / d.endurance_limit_pa + sm.max(0.0) / d.ultimate_strength_pa;
         if u > worst.0 {
             worst = (u, env.md_m[i]);
@@ -359,8 +363,8 @@ pub fn optimise(d: &Design) -> Result<DesignResult, super::StudyError> {
         .map(|(dc, (out, area))| {
             let env = Envelope {
                 md_m: &out.md_m,
-                axial_force_min_n: &out.axial_force_min_n,
-                axial_force_max_n: &out.axial_force_max_n,
+                axial_force_mean_n: &out.axial_force_mean_n,
+                axial_force_cycle_amplitude_n: &out.axial_force_cycle_amplitude_n,
                 steel_area_m2: area,
             };
             evaluate(d, dc, &out.digest, env, twin_out.digest.string_friction_n)

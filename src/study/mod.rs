@@ -2,6 +2,7 @@
 //! summary numbers defined in paper-case.md.
 
 pub mod design;
+pub mod grid_check;
 pub mod limit;
 pub mod limit_settings_check;
 pub mod parallel;
@@ -31,10 +32,19 @@ pub struct Summary {
     pub oscillator_work_j: f64,
     pub friction_work_j: f64,
     pub oscillator_impulse_per_cycle_n_s: Vec<f64>,
-    /// Largest alternating axial force amplitude over the window, and where it is.
+    /// Largest alternating axial force amplitude over the window, and where it is (the
+    /// window's extremes: they grow as the grid is refined).
     pub peak_alternating_force_n: f64,
     pub peak_alternating_md_m: f64,
+    /// The same, and the hook-load swing, of the mean cycle at the tools' frequency: the
+    /// figures that converge with the grid, and the ones the fatigue check uses.
+    pub peak_cycle_force_n: f64,
+    pub peak_cycle_md_m: f64,
+    pub peak_cycle_stress_pa: f64,
+    pub hook_load_cycle_swing_n: f64,
     pub dt_s: f64,
+    /// The space step the grid came out at (TD over a whole number of segments).
+    pub ds_m: f64,
     pub n_steps: u64,
     pub n_nodes: usize,
     pub analysis_window_s: (f64, f64),
@@ -190,7 +200,12 @@ pub fn summarise(case: &Case, with: &RunDigest, without: &RunDigest) -> Summary 
             .collect(),
         peak_alternating_force_n: with.peak_alternating_force_n,
         peak_alternating_md_m: with.peak_alternating_md_m,
+        peak_cycle_force_n: with.peak_cycle_force_n,
+        peak_cycle_md_m: with.peak_cycle_md_m,
+        peak_cycle_stress_pa: with.peak_cycle_stress_pa,
+        hook_load_cycle_swing_n: with.hook_load_cycle_swing_n,
         dt_s: with.dt_s,
+        ds_m: case.well.td_md_m / (with.n_nodes.max(2) - 1) as f64,
         n_steps: with.n_steps,
         n_nodes: with.n_nodes,
         analysis_window_s: with.analysis_window_s,

@@ -211,3 +211,18 @@ mod erased {
         }
     }
 }
+
+pub fn write_grid_check(
+    dir: &Path,
+    r: &slidelab::study::grid_check::GridCheck,
+) -> std::io::Result<()> {
+    let mut s = String::from("name,value,refined,relative_change,flagged,extreme\n");
+    for row in &r.rows {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{}",
+            row.name, row.value, row.refined, row.relative_change, row.flagged, row.extreme
+        );
+    }
+    std::fs::write(dir.join("grid_check.csv"), s)
+}

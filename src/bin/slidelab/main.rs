@@ -9,6 +9,8 @@
 //!                                   a one- or two-parameter sweep (JSON on stdout, CSV in DIR)
 //!   slidelab limit CASE.json [--min-hook-load-n N] [--tolerance-m M] [--envelope] [--out DIR]
 //!                                   the sliding drilling limit with and without oscillators
+//!   slidelab check-grid CASE.json [--out DIR]
+//!                                   the case again with Δs and Δt halved: how far each figure moves
 //!   slidelab optimize DESIGN.json [--out DIR]
 //!                                   number and spacing of oscillators within pressure and fatigue
 //!   slidelab bench [--repeat N]     time the paper case, a 6000 m well, a sweep and a limit
@@ -33,6 +35,7 @@ const USAGE: &str = "usage:
   slidelab sweep STUDY.json|- [--out DIR]
   slidelab limit CASE.json|- [--min-hook-load-n N] [--tolerance-m M] [--max-md-m M] [--envelope]
                  [--min-bit-speed-fraction F] [--criteria hook_load,sliding_to_bottom,lockup,vertical_buckling] [--out DIR]
+  slidelab check-grid CASE.json|- [--out DIR]
   slidelab optimize DESIGN.json|- [--out DIR]
   slidelab bench [--repeat N]";
 
@@ -151,6 +154,11 @@ fn run(args: &[String]) -> Result<ExitCode, ExitCode> {
                 |p| &p.summary,
                 export::write_csv_dir,
             )
+        }
+        "check-grid" => {
+            let c = read_input(args, case::from_json)?;
+            let result = study::grid_check::check_grid(&c);
+            finish(args, result, |r| r, export::write_grid_check)
         }
         "sweep" => {
             let s = read_input(args, study::sweep::from_json)?;
