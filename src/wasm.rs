@@ -170,6 +170,11 @@ impl Run {
         set(&o, "axial_force_min_n", &arr(&out.axial_force_min_n))?;
         set(&o, "axial_force_max_n", &arr(&out.axial_force_max_n))?;
         set(&o, "axial_force_mean_n", &arr(&out.axial_force_mean_n))?;
+        set(
+            &o,
+            "axial_force_cycle_amplitude_n",
+            &arr(&out.axial_force_cycle_amplitude_n),
+        )?;
         set(&o, "static_axial_force_n", &arr(&out.static_axial_force_n))?;
         set(
             &o,
@@ -210,6 +215,29 @@ pub fn summarise(case_value: JsValue, with: JsValue, without: JsValue) -> Result
     let with: RunDigest = serde_wasm_bindgen::from_value(with)?;
     let without: RunDigest = serde_wasm_bindgen::from_value(without)?;
     Ok(to_js(&crate::study::summarise(&c, &with, &without)))
+}
+
+/// The case on the grid check's refined grid: Δs and Δt halved (`study::grid_check`).
+#[wasm_bindgen(js_name = refinedCase)]
+pub fn refined_case(case_value: JsValue) -> Result<JsValue, JsValue> {
+    let c = case_from_js(case_value).map_err(|e| errors_to_js(&e))?;
+    Ok(to_js(&crate::study::grid_check::refined(&c)))
+}
+
+/// Two summaries (from `summarise`) of the same case on its grid and on the refined one, every
+/// number side by side with its relative change: `{rows: [{name, value, refined,
+/// relative_change, flagged, extreme}], flagged, converged, ds_m, refined_ds_m, dt_s,
+/// refined_dt_s}`.
+#[wasm_bindgen(js_name = compareGrids)]
+pub fn compare_grids(summary: JsValue, refined_summary: JsValue) -> Result<JsValue, JsValue> {
+    let decode = |v: JsValue| -> Result<crate::study::Summary, JsValue> {
+        serde_wasm_bindgen::from_value(v)
+            .map_err(|e| JsValue::from_str(&format!("not a summary: {e}")))
+    };
+    Ok(to_js(&crate::study::grid_check::compare(
+        &decode(summary)?,
+        &decode(refined_summary)?,
+    )))
 }
 
 /// Trajectory for the vertical-section chart: `{md_m, departure_m, tvd_m}` every `step_m`.
@@ -395,15 +423,15 @@ pub fn evaluate_design(
         serde_wasm_bindgen::from_value(Reflect::get(&result, &"digest".into())?)?;
     let twin: RunDigest = serde_wasm_bindgen::from_value(twin_digest)?;
     let model = crate::string::StringModel::new(&c);
-    let (md, lo, hi) = (
+    let (md, mean, amplitude) = (
         f64_field(&result, "md_m")?,
-        f64_field(&result, "axial_force_min_n")?,
-        f64_field(&result, "axial_force_max_n")?,
+        f64_field(&result, "axial_force_mean_n")?,
+        f64_field(&result, "axial_force_cycle_amplitude_n")?,
     );
     let env = crate::study::design::Envelope {
         md_m: &md,
-        axial_force_min_n: &lo,
-        axial_force_max_n: &hi,
+        axial_force_mean_n: &mean,
+        axial_force_cycle_amplitude_n: &amplitude,
         steel_area_m2: &model.steel_area_m2,
     };
     let dc = crate::study::design::DesignCase {

@@ -13,7 +13,7 @@ use crate::dynamics::{RunDigest, RunError, RunOutput, Simulation};
 use serde::Serialize;
 
 /// The numbers the page and the command line report for a case and its twin.
-#[derive(Clone, Debug, Serialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
 pub struct Summary {
     pub friction_reduction: f64,
     pub mean_hook_load_n: f64,
@@ -68,7 +68,7 @@ pub struct Summary {
 }
 
 /// The margins of `limit::margins` by name (None where a criterion does not apply).
-#[derive(Clone, Debug, Serialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
 pub struct CriteriaMargins {
     pub hook_load: Option<limit::Margin>,
     pub sliding_to_bottom: Option<limit::Margin>,
