@@ -8,6 +8,8 @@ export class SolverError extends Error {
     this.name = 'SolverError';
     this.kind = info.kind || 'crash';
     this.fields = info.fields || [];
+    // The TD of a sliding-limit search's depth that could not be judged (else undefined).
+    if (Number.isFinite(info.td_m)) this.td_m = info.td_m;
   }
 }
 

@@ -7,7 +7,8 @@
 //               {type: 'limit', id, case, settings} one sliding-limit search (blocks until done)
 // Messages out: {type: 'progress', id, fraction, stepsDone, totalSteps, elapsedMs}
 //               {type: 'result', id, result, elapsedMs}
-//               {type: 'error', id, kind: 'invalid'|'diverged'|'crash'|'fault', message, fields?}
+//               {type: 'error', id, kind: 'invalid'|'diverged'|'crash'|'fault', message, fields?, td_m?}
+//                 td_m: a sliding-limit search's depth that could not be judged
 // Cancel is not a message: the page terminates this worker and starts a fresh one.
 import init, { Run, searchSlidingLimit, debugPanic } from './pkg/slidelab.js';
 
@@ -26,18 +27,37 @@ function buffersOf(value, out = []) {
   return out;
 }
 
-/** Turn whatever was thrown (a JS Error, a wasm trap, a Rust string, a field list) into a message. */
-export function describeError(err) {
+const fieldList = (list) => list.map((e) => ({ field: String(e?.field ?? ''), message: String(e?.message ?? e) }));
+const fieldText = (f) => (f.field ? `${f.field}: ${f.message}` : f.message);
+
+/**
+ * Turn whatever was thrown (a JS Error, a wasm trap, a Rust string, a field list, a search's
+ * depth error) into a message. `strings`: the kind of a plain Rust string, which only
+ * Run.advance throws for a run that became non-finite ('diverged'); elsewhere a string is not
+ * a divergence.
+ */
+export function describeError(err, { strings = 'diverged' } = {}) {
   if (Array.isArray(err)) {
-    const fields = err.map((e) => ({ field: String(e.field ?? ''), message: String(e.message ?? e) }));
+    const fields = fieldList(err);
     const first = fields[0];
     return {
       kind: 'invalid',
       fields,
-      message: `The case is not valid${first ? `: ${first.field ? first.field + ': ' : ''}${first.message}` : ''}`,
+      message: `The case is not valid${first ? `: ${fieldText(first)}` : ''}`,
     };
   }
-  if (typeof err === 'string') return { kind: 'diverged', message: err };
+  // searchSlidingLimit: {kind, td_m, message, fields} for a depth that could not be judged.
+  if (err && typeof err === 'object' && (err.kind === 'invalid' || err.kind === 'diverged') && Number.isFinite(err.td_m)) {
+    const fields = Array.isArray(err.fields) ? fieldList(err.fields) : [];
+    const td = `at TD ${err.td_m.toFixed(1)} m`;
+    const message = err.kind === 'invalid'
+      ? `${td} the case is not valid: ${fields.length ? fields.map(fieldText).join('; ') : String(err.message ?? '')}`
+      : String(err.message || `${td} the run became non-finite`);
+    return { kind: err.kind, td_m: err.td_m, fields, message };
+  }
+  if (typeof err === 'string') {
+    return strings === 'diverged' ? { kind: 'diverged', message: err } : { kind: strings, message: `The solver failed: ${err}` };
+  }
   if (err instanceof WebAssembly.RuntimeError) {
     return { kind: 'crash', message: `The solver stopped with an internal error (${err.message})` };
   }
@@ -93,7 +113,8 @@ async function searchLimit(msg) {
     const result = searchSlidingLimit(msg.case, msg.settings);
     self.postMessage({ type: 'result', id: msg.id, result, elapsedMs: performance.now() - t0 });
   } catch (err) {
-    self.postMessage({ type: 'error', id: msg.id, ...describeError(err) });
+    // The search throws field lists and depth errors; a bare string there is no divergence.
+    self.postMessage({ type: 'error', id: msg.id, ...describeError(err, { strings: 'crash' }) });
   }
 }
 
