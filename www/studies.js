@@ -15,6 +15,16 @@ const COLOR_B = '#d55e00';
 const COLOR_C = '#009e73';
 const COLOR_D = '#cc79a7';
 
+/** The sliding-limit criteria, in the solver's order (`ALL_CRITERIA` of src/study/limit.rs). */
+export const CRITERIA = {
+  hook_load: { label: 'hook load above the minimum', short: 'Hook load' },
+  sliding_to_bottom: { label: 'the bit follows the hook (sliding to bottom)', short: 'Sliding to bottom' },
+  lockup: { label: 'no helical buckling in inclined hole (lock-up)', short: 'Lock-up' },
+  vertical_buckling: { label: 'no helical buckling in near-vertical hole', short: 'Vertical buckling' },
+};
+export const ALL_CRITERIA = Object.keys(CRITERIA);
+export const DEFAULT_CRITERIA = ['hook_load', 'sliding_to_bottom', 'lockup'];
+
 
 /** "field: message; …" from a thrown [{field, message}] list (or anything else thrown). */
 function problemsText(p) {
@@ -98,6 +108,8 @@ export class Studies {
       limit_tolerance_m: 10,
       limit_max_md_m: 12000,
       limit_basis: 'mean',
+      limit_min_bit_speed_fraction: 0.9,
+      limit_criteria: new Set(DEFAULT_CRITERIA),
       design_pressure_budget_pa: 10e6,
       design_pressure_drop_per_tool_pa: 2.5e6,
       design_endurance_limit_pa: 200e6,
@@ -155,7 +167,7 @@ export class Studies {
   // -------------------------------------------------------------- setup inputs
 
   /** A labelled number input bound to `get`/`set` in SI; a bad value shows its message. */
-  numInput(key, label, kind, get, set, { integer = false, min = null, title = '' } = {}) {
+  numInput(key, label, kind, get, set, { integer = false, min = null, max = null, title = '' } = {}) {
     const id = `study-${key}`;
     const input = el('input', { type: 'text', id, class: 'num', inputmode: 'decimal', autocomplete: 'off', title, value: formatNumber(show(kind, this.system, get())) });
     const error = el('span', { class: 'field-error', id: `${id}-err`, 'aria-live': 'polite' });
@@ -168,6 +180,7 @@ export class Studies {
       else if (!Number.isFinite(x)) msg = `"${input.value}" is not a number`;
       else if (integer && !Number.isInteger(x)) msg = 'a whole number is needed';
       else if (min !== null && x < min) msg = `must be at least ${min}`;
+      else if (max !== null && x > max) msg = `must be at most ${max}`;
       this.setInputError(key, input, error, msg);
       if (!msg) set(unshow(kind, this.system, x));
     });
@@ -296,7 +309,31 @@ export class Studies {
       this.selectInput('limit-basis', 'Judged on', [['mean', 'window means (slides on average)'], ['envelope', 'extremes of the vibration']], v.limit_basis, (b) => (v.limit_basis = b)),
       this.numInput('limit-tolerance', 'Resolution', 'depth', () => v.limit_tolerance_m, (x) => (v.limit_tolerance_m = x), { min: 0.001 }),
       this.numInput('limit-max-md', 'Deepest TD searched', 'depth', () => v.limit_max_md_m, (x) => (v.limit_max_md_m = x), { min: 0 }),
+      this.numInput('limit-bit-speed', 'Bit speed at least', 'percent', () => v.limit_min_bit_speed_fraction, (x) => (v.limit_min_bit_speed_fraction = x), { min: 0, max: 100, title: 'Sliding to bottom: the bit must advance at least this share of the hook\'s advance over the analysis window.' }),
+      this.criteriaInput(),
     );
+  }
+
+  /** Checkboxes: which criteria decide the limit (the others are searched as advice). */
+  criteriaInput() {
+    const v = this.values;
+    const box = el('fieldset', { class: 'limit-criteria-choice', id: 'study-limit-criteria' }, el('legend', { text: 'Criteria that govern (the others are reported as advice)' }));
+    const error = el('span', { class: 'field-error', id: 'study-limit-criteria-err', 'aria-live': 'polite' });
+    box.setAttribute('aria-describedby', error.id);
+    const check = () => this.setInputError('limit-criteria', box, error, v.limit_criteria.size ? '' : 'select at least one criterion');
+    for (const name of ALL_CRITERIA) {
+      const cb = el('input', { type: 'checkbox', value: name, id: `study-limit-criterion-${name}` });
+      cb.checked = v.limit_criteria.has(name);
+      cb.addEventListener('change', () => {
+        if (cb.checked) v.limit_criteria.add(name);
+        else v.limit_criteria.delete(name);
+        check();
+      });
+      box.append(el('label', { class: 'inline', for: cb.id }, cb, ` ${CRITERIA[name].label}`));
+    }
+    box.append(error);
+    if (!v.limit_criteria.size) check();
+    return box;
   }
 
   renderDesignSetup() {
@@ -635,11 +672,23 @@ export class Studies {
 
   // -------------------------------------------------------------- sliding limit
 
+  /** The limit settings of the setup, as `searchSlidingLimit` and `combineSlidingLimit` take them. */
+  limitSettings() {
+    const v = this.values;
+    return {
+      min_hook_load_n: v.limit_min_hook_load_n,
+      basis: v.limit_basis,
+      tolerance_m: v.limit_tolerance_m,
+      max_md_m: v.limit_max_md_m,
+      min_bit_speed_fraction: v.limit_min_bit_speed_fraction,
+      criteria: ALL_CRITERIA.filter((c) => v.limit_criteria.has(c)),
+    };
+  }
+
   async runLimit() {
     if (this.blockReason()) return;
-    const v = this.values;
     const c = structuredClone(this.app.getCase());
-    const settings = { min_hook_load_n: v.limit_min_hook_load_n, basis: v.limit_basis, tolerance_m: v.limit_tolerance_m, max_md_m: v.limit_max_md_m };
+    const settings = this.limitSettings();
     const controller = this.begin('limit', 'Sliding limit: searching with and without oscillators (each depth tried is a full run)…');
     this.setProgress(null, 'Sliding limit: searching with and without oscillators…');
     const found = [null, null];
@@ -652,65 +701,161 @@ export class Studies {
           found[i] = r;
           this.setProgress(null, `Sliding limit: ${i === 0 ? 'with' : 'without'} oscillators found; searching the other…`);
         },
-        onError: (i, e) => errors.push(e),
+        onError: (i, e) => errors.push(new Error(this.limitErrorText(e, i))),
       });
       if (errors.length) throw errors[0];
       const ms = performance.now() - t0;
-      this.limit = { with: found[0], without: found[1], settings, case: c, ms };
+      const result = this.sl.combineSlidingLimit(found[0], found[1], settings);
+      this.limit = { result, with: found[0], without: found[1], settings, case: c, ms };
       this.renderLimit();
-      this.end('done', `Sliding limit found in ${(ms / 1000).toFixed(2)} s (${found[0].evaluations + found[1].evaluations} runs).`);
+      this.end('done', `Sliding limit found in ${(ms / 1000).toFixed(2)} s (${result.tried.length} + ${result.tried_no_osc.length} depths tried).`);
     } catch (e) {
       this.failed(e, 'sliding-limit search');
     }
   }
 
-  /** What stops the string, in plain words. */
-  failureWords(search, settings) {
-    const sys = this.system;
-    const f = search.failure;
-    if (search.limit === null || search.limit === undefined) {
-      return `even the shallowest depth searched does not slide${f ? `: ${this.criterionWords(f, settings)}` : ''}`;
+  /** A search's failure in words: a depth that could not be judged says which and why. */
+  limitErrorText(e, i) {
+    const which = i === 0 ? 'with oscillators' : 'without oscillators';
+    if (e && (e.kind === 'invalid' || e.kind === 'diverged') && Number.isFinite(e.td_m)) {
+      const at = `at TD ${withUnit('depth', this.system, e.td_m, 6)}`;
+      if (e.kind === 'invalid') return `${which}, ${at} the case is not valid: ${e.fields?.length ? problemsText(e.fields) : e.message}`;
+      return `${which}, ${at} ${String(e.message).replace(/^at TD \S+ m /, '')}`;
     }
-    if (!f || f.criterion === 'none') return `nothing stops it down to the deepest TD searched (${withUnit('depth', sys, settings.max_md_m)})`;
-    return `just deeper, ${this.criterionWords(f, settings)}`;
+    return `${which}: ${problemsText(e)}`;
   }
 
-  criterionWords(f, settings) {
+  /** What a criterion failing means, in plain words. */
+  criterionFails(name, R) {
     const sys = this.system;
-    const which = settings.basis === 'envelope' ? 'lowest' : 'mean';
-    if (f.criterion === 'hook_load') {
-      return `the ${which} hook load falls ${withUnit('force', sys, f.excess_n)} below the minimum of ${withUnit('force', sys, settings.min_hook_load_n)} (the string's weight no longer pushes the bit with the set WOB)`;
+    const envelope = R.basis === 'envelope';
+    const deg = formatReadout(R.lockup_min_inclination_deg, 3);
+    switch (name) {
+      case 'hook_load':
+        return `the ${envelope ? 'lowest' : 'mean'} hook load falls below the minimum of ${withUnit('force', sys, R.min_hook_load_n)}`;
+      case 'sliding_to_bottom':
+        return `the bit advances less than ${formatReadout(R.min_bit_speed_fraction * 100, 3)} % of the hook's advance (the string no longer slides to bottom)`;
+      case 'lockup':
+        return `the ${envelope ? 'peak' : 'mean'} compression exceeds the helical buckling load in hole inclined more than ${deg}° (lock-up)`;
+      case 'vertical_buckling':
+        return `the ${envelope ? 'peak' : 'mean'} compression exceeds the helical buckling load in near-vertical hole (${deg}° or less)`;
+      default:
+        return String(name).replace(/_/g, ' ');
     }
-    if (f.criterion === 'helical_buckling') {
-      return `the ${settings.basis === 'envelope' ? 'peak' : 'mean'} compression at ${withUnit('depth', sys, f.md_m)} MD exceeds the helical buckling load by ${withUnit('force', sys, f.excess_n)} (the string would lock up in a helix there)`;
+  }
+
+  /** Where along the string a criterion binds. */
+  bindsWhere(name, md) {
+    if (name === 'hook_load') return 'at the hook';
+    if (name === 'sliding_to_bottom') return 'at the bit';
+    return md === null || md === undefined ? '' : `at ${withUnit('depth', this.system, md, 5)} MD`;
+  }
+
+  /** A criterion's limit cell: the depth, or its bound in words. */
+  boundText(bound, limit, firstFails) {
+    const sys = this.system;
+    if (bound === 'deepest') return `holds to the deepest TD searched (${withUnit('depth', sys, this.limit.settings.max_md_m, 5)})`;
+    if (bound === 'shallowest') return `fails even at the shallowest TD${firstFails != null ? ` (${withUnit('depth', sys, firstFails, 5)})` : ''}`;
+    if (bound === 'not_applicable') return 'does not apply';
+    return limit === null || limit === undefined ? '–' : withUnit('depth', sys, limit, 5);
+  }
+
+  /** Where a criterion binds and from which TD it fails ('–' if it never does). */
+  bindsText(name, bindsAt, firstFails) {
+    if (firstFails === null || firstFails === undefined) return '–';
+    return `${this.bindsWhere(name, bindsAt)}, from TD ${withUnit('depth', this.system, firstFails, 5)}`;
+  }
+
+  /** One search's outcome in words ("slides to …; just deeper …"). */
+  outcomeWords(R, noOsc) {
+    const sys = this.system;
+    const limit = noOsc ? R.limit_md_no_osc_m : R.limit_md_m;
+    const g = noOsc ? R.governing_no_osc : R.governing;
+    const gmd = noOsc ? R.governing_md_no_osc_m : R.governing_md_m;
+    if (!g) {
+      return limit === null || limit === undefined
+        ? 'no depth searched satisfies every selected criterion'
+        : `slides to ${withUnit('depth', sys, limit, 5)} MD: no selected criterion fails down to the deepest TD searched`;
     }
-    return 'the search reached its bound';
+    const where = this.bindsWhere(g, gmd);
+    const cr = R.criteria[g];
+    if (limit === null || limit === undefined) {
+      const shallowest = noOsc ? cr.first_fails_md_no_osc_m : cr.first_fails_md_m;
+      return `does not slide even at the shallowest TD searched (${withUnit('depth', sys, shallowest, 5)}): ${this.criterionFails(g, R)}${g === 'lockup' || g === 'vertical_buckling' ? ` ${where}` : ''}`;
+    }
+    const res = noOsc ? cr.resolution_no_osc_m : cr.resolution_m;
+    return `slides to ${withUnit('depth', sys, limit, 5)} MD (within ${withUnit('depth', sys, res, 3)}); just deeper, ${this.criterionFails(g, R)}${g === 'lockup' || g === 'vertical_buckling' ? ` ${where}` : ''}`;
   }
 
   renderLimit() {
     const dl = this.$('limit-result');
     const words = this.$('limit-words');
+    const table = this.$('limit-criteria');
     const L = this.limit;
     if (!L) {
       dl.replaceChildren();
       words.textContent = '';
+      table.replaceChildren();
       return;
     }
+    const R = L.result;
     const sys = this.system;
-    const md = (x) => (x === null || x === undefined ? 'does not slide' : `${withUnit('depth', sys, x, 5)} MD`);
-    const ext = L.with.limit != null && L.without.limit != null ? L.with.limit - L.without.limit : null;
+    const md = (x) => (x === null || x === undefined ? 'does not slide at the shallowest TD' : `${withUnit('depth', sys, x, 5)} MD`);
+    const ext = R.extension_m;
+    const governing = (g, gmd) => (g ? `${CRITERIA[g]?.short ?? g}, ${this.bindsWhere(g, gmd)}` : 'none within the search');
+    const unsettled = R.unsettled_td_m.length + R.unsettled_td_no_osc_m.length;
+    const tried = R.tried.length + R.tried_no_osc.length;
     const rows = [
-      ['Limit with oscillators', md(L.with.limit)],
-      ['Limit without oscillators', md(L.without.limit)],
-      ['Extension the oscillators buy', ext === null ? '–' : withUnit('depth', sys, ext, 4)],
-      ['Governing (with)', L.with.failure ? `${L.with.failure.criterion.replace('_', ' ')}${L.with.failure.criterion === 'helical_buckling' ? ` at ${withUnit('depth', sys, L.with.failure.md_m)}` : ''}` : 'none within the search'],
-      ['Governing (without)', L.without.failure ? `${L.without.failure.criterion.replace('_', ' ')}${L.without.failure.criterion === 'helical_buckling' ? ` at ${withUnit('depth', sys, L.without.failure.md_m)}` : ''}` : 'none within the search'],
+      ['Limit with oscillators', md(R.limit_md_m)],
+      ['Limit without oscillators', md(R.limit_md_no_osc_m)],
+      ['Extension the oscillators buy', ext === null || ext === undefined ? '–' : withUnit('depth', sys, ext, 4)],
+      ['Governing (with)', governing(R.governing, R.governing_md_m)],
+      ['Governing (without)', governing(R.governing_no_osc, R.governing_md_no_osc_m)],
+      ['Depths tried (with + without)', `${R.tried.length} + ${R.tried_no_osc.length}${unsettled ? ` (${unsettled} unsettled)` : ''}`],
     ];
     dl.replaceChildren(...rows.map(([k, v]) => el('div', { 'data-key': k }, el('dt', { text: k }), el('dd', { text: v }))));
+
+    // One row per criterion, with and without the tools.
+    const head = el('tr', {}, ...['Criterion', 'Role', 'Limit with oscillators', 'Limit without', 'Binds with oscillators', 'Binds without', 'Resolution with / without'].map((t) => el('th', { scope: 'col', text: t })));
+    const body = el('tbody');
+    for (const name of ALL_CRITERIA) {
+      const c = R.criteria[name];
+      if (!c) continue;
+      const governs = [R.governing === name ? 'with' : null, R.governing_no_osc === name ? 'without' : null].filter(Boolean);
+      const role = c.selected ? `selected${governs.length ? `: governs ${governs.join(' and ')}` : ''}` : 'advice';
+      // The final bracket's width; criteria that cannot govern stay on the coarse grid's.
+      const res = (r, search) => (r === null || r === undefined ? '–' : `${withUnit('depth', sys, r, 3)}${search?.criteria?.[name]?.on_case_grid === false ? ' (coarse grid)' : ''}`);
+      const resolution = `${res(c.resolution_m, L.with)} / ${res(c.resolution_no_osc_m, L.without)}`;
+      body.append(el('tr', { 'data-criterion': name, 'data-selected': String(c.selected), 'data-governs': String(governs.length > 0) },
+        el('th', { scope: 'row', text: CRITERIA[name]?.label ?? name, title: `Fails when ${this.criterionFails(name, R)}.` }),
+        el('td', { text: role }),
+        el('td', { text: this.boundText(c.bound, c.limit_md_m, c.first_fails_md_m) }),
+        el('td', { text: this.boundText(c.bound_no_osc, c.limit_md_no_osc_m, c.first_fails_md_no_osc_m) }),
+        el('td', { text: this.bindsText(name, c.binds_at_md_m, c.first_fails_md_m) }),
+        el('td', { text: this.bindsText(name, c.binds_at_md_no_osc_m, c.first_fails_md_no_osc_m) }),
+        el('td', { text: resolution })));
+    }
+    const basis = R.basis === 'envelope' ? 'extremes of the vibration' : 'window means';
+    table.replaceChildren(el('caption', { text: `Sliding limit by criterion, judged on the ${basis}: the deepest TD at which each holds, where it binds just deeper, and the width of the final bracket` }), el('thead', {}, head), body);
+
+    // In words: what governs with and without, the extension, advice and unsettled runs.
     const name = L.case.name ? `"${L.case.name}"` : 'the case';
-    words.textContent = `With its oscillators, ${name} slides to ${md(L.with.limit)}; ${this.failureWords(L.with, L.settings)}. `
-      + `Without them it slides to ${md(L.without.limit)}; ${this.failureWords(L.without, L.settings)}.`
-      + (ext !== null ? ` The oscillators extend the slidable depth by ${withUnit('depth', sys, ext, 4)}.` : '');
+    let text = `With its oscillators, ${name} ${this.outcomeWords(R, false)}. Without them it ${this.outcomeWords(R, true)}.`;
+    if (ext !== null && ext !== undefined) {
+      const both = !R.governing && !R.governing_no_osc;
+      if (both) text += ' Both reach the deepest TD searched: search deeper to see how far the oscillators extend the limit.';
+      else if (ext > 0) text += ` The oscillators extend the slidable depth by ${withUnit('depth', sys, ext, 4)}.`;
+      else if (ext < 0) text += ` With the oscillators the limit is ${withUnit('depth', sys, -ext, 4)} shallower.`;
+      else text += ' The oscillators do not move the limit.';
+    }
+    const advice = ALL_CRITERIA.filter((n) => R.criteria[n] && !R.criteria[n].selected && R.criteria[n].first_fails_md_m != null
+      && (R.limit_md_m == null || R.criteria[n].first_fails_md_m <= R.limit_md_m));
+    for (const n of advice) {
+      const c = R.criteria[n];
+      text += ` Advice (not selected to govern): with the oscillators ${this.criterionFails(n, R)} from TD ${withUnit('depth', sys, c.first_fails_md_m, 5)}${n === 'lockup' || n === 'vertical_buckling' ? ` (${this.bindsWhere(n, c.binds_at_md_m)})` : ''}, shallower than the limit.`;
+    }
+    if (unsettled) text += ` ${unsettled} of ${tried} depths tried did not settle within their maximum duration; their means may still be drifting.`;
+    words.textContent = text;
   }
 
   /** Sinusoidal and helical thresholds against the compression of the current run. */
