@@ -962,7 +962,7 @@ export class Studies {
         label: 'Design',
         onResult: (i, r) => {
           // Keep only what the evaluation reads: a run's full series are large.
-          const slim = { digest: r.digest, md_m: r.md_m, axial_force_min_n: r.axial_force_min_n, axial_force_max_n: r.axial_force_max_n };
+          const slim = { digest: r.digest, md_m: r.md_m, axial_force_mean_n: r.axial_force_mean_n, axial_force_cycle_amplitude_n: r.axial_force_cycle_amplitude_n };
           if (i === 0) {
             twin = r.digest;
             for (const [j, s] of waiting.splice(0)) evaluate(j, s);
