@@ -97,19 +97,84 @@ test('a two-parameter sweep draws a heat map', async () => {
   await page.close();
 });
 
-test('the sliding limit shows both limits, the extension and what binds; the buckling chart is drawn', async () => {
+test('the sliding limit shows both limits, the extension, what governs and a table by criterion; the buckling chart is drawn', async () => {
   const page = await studiesPage(4);
   assert.ok(await inkedPixels(page, '#chart-buckling') > 3000, 'no buckling chart');
+  // The criteria that govern: the first three by default; none selected turns the button off.
+  const checked = () => page.$$eval('#study-limit-criteria input[type="checkbox"]', (cs) => cs.map((c) => `${c.value}=${c.checked}`));
+  assert.deepEqual(await checked(), ['hook_load=true', 'sliding_to_bottom=true', 'lockup=true', 'vertical_buckling=false']);
+  for (const c of ['hook_load', 'sliding_to_bottom', 'lockup']) await page.uncheck(`#study-limit-criterion-${c}`);
+  assert.equal(await page.isDisabled('#limit-run'), true);
+  assert.match(await page.textContent('#study-reason'), /select at least one criterion/);
+  for (const c of ['hook_load', 'sliding_to_bottom', 'lockup']) await page.check(`#study-limit-criterion-${c}`);
+  await page.fill('#study-limit-bit-speed', '120');
+  assert.equal(await page.isDisabled('#limit-run'), true);
+  await page.fill('#study-limit-bit-speed', '90');
   await page.fill('#study-limit-tolerance', '50');
+  await page.waitForFunction(() => !document.getElementById('limit-run').disabled);
+  const t0 = Date.now();
   await page.click('#limit-run');
   await waitForStudy(page, 'done', 120000);
+  const ms = Date.now() - t0;
   const text = await page.textContent('#limit-result');
   assert.match(text, /Limit with oscillators[\d,.]+ m MD/);
   assert.match(text, /Limit without oscillators[\d,.]+ m MD/);
   assert.match(text, /Extension the oscillators buy-?[\d,.]+ m/);
-  assert.match(await page.textContent('#limit-words'), /slides to [\d,.]+ m MD/);
-  console.log(`limit: ${text}`);
+  const words = await page.textContent('#limit-words');
+  assert.match(words, /slides to [\d,.]+ m MD/);
+  const L = await page.evaluate(() => window.slidelab.studies.limit.result);
+  assert.ok(L.limit_md_m >= L.limit_md_no_osc_m, `limit with ${L.limit_md_m} < without ${L.limit_md_no_osc_m}`);
+  assert.deepEqual(L.criteria.lockup.selected && !L.criteria.vertical_buckling.selected, true);
+  // The table: one row per criterion, each named in words with a row header.
+  const rows = await page.$$eval('#limit-criteria tbody tr', (trs) => trs.map((tr) => ({
+    criterion: tr.dataset.criterion,
+    selected: tr.dataset.selected,
+    head: tr.querySelector('th[scope="row"]')?.textContent,
+    cells: [...tr.querySelectorAll('td')].map((td) => td.textContent),
+  })));
+  assert.deepEqual(rows.map((r) => r.criterion), ['hook_load', 'sliding_to_bottom', 'lockup', 'vertical_buckling']);
+  assert.deepEqual(rows.map((r) => r.selected), ['true', 'true', 'true', 'false']);
+  assert.equal(await page.$$eval('#limit-criteria thead th[scope="col"]', (t) => t.length), 7);
+  for (const r of rows) {
+    assert.ok(r.head && !/_/.test(r.head), `criterion ${r.criterion} not named in words: ${r.head}`);
+    assert.equal(r.cells.length, 6);
+    for (const cell of r.cells.slice(1, 3)) assert.match(cell, /^([\d,.]+ m|holds to the deepest TD searched \([\d,.]+ m\)|fails even at the shallowest TD.*|does not apply)$/, `${r.criterion}: ${cell}`);
+  }
+  assert.equal(rows[3].cells[0], 'advice');
+  // The governing criterion is named, in the summary, the words and its table row.
+  const names = { hook_load: 'Hook load', sliding_to_bottom: 'Sliding to bottom', lockup: 'Lock-up' };
+  assert.ok(L.governing in names, `governing ${L.governing}`);
+  assert.match(text, new RegExp(`Governing \\(with\\)${names[L.governing]}`));
+  assert.match(rows.find((r) => r.criterion === L.governing).cells[0], /^selected: governs with/);
+  const unsettled = L.unsettled_td_m.length + L.unsettled_td_no_osc_m.length;
+  if (unsettled) assert.match(words, new RegExp(`${unsettled} of ${L.tried.length + L.tried_no_osc.length} depths tried did not settle within their maximum duration`));
+  console.log(`limit (${ms} ms): ${text}`);
   assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('a depth that cannot be judged during a search is reported with its TD and the field at fault, not as a divergence', async () => {
+  const page = await studiesPage(4);
+  // A minimum hook load above the string's weight fails at every depth: the search steps up
+  // the hole to its shallowest depth, above the kick-off point, where the case is not valid.
+  await page.fill('#study-limit-min-hook', '10000');
+  await page.fill('#study-limit-tolerance', '50');
+  await page.click('#limit-run');
+  await page.waitForFunction(() => ['done', 'failed'].includes(document.body.dataset.studyState), null, { timeout: 120000 });
+  const state = await page.evaluate(() => document.body.dataset.studyState);
+  const status = await page.textContent('#study-status');
+  console.log(`search at a depth that cannot be judged: ${state}: ${status}`);
+  if (state === 'failed') {
+    assert.match(status, /^The sliding-limit search failed: with(out)? oscillators, at TD [\d,.]+ m the case is not valid: [\w.[\]]+: /);
+    assert.doesNotMatch(status, /diverged|non-finite/);
+    // The Cancel button and the progress bar are back as they were.
+    assert.equal(await page.isHidden('#study-progress-box'), true);
+    assert.equal(await page.isEnabled('#limit-run'), true);
+  } else {
+    // A search that stops at the kick-off point instead says the criterion fails at the top.
+    assert.match(await page.textContent('#limit-criteria'), /fails even at the shallowest TD/);
+  }
+  assert.deepEqual(page.errors.filter((e) => !/SlideLab sliding-limit search failed/.test(e)), []);
   await page.close();
 });
 
