@@ -64,6 +64,8 @@ pub struct Candidate {
     pub fatigue_md_m: f64,
     pub within_pressure: bool,
     pub within_fatigue: bool,
+    /// The design's run settled before its maximum duration (its figures are steady ones).
+    pub settled: bool,
 }
 
 impl Candidate {
@@ -264,6 +266,8 @@ pub fn expand(d: &Design) -> Result<(Case, Vec<DesignCase>), Vec<FieldError>> {
     if !errors.is_empty() {
         return Err(errors);
     }
+    // Every design is judged on a settled run (the case's own rule, or the studies').
+    let base = base.settling();
     let mut designs = Vec::new();
     for &count in &d.counts {
         for &spacing_m in &d.spacings_m {
@@ -301,6 +305,7 @@ pub fn evaluate(
         fatigue_md_m: u_md,
         within_pressure: pressure <= d.pressure_budget_pa * (1.0 + 1e-12),
         within_fatigue: u <= 1.0,
+        settled: digest.settled,
     }
 }
 

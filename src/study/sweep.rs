@@ -97,7 +97,14 @@ pub struct StudyPoint {
     pub string_friction_n: f64,
     pub friction_reduction: f64,
     pub string_avg_friction_coefficient: f64,
+    /// The window's extremes (Figs. 17 and 21 as the paper draws them; they grow as the grid
+    /// is refined) and the mean cycle's, which converge.
     pub peak_alternating_stress_pa: f64,
+    pub hook_load_cycle_swing_n: f64,
+    pub peak_cycle_stress_pa: f64,
+    /// Whether the run and its twin settled before their maximum duration.
+    pub settled: bool,
+    pub settled_no_osc: bool,
 }
 
 impl StudyPoint {
@@ -111,6 +118,10 @@ impl StudyPoint {
             friction_reduction: summary.friction_reduction,
             string_avg_friction_coefficient: summary.string_avg_friction_coefficient,
             peak_alternating_stress_pa: with.peak_alternating_stress_pa,
+            hook_load_cycle_swing_n: summary.hook_load_cycle_swing_n,
+            peak_cycle_stress_pa: summary.peak_cycle_stress_pa,
+            settled: summary.settled,
+            settled_no_osc: summary.settled_no_osc,
         }
     }
 }
@@ -253,6 +264,8 @@ pub fn expand(study: &Study) -> Result<Vec<StudyCase>, Vec<FieldError>> {
                 _ => format!("{} = {}", p.label(), p.value(i)),
             });
         }
+        // Every point is judged on a settled run (the case's own rule, or the studies').
+        let c = c.settling();
         let problems = case::validate(&c);
         if !problems.is_empty() {
             return Err(problems

@@ -119,21 +119,25 @@ pub fn write_sweep(
     for p in &result.parameters {
         let _ = write!(s, "{p},");
     }
-    s.push_str("label,mean_hook_load_n,hook_load_swing_n,string_friction_n,friction_reduction,string_avg_friction_coefficient,peak_alternating_stress_pa\n");
+    s.push_str("label,mean_hook_load_n,hook_load_swing_n,string_friction_n,friction_reduction,string_avg_friction_coefficient,peak_alternating_stress_pa,hook_load_cycle_swing_n,peak_cycle_stress_pa,settled,settled_no_osc\n");
     for p in &result.points {
         for c in &p.coordinates {
             let _ = write!(s, "{c},");
         }
         let _ = writeln!(
             s,
-            "\"{}\",{},{},{},{},{},{}",
+            "\"{}\",{},{},{},{},{},{},{},{},{},{}",
             p.label.replace('"', "'"),
             p.mean_hook_load_n,
             p.hook_load_swing_n,
             p.string_friction_n,
             p.friction_reduction,
             p.string_avg_friction_coefficient,
-            p.peak_alternating_stress_pa
+            p.peak_alternating_stress_pa,
+            p.hook_load_cycle_swing_n,
+            p.peak_cycle_stress_pa,
+            p.settled,
+            p.settled_no_osc
         );
     }
     std::fs::write(dir.join("sweep.csv"), s)
