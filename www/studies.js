@@ -848,11 +848,16 @@ export class Studies {
       else if (ext < 0) text += ` With the oscillators the limit is ${withUnit('depth', sys, -ext, 4)} shallower.`;
       else text += ' The oscillators do not move the limit.';
     }
-    const advice = ALL_CRITERIA.filter((n) => R.criteria[n] && !R.criteria[n].selected && R.criteria[n].first_fails_md_m != null
-      && (R.limit_md_m == null || R.criteria[n].first_fails_md_m <= R.limit_md_m));
-    for (const n of advice) {
+    // Advice: a criterion not selected to govern that fails shallower than the limit.
+    for (const n of ALL_CRITERIA) {
       const c = R.criteria[n];
-      text += ` Advice (not selected to govern): with the oscillators ${this.criterionFails(n, R)} from TD ${withUnit('depth', sys, c.first_fails_md_m, 5)}${n === 'lockup' || n === 'vertical_buckling' ? ` (${this.bindsWhere(n, c.binds_at_md_m)})` : ''}, shallower than the limit.`;
+      if (!c || c.selected) continue;
+      const where = (md) => (n === 'lockup' || n === 'vertical_buckling' ? ` (${this.bindsWhere(n, md)})` : '');
+      const early = (fails, limit) => fails !== null && fails !== undefined && (limit === null || limit === undefined || fails <= limit);
+      const parts = [];
+      if (early(c.first_fails_md_m, R.limit_md_m)) parts.push(`with the oscillators from TD ${withUnit('depth', sys, c.first_fails_md_m, 5)}${where(c.binds_at_md_m)}`);
+      if (early(c.first_fails_md_no_osc_m, R.limit_md_no_osc_m)) parts.push(`without the oscillators from TD ${withUnit('depth', sys, c.first_fails_md_no_osc_m, 5)}${where(c.binds_at_md_no_osc_m)}`);
+      if (parts.length) text += ` Advice (not selected to govern): ${this.criterionFails(n, R)} ${parts.join(', and ')}, shallower than the limit.`;
     }
     if (unsettled) text += ` ${unsettled} of ${tried} depths tried did not settle within their maximum duration; their means may still be drifting.`;
     words.textContent = text;
