@@ -148,3 +148,39 @@ fn settled_means_converge_with_the_grid() {
     assert!(rel(a.mean_hook_load_n, b.mean_hook_load_n) < 0.01);
     assert!(rel(a.string_friction_n, b.string_friction_n) < 0.02);
 }
+
+/// With buckling contact on, a node compressed past its helical load presses on the wall by
+/// Mitchell's r·F²/(4EI) more per metre, and the statics carry it: more friction, a lower
+/// hook load; below the helical load nothing changes.
+#[test]
+fn buckling_contact_adds_the_helix_wall_contact() {
+    let mut off = paper_case();
+    off.oscillators.clear();
+    let mut on = off.clone();
+    on.friction.buckling_contact = true;
+    let (m_off, m_on) = (StringModel::new(&off), StringModel::new(&on));
+    let i = m_on.node_at(2500.0);
+    let helical = slidelab::statics::buckling::limits(&on, &m_on).helical_n[i];
+    let s = &on.string[0];
+    let ei = slidelab::statics::buckling::bending_stiffness_n_m2(
+        s.youngs_modulus_pa,
+        s.outer_diameter_m,
+        s.inner_diameter_m,
+    );
+    let r = 0.5 * (on.hole[0].diameter_m - s.outer_diameter_m);
+    let f = 1.5 * helical;
+    let extra = r * f * f / (4.0 * ei) * m_on.tributary_m[i];
+    assert!(rel(m_on.normal_force_n(i, -f) - m_off.normal_force_n(i, -f), extra) < 1e-12);
+    assert_eq!(m_on.normal_force_n(i, -0.9 * helical), m_off.normal_force_n(i, -0.9 * helical));
+    // A long lateral pushed hard enough buckles; its static hook load drops with the contact.
+    let deep = |c: &Case| at_depth(c, 5000.0);
+    let st = |c: &Case| {
+        let m = StringModel::new(c);
+        solve(&m, 80e3, &m.mu_static, Motion::Down)
+    };
+    let (a, b) = (st(&deep(&off)), st(&deep(&on)));
+    assert!(b.hook_load_n < a.hook_load_n, "{} vs {}", b.hook_load_n, a.hook_load_n);
+    // The paper preset keeps the paper's model; the teaching presets turn the contact on.
+    assert!(!preset("paper").unwrap().friction.buckling_contact);
+    assert!(preset("long_lateral").unwrap().friction.buckling_contact);
+}

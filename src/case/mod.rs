@@ -124,6 +124,12 @@ pub struct Friction {
     pub slip_displacement_m: f64,
     #[serde(default)]
     pub normal_force: NormalForceModel,
+    /// Where compression exceeds the helical buckling load, add the helix's wall contact
+    /// r·F²/(4EI) per metre (Mitchell) to the contact force, so that lock-up comes out of the
+    /// dynamics. On in the presets built for teaching, off in the paper's own case (its model
+    /// has no buckling) and in files that do not set it.
+    #[serde(default)]
+    pub buckling_contact: bool,
 }
 
 #[derive(Serialize, Deserialize, Clone, Copy, Debug, PartialEq)]

@@ -70,6 +70,7 @@ pub fn paper_case() -> Case {
             },
             slip_displacement_m: 1e-4,
             normal_force: NormalForceModel::SoftString,
+            buckling_contact: false,
         },
         operation: Operation {
             hook: HookMotion::ConstantSpeed {
@@ -136,5 +137,8 @@ pub fn preset(name: &str) -> Option<Case> {
         }
         _ => return None,
     }
+    // The teaching presets let a helically buckled string lock up; the paper's case keeps the
+    // paper's model.
+    case.friction.buckling_contact = name != "paper";
     Some(case)
 }

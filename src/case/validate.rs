@@ -615,6 +615,15 @@ fn check_size_and_stability(case: &Case, limits: &RunLimits, c: &mut Checker) {
     }
     let model = crate::string::StringModel::new(case);
     let initial = crate::dynamics::initial_state(case, &model);
+    if let Some(md) = initial.locked_up_at_md_m {
+        c.err(
+            "friction.buckling_contact",
+            format!(
+                "the string locks up: at {md:.0} m MD the helically buckled pipe's wall contact makes the compression run away, so no WOB can reach the bit from the hook (shorten the well, lower the WOB or friction, or turn off buckling contact to see the model without it)"
+            ),
+        );
+        return;
+    }
     let choice = crate::dynamics::choose_time_step(case, &model, &initial);
     if !(choice.limit_s.is_finite() && choice.limit_s > 0.0) {
         c.err(

@@ -49,6 +49,17 @@ pub struct StepChoice {
     pub n_steps: u64,
 }
 
+/// The contact force the friction springs stiffen with: the soft-string part of the static
+/// contact, without a helix's wall contact (past it the springs keep their stiffness, see
+/// `NodeCoefficients::spring_normal_cap_n`), so a buckled string does not force a tiny step.
+fn spring_normal_n(model: &StringModel, initial: &StaticState) -> Vec<f64> {
+    (0..model.n_nodes())
+        .map(|i| {
+            initial.normal_force_n[i] - model.helix_contact_n(i, initial.node_force_n[i])
+        })
+        .collect()
+}
+
 /// Friction-spring stiffness k_s = μ_s·N/x_s of each node for the stability bound.
 fn friction_stiffness(model: &StringModel, normal_n: &[f64], slip_m: f64) -> Vec<f64> {
     normal_n
@@ -62,7 +73,7 @@ fn friction_stiffness(model: &StringModel, normal_n: &[f64], slip_m: f64) -> Vec
 pub fn choose_time_step(case: &Case, model: &StringModel, initial: &StaticState) -> StepChoice {
     let ks = friction_stiffness(
         model,
-        &initial.normal_force_n,
+        &spring_normal_n(model, initial),
         case.friction.slip_displacement_m,
     );
     let limit_s = model.stable_time_step_s(&ks);
@@ -110,6 +121,8 @@ pub struct Simulation {
     coefficients: NodeCoefficients,
     /// The well has no walk anywhere, so the contact force needs no square root.
     planar: bool,
+    /// The contact force includes the helix's wall contact (`friction.buckling_contact`).
+    helix: bool,
     /// The CPU runs AVX2: the sweep is compiled for it as well (same results, wider vectors).
     wide_simd: bool,
     recorder: Recorder,
@@ -154,7 +167,13 @@ impl Simulation {
     ) -> Simulation {
         let n = model.n_nodes();
         let dt = choice.dt_s;
-        let coefficients = NodeCoefficients::new(&model, dt, case.friction.slip_displacement_m);
+        let coefficients = NodeCoefficients::new(
+            &model,
+            dt,
+            case.friction.slip_displacement_m,
+            &spring_normal_n(&model, &initial),
+        );
+        let helix = model.has_helix_contact();
         let planar = model.walk_factor.iter().all(|&w| w == 0.0);
         let drives = case
             .oscillators
@@ -225,6 +244,7 @@ impl Simulation {
             segment_force_n: initial.segment_force_n.clone(),
             coefficients,
             planar,
+            helix,
             wide_simd: wide_simd_available(),
             recorder,
             audit: None,
@@ -533,6 +553,9 @@ impl Simulation {
                     keep: &c.keep[r.clone()],
                     gain: &c.gain[r.clone()],
                     steady_force_n: &c.steady_force_n[r.clone()],
+                    helical_n: &c.helical_n[r.clone()],
+                    helix_coefficient: &c.helix_coefficient[r.clone()],
+                    spring_normal_cap_n: &c.spring_normal_cap_n[r.clone()],
                     dt,
                     u: &mut self.displacement_m[r.clone()],
                     v: &mut self.velocity_m_s[r.clone()],
@@ -544,7 +567,7 @@ impl Simulation {
                     axial_max: &mut w.axial_max_n[r.clone()],
                     friction_work: &mut w.friction_work_j[r],
                 };
-                sweep_dispatch::<L, ACCUMULATE>(law, self.planar, self.wide_simd, slices);
+                sweep_dispatch::<L, ACCUMULATE>(law, self.planar, self.helix, self.wide_simd, slices);
             }
         }
 
@@ -606,17 +629,31 @@ struct NodeCoefficients {
     gain: Vec<f64>,
     /// Weight along the hole minus the return flow's steady drag.
     steady_force_n: Vec<f64>,
+    /// With buckling contact: the helical load, r·ℓ/(4EI), and the contact force up to which
+    /// the friction spring stiffens (the one the time step was chosen for, with its margin):
+    /// past it the spring keeps that stiffness, so a helix pressing harder cannot make the
+    /// explicit step unstable; only the tiny elastic travel x_s grows there.
+    helical_n: Vec<f64>,
+    helix_coefficient: Vec<f64>,
+    spring_normal_cap_n: Vec<f64>,
 }
 
 impl NodeCoefficients {
-    fn new(m: &StringModel, dt: f64, slip_m: f64) -> NodeCoefficients {
+    fn new(m: &StringModel, dt: f64, slip_m: f64, initial_normal_n: &[f64]) -> NodeCoefficients {
         let n = m.n_nodes();
+        let helix = m.has_helix_contact();
         let damped = |i: usize| m.mass_kg[i] + m.viscous_n_s_per_m[i] * dt;
         NodeCoefficients {
             spring_per_normal: (0..n).map(|i| m.mu_static[i] * dt / slip_m).collect(),
             keep: (0..n).map(|i| m.mass_kg[i] / damped(i)).collect(),
             gain: (0..n).map(|i| dt / damped(i)).collect(),
             steady_force_n: (0..n).map(|i| m.steady_axial_force_n(i)).collect(),
+            helical_n: if helix { m.helical_n.clone() } else { vec![f64::INFINITY; n] },
+            helix_coefficient: if helix { m.helix_contact_per_n2.clone() } else { vec![0.0; n] },
+            spring_normal_cap_n: initial_normal_n
+                .iter()
+                .map(|nf| CONTACT_FORCE_MARGIN * nf)
+                .collect(),
         }
     }
 }
@@ -634,6 +671,9 @@ struct Sweep<'a> {
     keep: &'a [f64],
     gain: &'a [f64],
     steady_force_n: &'a [f64],
+    helical_n: &'a [f64],
+    helix_coefficient: &'a [f64],
+    spring_normal_cap_n: &'a [f64],
     dt: f64,
     u: &'a mut [f64],
     v: &'a mut [f64],
@@ -661,6 +701,7 @@ fn wide_simd_available() -> bool {
 fn sweep_dispatch<L: TransitionLaw, const ACCUMULATE: bool>(
     law: L,
     planar: bool,
+    helix: bool,
     wide: bool,
     s: Sweep,
 ) {
@@ -668,29 +709,31 @@ fn sweep_dispatch<L: TransitionLaw, const ACCUMULATE: bool>(
     if wide {
         // SAFETY: AVX2 support was checked at run time (`wide_simd_available`).
         unsafe {
-            if planar {
-                sweep_avx2::<L, ACCUMULATE, true>(law, s)
-            } else {
-                sweep_avx2::<L, ACCUMULATE, false>(law, s)
+            match (planar, helix) {
+                (true, false) => sweep_avx2::<L, ACCUMULATE, true, false>(law, s),
+                (false, false) => sweep_avx2::<L, ACCUMULATE, false, false>(law, s),
+                (true, true) => sweep_avx2::<L, ACCUMULATE, true, true>(law, s),
+                (false, true) => sweep_avx2::<L, ACCUMULATE, false, true>(law, s),
             }
         }
         return;
     }
     let _ = wide;
-    if planar {
-        sweep::<L, ACCUMULATE, true>(law, s)
-    } else {
-        sweep::<L, ACCUMULATE, false>(law, s)
+    match (planar, helix) {
+        (true, false) => sweep::<L, ACCUMULATE, true, false>(law, s),
+        (false, false) => sweep::<L, ACCUMULATE, false, false>(law, s),
+        (true, true) => sweep::<L, ACCUMULATE, true, true>(law, s),
+        (false, true) => sweep::<L, ACCUMULATE, false, true>(law, s),
     }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-unsafe fn sweep_avx2<L: TransitionLaw, const ACCUMULATE: bool, const PLANAR: bool>(
+unsafe fn sweep_avx2<L: TransitionLaw, const ACCUMULATE: bool, const PLANAR: bool, const HELIX: bool>(
     law: L,
     s: Sweep,
 ) {
-    sweep::<L, ACCUMULATE, PLANAR>(law, s)
+    sweep::<L, ACCUMULATE, PLANAR, HELIX>(law, s)
 }
 
 /// x clipped to ±limit (limit ≥ 0). Comparisons and selects rather than f64::min/max: the
@@ -708,16 +751,25 @@ fn clip(x: f64, limit: f64) -> f64 {
 
 /// `string::normal_force`, with the square root left out where the well has no walk.
 #[inline(always)]
-fn contact_force<const PLANAR: bool>(
+fn contact_force<const PLANAR: bool, const HELIX: bool>(
     lateral_weight_n: f64,
     build: f64,
     walk: f64,
+    helical_n: f64,
+    helix_coefficient: f64,
     tension_n: f64,
 ) -> f64 {
-    if PLANAR {
+    let soft = if PLANAR {
         (lateral_weight_n - tension_n * build).abs()
     } else {
         crate::string::normal_force(lateral_weight_n, build, walk, tension_n)
+    };
+    if HELIX {
+        // `StringModel::helix_contact_n`, as a select so the loop stays vectorised.
+        let helix = helix_coefficient * tension_n * tension_n;
+        soft + if -tension_n > helical_n { helix } else { 0.0 }
+    } else {
+        soft
     }
 }
 
@@ -725,13 +777,21 @@ fn contact_force<const PLANAR: bool>(
 /// to ±μN, then the leapfrog update. Branch-free so that it vectorises; no floating-point
 /// contraction, so every instruction set gives the same bits.
 #[inline(always)]
-fn sweep<L: TransitionLaw, const ACCUMULATE: bool, const PLANAR: bool>(law: L, s: Sweep) {
+fn sweep<L: TransitionLaw, const ACCUMULATE: bool, const PLANAR: bool, const HELIX: bool>(
+    law: L,
+    s: Sweep,
+) {
     let len = s.u.len();
     let (above, below) = (&s.above[..len], &s.below[..len]);
     let (lat, build, walk) = (&s.lateral_weight_n[..len], &s.build[..len], &s.walk[..len]);
     let (mu_s, mu_d) = (&s.mu_static[..len], &s.mu_dynamic[..len]);
     let (kpn, keep, gain) = (&s.spring_per_normal[..len], &s.keep[..len], &s.gain[..len]);
     let steady = &s.steady_force_n[..len];
+    let (helical, helix_c, cap) = (
+        &s.helical_n[..len],
+        &s.helix_coefficient[..len],
+        &s.spring_normal_cap_n[..len],
+    );
     let (v, fr) = (&mut s.v[..len], &mut s.friction[..len]);
     let (fsum, nsum) = (&mut s.friction_sum[..len], &mut s.normal_sum[..len]);
     let asum = &mut s.axial_sum[..len];
@@ -744,10 +804,11 @@ fn sweep<L: TransitionLaw, const ACCUMULATE: bool, const PLANAR: bool>(law: L, s
     let dt = s.dt;
     for i in 0..len {
         let tn = 0.5 * (above[i] + below[i]);
-        let normal = contact_force::<PLANAR>(lat[i], build[i], walk[i], tn);
+        let normal = contact_force::<PLANAR, HELIX>(lat[i], build[i], walk[i], helical[i], helix_c[i], tn);
         let vi = v[i];
         let fs = law.mu(mu_s[i], mu_d[i], vi.abs()) * normal;
-        let f = clip(fr[i] + kpn[i] * normal * vi, fs);
+        let spring_normal = if HELIX && normal > cap[i] { cap[i] } else { normal };
+        let f = clip(fr[i] + kpn[i] * spring_normal * vi, fs);
         fr[i] = f;
         let force = below[i] - above[i] + steady[i] - f;
         let v_new = keep[i] * vi + gain[i] * force;
@@ -759,7 +820,8 @@ fn sweep<L: TransitionLaw, const ACCUMULATE: bool, const PLANAR: bool>(law: L, s
     if ACCUMULATE {
         for i in 0..len {
             let tn = 0.5 * (above[i] + below[i]);
-            let normal = contact_force::<PLANAR>(lat[i], build[i], walk[i], tn);
+            let normal =
+                contact_force::<PLANAR, HELIX>(lat[i], build[i], walk[i], helical[i], helix_c[i], tn);
             let f = fr[i];
             fsum[i] += f;
             nsum[i] += normal;

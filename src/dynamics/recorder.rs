@@ -55,7 +55,7 @@ pub struct WindowSums {
 
 /// The scalar results of a run: what a summary and its warnings need, small enough to pass
 /// between workers.
-#[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
+#[derive(Clone, Debug, Default, Serialize, serde::Deserialize, PartialEq)]
 pub struct RunDigest {
     pub dt_s: f64,
     pub n_steps: u64,
@@ -99,8 +99,8 @@ pub struct RunDigest {
     pub duration_s: f64,
     /// Hook advance over the analysis window.
     pub hook_advance_m: f64,
-    /// Least-squares speeds of the bit and the hook from the start of the first analysis window
-    /// to the end of the run (m/s).
+    /// Least-squares speeds of the bit and the hook (m/s) over the analysis window of a settled
+    /// run, or from the start of the first window to the end of an unsettled one.
     pub bit_speed_m_s: f64,
     pub hook_speed_m_s: f64,
     /// The smallest margin of the compression to the helical buckling load, in hole inclined
@@ -607,6 +607,13 @@ impl Recorder {
                     peak_alternating_stress_pa.max(amp / model.steel_area_m2[i]);
             }
         }
+        // The bit's pace: over the settled window when the run settled; otherwise from the
+        // first window's start, the longest baseline against stick-slip bursts.
+        let speeds = if settled {
+            w.fitted_speeds_m_s()
+        } else {
+            self.since_first_window.fitted_speeds_m_s()
+        };
         let (cycle_force, hook_cycle) = w.cycle_amplitudes_n();
         let (mut peak_cycle_force_n, mut peak_cycle_md_m, mut peak_cycle_stress_pa) =
             (0.0_f64, 0.0, 0.0_f64);
@@ -648,8 +655,8 @@ impl Recorder {
             settled_at_s,
             duration_s: n_steps as f64 * self.dt_s,
             hook_advance_m,
-            bit_speed_m_s: self.since_first_window.fitted_speeds_m_s().0,
-            hook_speed_m_s: self.since_first_window.fitted_speeds_m_s().1,
+            bit_speed_m_s: speeds.0,
+            hook_speed_m_s: speeds.1,
             lockup: None,
             lockup_envelope: None,
             vertical_buckling: None,

@@ -33,7 +33,13 @@ pub struct StaticState {
     /// Displacement of each node from the unstressed string, with the hook at zero.
     pub displacement_m: Vec<f64>,
     pub hook_load_n: f64,
+    /// Where the compression ran away going up the string (a helix's wall contact growing
+    /// with F², `friction.buckling_contact`): the string locks up and has no static state.
+    pub locked_up_at_md_m: Option<f64>,
 }
+
+/// Compression past this (N) counts as run away: no drill string carries it.
+const RUNAWAY_FORCE_N: f64 = 1e9;
 
 /// Solve the static state for a bit force `wob_n` (positive pushes on the bit) and the given
 /// friction coefficient of each node.
@@ -51,6 +57,7 @@ pub fn solve(model: &StringModel, wob_n: f64, mu: &[f64], motion: Motion) -> Sta
     // Force below node i: −WOB under the bit, then the segment below.
     let mut below = -wob_n;
     let mut hook_load_n = 0.0;
+    let mut locked_up_at_md_m = None;
     for i in (0..n).rev() {
         let w = model.steady_axial_force_n(i);
         // Fixed point for the force above (the contact force depends on the mean of the two).
@@ -67,6 +74,9 @@ pub fn solve(model: &StringModel, wob_n: f64, mu: &[f64], motion: Motion) -> Sta
             if converged {
                 break;
             }
+        }
+        if !(above.abs() < RUNAWAY_FORCE_N) && locked_up_at_md_m.is_none() {
+            locked_up_at_md_m = Some(model.md_m[i]);
         }
         normal[i] = nf;
         friction[i] = f;
@@ -89,5 +99,6 @@ pub fn solve(model: &StringModel, wob_n: f64, mu: &[f64], motion: Motion) -> Sta
         friction_n: friction,
         displacement_m: displacement,
         hook_load_n,
+        locked_up_at_md_m,
     }
 }

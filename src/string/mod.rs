@@ -38,6 +38,11 @@ pub struct StringModel {
     pub build_rate_rad_per_m: Vec<f64>,
     pub walk_rate_rad_per_m: Vec<f64>,
     pub buoyed_weight_n_per_m: Vec<f64>,
+    /// With `friction.buckling_contact`: the helical buckling load of each node and r·ℓ/(4EI),
+    /// which times F² is the helix's extra wall contact over the node (Mitchell). Empty when
+    /// off.
+    pub helical_n: Vec<f64>,
+    pub helix_contact_per_n2: Vec<f64>,
     /// Viscous drag coefficient π·D_o·C·ℓ of Eq. 6 (N per m/s).
     pub viscous_n_s_per_m: Vec<f64>,
     /// Upward speed of the annular return flow at the node.
@@ -162,6 +167,8 @@ impl StringModel {
             build_rate_rad_per_m: vec![0.0; n_nodes],
             walk_rate_rad_per_m: vec![0.0; n_nodes],
             buoyed_weight_n_per_m: vec![0.0; n_nodes],
+            helical_n: Vec::new(),
+            helix_contact_per_n2: Vec::new(),
             viscous_n_s_per_m: vec![0.0; n_nodes],
             annular_velocity_m_s: vec![0.0; n_nodes],
             mu_static: vec![0.0; n_nodes],
@@ -238,7 +245,29 @@ impl StringModel {
             m.outer_diameter_m[i] = od;
             m.steel_area_m2[i] = sec.steel_area_m2;
         }
+        if case.friction.buckling_contact {
+            let b = crate::statics::buckling::limits(case, &m);
+            m.helix_contact_per_n2 = (0..n_nodes)
+                .map(|i| b.clearance_m[i] * m.tributary_m[i] / (4.0 * b.bending_stiffness_n_m2[i]))
+                .collect();
+            m.helical_n = b.helical_n;
+        }
         m
+    }
+
+    /// Whether the contact force includes the helix's wall contact.
+    pub fn has_helix_contact(&self) -> bool {
+        !self.helical_n.is_empty()
+    }
+
+    /// The helix's wall contact over node i at node axial force `tension_n` (0 unless the
+    /// compression is past the helical load).
+    #[inline(always)]
+    pub fn helix_contact_n(&self, i: usize, tension_n: f64) -> f64 {
+        match (self.helical_n.get(i), self.helix_contact_per_n2.get(i)) {
+            (Some(&hel), Some(&c)) if -tension_n > hel => c * tension_n * tension_n,
+            _ => 0.0,
+        }
     }
 
     /// Weight along the hole minus the return flow's drag on a string at rest: the steady
@@ -265,7 +294,7 @@ impl StringModel {
             self.build_factor[i],
             self.walk_factor[i],
             tension_n,
-        )
+        ) + self.helix_contact_n(i, tension_n)
     }
 
     /// Stable explicit time step: 2/ω_max with ω_max² bounded by Gershgorin's row sums of

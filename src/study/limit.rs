@@ -168,6 +168,25 @@ pub fn margins(digest: &RunDigest, settings: &LimitSettings) -> [Option<Margin>;
     ]
 }
 
+/// The case at `td_m` as the search runs it: where a fixed time step of the case's own is past
+/// the stability limit at that depth (a longer string presses harder on the wall, which
+/// stiffens its friction springs), the step is chosen for that depth ("auto") instead. The
+/// step is a numerical choice, not a property of the well.
+fn at_depth_for_search(case: &Case, td_m: f64) -> Case {
+    let mut c = at_depth(case, td_m);
+    if let crate::case::TimeStep::Seconds(dt) = c.numerics.dt {
+        let model = StringModel::new(&c);
+        let initial = crate::dynamics::initial_state(&c, &model);
+        if initial.locked_up_at_md_m.is_none() {
+            let limit = crate::dynamics::choose_time_step(&c, &model, &initial).limit_s;
+            if limit.is_finite() && limit > 0.0 && dt > limit {
+                c.numerics.dt = crate::case::TimeStep::Keyword("auto".into());
+            }
+        }
+    }
+    c
+}
+
 /// The case drilled on (or pulled back) to `td_m`, its string layout kept from the bit.
 pub fn at_depth(case: &Case, td_m: f64) -> Case {
     let mut c = case.clone();
@@ -220,6 +239,12 @@ impl std::fmt::Display for CheckError {
 pub fn check(case: &Case, settings: &LimitSettings) -> Result<(Evaluation, RunDigest), CheckError> {
     let td_m = case.well.td_md_m;
     let errors = validate(case);
+    if let [only] = &errors[..] {
+        if only.field == "friction.buckling_contact" {
+            // Locked up in the statics already: it fails the hook load and lock-up outright.
+            return Ok((locked_up(case, td_m), RunDigest::default()));
+        }
+    }
     if !errors.is_empty() {
         return Err(CheckError::Invalid { td_m, errors });
     }
@@ -239,6 +264,29 @@ pub fn check(case: &Case, settings: &LimitSettings) -> Result<(Evaluation, RunDi
         },
         d,
     ))
+}
+
+/// Margin given to the hook load and lock-up where the string has no static state: it locks
+/// up (a finite stand-in for "unbounded", so that results stay plain JSON).
+pub const LOCKED_UP_MARGIN: f64 = -1e30;
+
+/// The evaluation of a depth whose static state runs away (see `StaticState::locked_up_at_md_m`).
+fn locked_up(case: &Case, td_m: f64) -> Evaluation {
+    let model = StringModel::new(case);
+    let st = crate::dynamics::initial_state(case, &model);
+    let md_m = st.locked_up_at_md_m.unwrap_or(0.0);
+    let fail = |md_m| {
+        Some(Margin {
+            margin: LOCKED_UP_MARGIN,
+            md_m,
+        })
+    };
+    Evaluation {
+        td_m,
+        margins: [fail(0.0), None, fail(md_m), None],
+        settled: true,
+        duration_s: 0.0,
+    }
 }
 
 /// One criterion's result in one search.
@@ -401,7 +449,7 @@ impl Searcher<'_> {
         if tried.iter().any(|e| (e.td_m - td).abs() < 1e-6) {
             return Ok(());
         }
-        let (e, _) = check(&at_depth(&self.case, td), self.settings)?;
+        let (e, _) = check(&at_depth_for_search(&self.case, td), self.settings)?;
         tried.push(e);
         Ok(())
     }
@@ -510,7 +558,15 @@ pub fn search(case: &Case, settings: &LimitSettings) -> Result<Search, CheckErro
         .iter()
         .map(|s| s.length_m)
         .sum();
-    let min_md = (bottom_sections + 8.0 * case.numerics.ds_m).max(20.0 * case.numerics.ds_m);
+    // The shallowest TD: below the bottom sections, and past a build-and-hold's kick-off point
+    // (a TD above it is not that well).
+    let kop_m = match &case.well.trajectory {
+        crate::case::Trajectory::BuildAndHold { kop_md_m, .. } => *kop_md_m,
+        crate::case::Trajectory::Survey { .. } => 0.0,
+    };
+    let min_md = (bottom_sections + 8.0 * case.numerics.ds_m)
+        .max(20.0 * case.numerics.ds_m)
+        .max(kop_m + 8.0 * case.numerics.ds_m);
     let max_md = settings.max_md_m.max(min_md);
     let base = case.well.td_md_m.clamp(min_md, max_md);
     let mut budget = MAX_EVALUATIONS;
@@ -522,7 +578,7 @@ pub fn search(case: &Case, settings: &LimitSettings) -> Result<Search, CheckErro
         min_md,
         max_md,
     };
-    let (first, digest) = check(&at_depth(&coarse.case, base), settings)?;
+    let (first, digest) = check(&at_depth_for_search(&coarse.case, base), settings)?;
     let mut coarse_tried = vec![first.clone()];
     let mu = digest.string_avg_friction_coefficient.abs();
     let statics_here = static_margins(&at_depth(&case, base), mu, settings);
