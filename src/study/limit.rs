@@ -422,15 +422,19 @@ fn bracket(tried: &[Evaluation], c: Criterion) -> Bracket {
 /// The most evaluations one search may make (a guard; the paper case needs about thirty).
 const MAX_EVALUATIONS: usize = 80;
 
-/// The case on a grid twice as coarse, its time step chosen for that grid ("auto": a fixed
-/// step of the case's own may be past the coarse grid's stability limit). A quarter of the
-/// work; the paper case's mean hook load moves by about 1e-5 relatively.
+/// How much coarser the bracketing grid is than the case's, in Δs (and so in Δt).
+const COARSE_FACTOR: f64 = 4.0;
+
+/// The case on a grid `COARSE_FACTOR` times coarser, its time step chosen for that grid
+/// ("auto": a fixed step of the case's own may be past the coarse grid's stability limit).
+/// A sixteenth of the work; on the paper case Δs 12 m against 3 m moves the settled mean
+/// hook load by about 0.1 %, well inside what the coarse phase needs to bracket.
 fn coarser(case: &Case) -> Case {
     let mut c = case.clone();
     let n = &mut c.numerics;
-    n.ds_m *= 2.0;
+    n.ds_m *= COARSE_FACTOR;
     n.dt = crate::case::TimeStep::Keyword("auto".into());
-    n.record_interval_s *= 2.0;
+    n.record_interval_s *= COARSE_FACTOR;
     n.snapshot_times_s.clear();
     n.probe_md_m.clear();
     c
@@ -538,7 +542,7 @@ impl Searcher<'_> {
 
 /// Search the limit of every criterion for one case, on settled runs (`Case::settling`).
 ///
-/// First on a grid twice as coarse, every criterion to a resolution of eight tolerances (at
+/// First on a grid four times as coarse, every criterion to a resolution of eight tolerances (at
 /// least 50 m); then on the case's own grid, from the coarse brackets, the selected criteria
 /// that may govern (those failing within one coarse resolution of the shallowest) to the
 /// tolerance. The others keep the coarse resolution, which each result states.
