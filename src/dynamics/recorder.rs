@@ -44,11 +44,13 @@ pub struct WindowSums {
     /// speeds of the bit and the hook, which stick-slip bursts do not throw off the way the
     /// displacements at the window's two ends are.
     pub speed_fit: [f64; 6],
-    /// The mean cycle at the tools' frequency: the axial force of each node (node-major, one
-    /// value per phase bin) and the hook load summed into phase bins at the recorded steps,
-    /// with the count of each bin. Transients that do not repeat with the tools average out,
-    /// so the cycle's amplitude converges with the grid where the window's extremes do not.
-    pub cycle_force_sum_n: Vec<f64>,
+    /// The mean cycle at the tools' frequency: the segment forces (bin-major: one whole copy of
+    /// the segment forces per phase bin, so each recorded step adds one contiguous slice), the
+    /// WOB and the hook load summed into phase bins at the recorded steps, with the count of
+    /// each bin. Transients that do not repeat with the tools average out, so the cycle's
+    /// amplitude converges with the grid where the window's extremes do not.
+    pub cycle_segment_sum_n: Vec<f64>,
+    pub cycle_wob_sum_n: Vec<f64>,
     pub cycle_hook_sum_n: Vec<f64>,
     pub cycle_count: Vec<u64>,
 }
@@ -240,49 +242,57 @@ impl WindowSums {
             friction_work_j: vec![0.0; n_nodes],
             oscillator_work_j: 0.0,
             speed_fit: [0.0; 6],
-            cycle_force_sum_n: Vec::new(),
+            cycle_segment_sum_n: Vec::new(),
+            cycle_wob_sum_n: Vec::new(),
             cycle_hook_sum_n: Vec::new(),
             cycle_count: Vec::new(),
         }
     }
 
     fn with_cycle(mut self, bins: usize) -> WindowSums {
-        let n = self.friction_sum_n.len();
-        self.cycle_force_sum_n = vec![0.0; n * bins];
+        let segments = self.friction_sum_n.len().saturating_sub(1);
+        self.cycle_segment_sum_n = vec![0.0; segments * bins];
+        self.cycle_wob_sum_n = vec![0.0; bins];
         self.cycle_hook_sum_n = vec![0.0; bins];
         self.cycle_count = vec![0; bins];
         self
     }
 
-    /// Half the peak-to-peak of the mean cycle of each node's axial force, and of the hook
-    /// load. Empty (and 0) without a cycle, or when a phase bin is still empty.
+    /// Half the peak-to-peak of the mean cycle of each node's axial force (the mean of the
+    /// segments either side, −WOB below the bit), and of the hook load. Empty (and 0) without
+    /// a cycle, or when a phase bin is still empty.
     pub fn cycle_amplitudes_n(&self) -> (Vec<f64>, f64) {
         let bins = self.cycle_count.len();
         if bins == 0 || self.cycle_count.contains(&0) {
             return (Vec::new(), 0.0);
         }
-        let half_range = |values: &mut dyn Iterator<Item = f64>| {
-            let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
-                (lo.min(x), hi.max(x))
-            });
-            0.5 * (hi - lo)
-        };
-        let counts = &self.cycle_count;
-        let nodes = self.cycle_force_sum_n.len() / bins;
-        let force = (0..nodes)
-            .map(|i| {
-                let row = &self.cycle_force_sum_n[i * bins..(i + 1) * bins];
-                half_range(&mut row.iter().zip(counts).map(|(s, c)| s / *c as f64))
-            })
-            .collect();
-        let hook = half_range(
-            &mut self
-                .cycle_hook_sum_n
-                .iter()
-                .zip(counts)
-                .map(|(s, c)| s / *c as f64),
-        );
-        (force, hook)
+        let segments = self.cycle_segment_sum_n.len() / bins;
+        let nodes = segments + 1;
+        let mut lo = vec![f64::INFINITY; nodes];
+        let mut hi = vec![f64::NEG_INFINITY; nodes];
+        for b in 0..bins {
+            let c = self.cycle_count[b] as f64;
+            let seg = &self.cycle_segment_sum_n[b * segments..(b + 1) * segments];
+            for i in 0..nodes {
+                let above = if i > 0 { seg[i - 1] } else { seg[0] };
+                let below = if i < segments {
+                    seg[i]
+                } else {
+                    -self.cycle_wob_sum_n[b]
+                };
+                let f = if i == 0 { below / c } else { 0.5 * (above + below) / c };
+                lo[i] = lo[i].min(f);
+                hi[i] = hi[i].max(f);
+            }
+        }
+        let force = lo.iter().zip(&hi).map(|(l, h)| 0.5 * (h - l)).collect();
+        let hook = self
+            .cycle_hook_sum_n
+            .iter()
+            .zip(&self.cycle_count)
+            .map(|(s, c)| s / *c as f64)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(x), h.max(x)));
+        (force, 0.5 * (hook.1 - hook.0))
     }
 
     /// Add one step's bit and hook positions to the speed fit.
@@ -332,7 +342,8 @@ impl WindowSums {
         for (a, b) in self.speed_fit.iter_mut().zip(&other.speed_fit) {
             *a += b;
         }
-        add(&mut self.cycle_force_sum_n, &other.cycle_force_sum_n);
+        add(&mut self.cycle_segment_sum_n, &other.cycle_segment_sum_n);
+        add(&mut self.cycle_wob_sum_n, &other.cycle_wob_sum_n);
         add(&mut self.cycle_hook_sum_n, &other.cycle_hook_sum_n);
         for (a, b) in self.cycle_count.iter_mut().zip(&other.cycle_count) {
             *a += b;
@@ -452,12 +463,14 @@ impl Recorder {
             let in_window = t_s >= self.window_s.0 && t_s < self.window_s.1;
             if in_window && step.is_multiple_of(self.record_every) {
                 let b = cycle.bin(t_s);
-                let bins = cycle.bins;
                 let w = &mut self.window;
                 w.cycle_count[b] += 1;
                 w.cycle_hook_sum_n[b] += hook_load_n;
-                for i in 0..self.n_nodes {
-                    w.cycle_force_sum_n[i * bins + b] += node_force(segment_force, i, wob_n);
+                w.cycle_wob_sum_n[b] += wob_n;
+                let segments = segment_force.len();
+                let row = &mut w.cycle_segment_sum_n[b * segments..(b + 1) * segments];
+                for (sum, f) in row.iter_mut().zip(segment_force) {
+                    *sum += f;
                 }
             }
         }
