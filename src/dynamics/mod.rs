@@ -89,10 +89,21 @@ pub fn choose_time_step(case: &Case, model: &StringModel, initial: &StaticState)
     }
 }
 
-/// The static state the run starts from: at the verge of sliding down with μ_s.
+/// The static state the run starts from: at the verge of sliding down with μ_s (Eq. 8). Where
+/// a helix's wall contact makes that state run away (lock-up at static friction), the run
+/// starts from the state sliding with μ_d instead, so that whether the string locks up while
+/// it slides (and vibrates) is for the dynamics to say; only if that too runs away is there no
+/// state to start from.
 pub fn initial_state(case: &Case, model: &StringModel) -> StaticState {
     let wob = case.operation.wob.force_n(0.0);
-    statics::solve(model, wob, &model.mu_static, Motion::Down)
+    let at_rest = statics::solve(model, wob, &model.mu_static, Motion::Down);
+    if at_rest.locked_up_at_md_m.is_some() {
+        let sliding = statics::solve(model, wob, &model.mu_dynamic, Motion::Down);
+        if sliding.locked_up_at_md_m.is_none() {
+            return sliding;
+        }
+    }
+    at_rest
 }
 
 /// A run in progress. `advance` moves it on by a number of steps so that a caller (the web

@@ -242,7 +242,7 @@ pub fn check(case: &Case, settings: &LimitSettings) -> Result<(Evaluation, RunDi
     if let [only] = &errors[..] {
         if only.field == "friction.buckling_contact" {
             // Locked up in the statics already: it fails the hook load and lock-up outright.
-            return Ok((locked_up(case, td_m), RunDigest::default()));
+            return Ok((locked_up(case, td_m, settings), RunDigest::default()));
         }
     }
     if !errors.is_empty() {
@@ -271,7 +271,7 @@ pub fn check(case: &Case, settings: &LimitSettings) -> Result<(Evaluation, RunDi
 pub const LOCKED_UP_MARGIN: f64 = -1e30;
 
 /// The evaluation of a depth whose static state runs away (see `StaticState::locked_up_at_md_m`).
-fn locked_up(case: &Case, td_m: f64) -> Evaluation {
+fn locked_up(case: &Case, td_m: f64, settings: &LimitSettings) -> Evaluation {
     let model = StringModel::new(case);
     let st = crate::dynamics::initial_state(case, &model);
     let md_m = st.locked_up_at_md_m.unwrap_or(0.0);
@@ -281,9 +281,15 @@ fn locked_up(case: &Case, td_m: f64) -> Evaluation {
             md_m,
         })
     };
+    // Nothing slides: the hook cannot push the bit on (the bit does not follow at all), and the
+    // compression runs past every buckling load, in inclined and in vertical hole alike.
+    let stuck = Some(Margin {
+        margin: -settings.min_bit_speed_fraction,
+        md_m: 0.0,
+    });
     Evaluation {
         td_m,
-        margins: [fail(0.0), None, fail(md_m), None],
+        margins: [fail(0.0), stuck, fail(md_m), fail(md_m)],
         settled: true,
         duration_s: 0.0,
     }
