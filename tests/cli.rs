@@ -196,3 +196,33 @@ fn check_grid_prints_every_figure_on_both_grids() {
     let _ = std::fs::remove_dir_all(&dir);
     let _ = std::fs::remove_file(&path);
 }
+
+/// Every row of the along-MD export is finite, the hook's (md = 0) too: its window sums are
+/// kept like every other node's.
+#[test]
+fn the_along_md_export_has_no_infinite_row() {
+    let dir = std::env::temp_dir().join(format!("slidelab-along-{}", std::process::id()));
+    let mut case = slidelab::case::paper_case();
+    case.numerics.ds_m = 12.0;
+    case.numerics.dt = slidelab::case::TimeStep::Keyword("auto".into());
+    case.numerics.duration_s = 4.0;
+    case.numerics.snapshot_times_s.clear();
+    let path = dir.with_extension("json");
+    std::fs::write(&path, serde_json::to_string(&case).unwrap()).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_slidelab"))
+        .args(["run", path.to_str().unwrap(), "--out", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let csv = std::fs::read_to_string(dir.join("along_md_with_osc.csv")).unwrap();
+    let first = csv.lines().nth(1).unwrap();
+    assert!(first.starts_with("0,"), "{first}");
+    for line in csv.lines().skip(1) {
+        for cell in line.split(',') {
+            let x: f64 = cell.parse().unwrap();
+            assert!(x.is_finite(), "{line}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_file(&path);
+}
