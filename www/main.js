@@ -14,7 +14,8 @@ import { embedSnippet, fullPageUrl } from './embed.js';
 import { timeSeriesCsv, alongStringCsv, download, fileStem } from './exporter.js';
 import { withUnit, formatReadout, toDisplay, unitLabel } from './units.js';
 import { renderMarkdown } from './markdown.js';
-import { Studies } from './studies.js';
+import { Studies, CRITERIA, ALL_CRITERIA } from './studies.js';
+import { el } from './dom.js';
 
 const $ = (id) => document.getElementById(id);
 const params = new URLSearchParams(location.search);
@@ -222,6 +223,13 @@ function setRunning(running) {
   document.body.classList.toggle('running', running);
 }
 
+/** "friction reduction 95.0 %", or the ratchet in words where net friction pushes the string down. */
+function reductionWords(s) {
+  return s.ratchet
+    ? 'net friction pushes the string down (ratchet): not a reduction'
+    : `friction reduction ${(s.friction_reduction * 100).toFixed(1)} %`;
+}
+
 async function runCase() {
   if (runBlockReason()) return;
   if (state.run) state.run.controller.abort();
@@ -267,7 +275,7 @@ async function runCase() {
     renderResults();
     studies?.drawBuckling();
     const ms = performance.now() - t0;
-    setStatus(`Done in ${(ms / 1000).toFixed(2)} s · friction reduction ${(summary.friction_reduction * 100).toFixed(1)} %`);
+    setStatus(`Done in ${(ms / 1000).toFixed(2)} s · ${reductionWords(summary)}`);
     document.body.dataset.runState = 'done';
   } catch (err) {
     controller.abort();
@@ -379,39 +387,102 @@ function drawCharts() {
   }
 }
 
+/** When a run settled: "settled by 30 s", "settled at 42 s", "not settled by 30 s: …". */
+function settledWords(settled, at, duration) {
+  if (!settled) return `not settled by ${formatReadout(duration, 4)} s: its means may still be drifting`;
+  return Number.isFinite(at) ? `settled at ${formatReadout(at, 4)} s` : `settled by ${formatReadout(duration, 4)} s`;
+}
+
+// The bit's share of the hook's pace that the sliding-to-bottom criterion asks for
+// (min_bit_speed_fraction of LimitSettings::default in src/study/limit.rs, which the summary's
+// margins use).
+const BIT_PACE_NEEDED = 0.9;
+
+/** A criterion's margin at this TD in words, and whether it fails. */
+function marginWords(name, m, settled, sys) {
+  if (!m || !Number.isFinite(m.margin)) return { text: 'does not apply here', fails: false };
+  const at = m.md_m > 0 ? ` at ${withUnit('depth', sys, m.md_m, 5)} MD` : '';
+  const fails = m.margin < 0;
+  switch (name) {
+    case 'hook_load':
+      return { text: `${withUnit('force', sys, Math.abs(m.margin))} ${fails ? 'below' : 'above'} the minimum (${withUnit('force', sys, 0)})`, fails };
+    case 'sliding_to_bottom': {
+      const pace = `the bit keeps ${formatReadout((m.margin + BIT_PACE_NEEDED) * 100, 3)} % of the hook's pace (needs ${formatReadout(BIT_PACE_NEEDED * 100, 3)} %)`;
+      // Judged on settled runs only: while the string still relaxes the bit may lag or lead.
+      if (!settled) return { text: `${pace}; not judged, the run has not settled`, fails: false, judged: false };
+      return { text: pace, fails };
+    }
+    default:
+      return { text: `compression ${withUnit('force', sys, Math.abs(m.margin))} ${fails ? 'past' : 'below'} the helical buckling load${at}`, fails };
+  }
+}
+
+/** The "Margins at this TD" block: every criterion with and without the tools. */
+function renderMargins(s, sys) {
+  const box = $('margins');
+  if (!s.margins || !s.margins_no_osc) {
+    box.hidden = true;
+    box.replaceChildren();
+    return;
+  }
+  const body = el('tbody');
+  for (const name of ALL_CRITERIA) {
+    const cells = [[s.margins, s.settled], [s.margins_no_osc, s.settled_no_osc]].map(([m, settled]) => {
+      const w = marginWords(name, m[name], settled, sys);
+      return el('td', { text: w.text, 'data-fails': String(w.fails), 'data-judged': w.judged === false ? 'false' : null });
+    });
+    const label = `${CRITERIA[name]?.short ?? name}${name === 'vertical_buckling' ? ' (advice)' : ''}`;
+    body.append(el('tr', { 'data-criterion': name }, el('th', { scope: 'row', text: label, title: `Fails when: ${CRITERIA[name]?.label ?? name} no longer holds.` }), ...cells));
+  }
+  const head = el('thead', {}, el('tr', {}, el('th', { scope: 'col', text: 'Criterion' }), el('th', { scope: 'col', text: 'With oscillators' }), el('th', { scope: 'col', text: 'Without' })));
+  box.replaceChildren(
+    el('h3', { id: 'margins-title', text: 'Margins at this TD', title: 'How far each sliding-limit criterion is from failing at this TD, on the window means (the Sliding limit study searches the depth where one fails).' }),
+    el('div', { class: 'table-scroll' }, el('table', { class: 'margin-table', 'aria-labelledby': 'margins-title' }, head, body)),
+  );
+  box.hidden = false;
+}
+
 function renderSummary() {
   const r = state.results;
   const s = r.summary;
   const sys = state.system;
+  const extremes = 'grow with a finer grid';
+  const reduction = `${formatReadout(s.friction_reduction * 100, 3)} %`;
+  // [label, value, tooltip, secondary text, class]
   const rows = [
-    ['Friction reduction', `${formatReadout(s.friction_reduction * 100, 3)} %`, 'How much the oscillators cut the string friction: 1 − friction with / friction without.'],
+    s.ratchet
+      ? ['Friction reduction', 'net friction pushes the string down (ratchet): not a reduction', 'Net friction acts down the hole: the tools ratchet the string along, so 1 − friction with / friction without is not a reduction.', `1 − friction with / without = ${reduction}; avg. friction coefficient ${formatReadout(s.string_avg_friction_coefficient, 3)}`, 'ratchet']
+      : ['Friction reduction', reduction, 'How much the oscillators cut the string friction: 1 − friction with / friction without.'],
     ['Mean hook load with oscillators', withUnit('force', sys, s.mean_hook_load_n), 'Time-average over the analysis window.'],
     ['Mean hook load without', withUnit('force', sys, s.mean_hook_load_no_osc_n), 'The same case with every amplitude set to zero.'],
-    ['Hook-load swing', withUnit('force', sys, s.hook_load_swing_n), 'Largest minus smallest hook load over the window, with oscillators.'],
+    ['Hook-load swing (mean cycle)', withUnit('force', sys, s.hook_load_cycle_swing_n), "Peak-to-peak of the mean cycle of the hook load at the tools' frequency, with oscillators: it converges with the grid. The window extremes (largest minus smallest hook load) catch sharper shocks on a finer grid.", `window extremes: ${withUnit('force', sys, s.hook_load_swing_n)}, ${extremes}`],
+    ['Peak alternating force (mean cycle)', `${withUnit('force', sys, s.peak_cycle_force_n)} (${withUnit('stress', sys, s.peak_cycle_stress_pa)}) at ${withUnit('depth', sys, s.peak_cycle_md_m, 5)} MD`, "The largest amplitude of the mean cycle of the axial force at the tools' frequency, its stress and where it is: it converges with the grid, and the fatigue check uses it.", `window extremes: ${withUnit('force', sys, s.peak_alternating_force_n)} at ${withUnit('depth', sys, s.peak_alternating_md_m, 5)} MD, ${extremes}`],
     ['String avg. friction coefficient', `${formatReadout(s.string_avg_friction_coefficient, 3)} with · ${formatReadout(s.string_avg_friction_coefficient_no_osc, 3)} without`, '∫F̄f ds / ∫N̄ ds over the window.'],
     ['WOB', withUnit('force', sys, s.wob_n), 'Weight on bit held at the bit.'],
     ['Bit advance', `${withUnit('displacement', sys, s.bit_advance_m)} with · ${withUnit('displacement', sys, s.bit_advance_no_osc_m)} without`, 'How far the bit moved over the run.'],
-    ['Run', `${s.n_nodes} nodes × ${s.n_steps.toLocaleString('en-US')} steps, Δt ${formatReadout(s.dt_s, 3)} s, ${(r.runMs / 1000).toFixed(2)} s`, 'Size of the computation and the time it took here.'],
+    ['Settled', [['with', s.settled, s.settled_at_s, s.duration_s], ['without', s.settled_no_osc, s.settled_at_no_osc_s, s.duration_no_osc_s]], "Whether each run's analysis window settled: its two halves agree within 2 % and the bit keeps the hook's pace.", '', 'wide'],
+    ['Run', `${s.n_nodes} nodes × ${s.n_steps.toLocaleString('en-US')} steps, Δs ${withUnit('depth', sys, s.ds_m, 4)}, Δt ${formatReadout(s.dt_s, 3)} s, ${(r.runMs / 1000).toFixed(2)} s`, 'Size of the computation and the time it took here.', '', 'wide'],
   ];
   const dl = $('summary');
   dl.replaceChildren();
-  for (const [k, v, tip] of rows) {
-    const dt = document.createElement('dt');
-    dt.textContent = k;
-    dt.title = tip;
-    const dd = document.createElement('dd');
-    dd.textContent = v;
-    const item = document.createElement('div');
-    item.dataset.key = k;
-    item.append(dt, dd);
-    dl.append(item);
+  for (const [k, v, tip, sub, cls] of rows) {
+    const dt = el('dt', { text: k, title: tip });
+    const dd = el('dd');
+    if (Array.isArray(v)) {
+      // Settled: one part per run, an unsettled one in the warning colour.
+      v.forEach(([who, settled, at, duration], i) => {
+        if (i) dd.append(' · ');
+        dd.append(el('span', { class: settled ? 'settled' : 'unsettled', 'data-run': who, text: `${who}: ${settledWords(settled, at, duration)}` }));
+      });
+    } else {
+      dd.append(v);
+    }
+    if (sub) dd.append(el('span', { class: 'sub', text: sub }));
+    dl.append(el('div', { 'data-key': k, class: cls || null }, dt, dd));
   }
+  renderMargins(s, sys);
   const ul = $('warnings');
-  ul.replaceChildren(...(s.warnings || []).map((w) => {
-    const li = document.createElement('li');
-    li.textContent = w;
-    return li;
-  }));
+  ul.replaceChildren(...(s.warnings || []).map((w) => el('li', { text: w })));
   $('stale').hidden = r.editVersion === state.editVersion;
 }
 

@@ -52,6 +52,8 @@ test('every chart of the paper case is drawn, and hover reads values', async () 
     const n = await inkedPixels(page, `#chart-${id}`);
     assert.ok(n > 4000, `chart ${id} has only ${n} drawn pixels`);
   }
+  // The charts sit below the summary and the grid check: bring the hook chart into view.
+  await page.locator('#chart-hook').scrollIntoViewIfNeeded();
   const box = await page.locator('#chart-hook').boundingBox();
   await page.mouse.move(box.x + box.width * 0.5, box.y + box.height * 0.5);
   const text = await page.textContent('#readout-hook');
@@ -365,6 +367,63 @@ test('every input has a label, and the editor works from the keyboard', async ()
   await page.keyboard.press('Control+Enter');
   await waitForRun(page, 'done');
   assert.equal((await page.evaluate(() => window.slidelab.state.results.case.well.td_md_m)), 3050);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('the summary says whether each run settled, gives the margins at this TD, and the mean-cycle figures', async () => {
+  const page = await freshPage();
+  const settled = await page.textContent('#summary [data-key="Settled"] dd');
+  // The paper case: the run with the tools settles in its 30 s, the twin without does not.
+  assert.equal(settled, 'with: settled by 30 s · without: not settled by 30 s: its means may still be drifting');
+  assert.equal(await page.getAttribute('#summary [data-key="Settled"] [data-run="without"]', 'class'), 'unsettled');
+  // Mean-cycle figures first, the window extremes as secondary text.
+  const swing = await page.textContent('#summary [data-key="Hook-load swing (mean cycle)"] dd');
+  assert.match(swing, /^[\d.]+ kNwindow extremes: [\d.]+ kN, grow with a finer grid$/);
+  const peak = await page.textContent('#summary [data-key="Peak alternating force (mean cycle)"] dd');
+  assert.match(peak, /^[\d.]+ kN \([\d.]+ MPa\) at [\d,.]+ m MDwindow extremes: [\d.]+ kN at [\d,.]+ m MD, grow with a finer grid$/);
+  const s = await page.evaluate(() => window.slidelab.state.results.summary);
+  assert.ok(swing.startsWith(`${Number((s.hook_load_cycle_swing_n / 1e3).toPrecision(4))} kN`), swing);
+  // Margins: the four criteria with and without the tools, in words with units.
+  assert.equal(await page.textContent('#margins h3'), 'Margins at this TD');
+  const margins = await page.$$eval('#margins tbody tr', (trs) => trs.map((tr) => [tr.dataset.criterion, ...[...tr.children].map((c) => c.textContent)]));
+  assert.deepEqual(margins.map((m) => m[0]), ['hook_load', 'sliding_to_bottom', 'lockup', 'vertical_buckling']);
+  assert.match(margins[0][2], /^[\d.]+ kN above the minimum \(0 kN\)$/);
+  assert.match(margins[1][2], /^the bit keeps [\d.]+ % of the hook's pace \(needs 90 %\)$/);
+  assert.match(margins[1][3], /not judged, the run has not settled$/);
+  assert.match(margins[2][2], /^compression [\d.]+ kN below the helical buckling load at [\d,.]+ m MD$/);
+  assert.match(margins[3][1], /advice/);
+  // Without the tools the near-vertical pipe is past its helical load: shown as failing.
+  assert.match(margins[3][3], /^compression [\d.]+ kN past the helical buckling load at 498 m MD$/);
+  assert.equal(await page.getAttribute('#margins tr[data-criterion="vertical_buckling"] td:nth-of-type(2)', 'data-fails'), 'true');
+  // Units switch.
+  await page.check('input[name="units"][value="oilfield"]');
+  assert.match(await page.textContent('#margins tr[data-criterion="lockup"] td'), /^compression [\d.]+ klbf below the helical buckling load at [\d,.]+ ft MD$/);
+  assert.match(await page.textContent('#summary [data-key="Peak alternating force (mean cycle)"] dd'), /klbf \([\d.]+ ksi\) at [\d,.]+ ft MD/);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('a ratchet is not shown as a friction reduction', async () => {
+  const page = await freshPage();
+  // Strong short pulses at a low frequency push the string down the hole.
+  const c = await caseOf(page);
+  for (const o of c.oscillators) Object.assign(o, { amplitude_n: 100000, frequency_hz: 2, waveform: { kind: 'half_sine_pulse', duty: 0.25 } });
+  Object.assign(c.numerics, { ds_m: 6, duration_s: 10 });
+  c.name = 'Ratchet';
+  await page.setInputFiles('#case-load', { name: 'ratchet.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(c)) });
+  await page.waitForFunction(() => window.slidelab.case().name === 'Ratchet');
+  await page.waitForFunction(() => !document.getElementById('run').disabled);
+  await page.click('#run');
+  await waitForRun(page, 'done');
+  const s = await page.evaluate(() => window.slidelab.state.results.summary);
+  assert.equal(s.ratchet, true, `friction reduction ${s.friction_reduction}`);
+  const item = page.locator('#summary [data-key="Friction reduction"]');
+  assert.equal(await item.getAttribute('class'), 'ratchet');
+  const text = await item.locator('dd').textContent();
+  assert.match(text, /^net friction pushes the string down \(ratchet\): not a reduction1 − friction with \/ without = [\d.]+ %/);
+  assert.match(await page.textContent('#status'), /net friction pushes the string down \(ratchet\): not a reduction/);
+  assert.doesNotMatch(await page.textContent('#status'), /friction reduction/);
   assert.deepEqual(page.errors, []);
   await page.close();
 });
