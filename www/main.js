@@ -64,6 +64,8 @@ const state = {
   system: storage.get('slidelab.units') === 'oilfield' ? 'oilfield' : 'si',
   errors: [],
   results: null,
+  // The last grid check of `results` ({results, check, refinedSummary, ms}), or null.
+  grid: null,
   run: null,
   editVersion: 0,
   hover: {},
@@ -221,6 +223,50 @@ function setRunning(running) {
   $('cancel').disabled = !running;
   $('progress').hidden = !running;
   document.body.classList.toggle('running', running);
+  updateGridButton();
+}
+
+/** Start a job of the two solver workers (`kind`: 'run' or 'grid'); a job already going is stopped. */
+function beginJob(kind) {
+  if (state.run) state.run.controller.abort();
+  const runState = { controller: new AbortController(), kind };
+  state.run = runState;
+  setRunning(true);
+  clearMessage('run');
+  $('progress-bar').value = 0;
+  $('progress-text').textContent = '0 %';
+  return runState;
+}
+
+function endJob(runState) {
+  if (state.run === runState) {
+    state.run = null;
+    setRunning(false);
+  }
+}
+
+/**
+ * Run a case and its twin without oscillators in the two workers, with progress (`label` goes in
+ * front of it). Resolves with {withRun, withoutRun, summary}; rejects as SolverWorker.run does.
+ */
+async function runPair(caseObj, runState, { fault = null, label = '' } = {}) {
+  const fractions = [0, 0];
+  const t0 = performance.now();
+  const onProgress = (k) => (p) => {
+    if (state.run !== runState) return;
+    fractions[k] = p.fraction;
+    const f = (fractions[0] + fractions[1]) / 2;
+    const elapsed = (performance.now() - t0) / 1000;
+    const left = f > 0.02 ? (elapsed * (1 - f)) / f : NaN;
+    $('progress-bar').value = f;
+    $('progress-text').textContent = `${label}${Math.floor(f * 100)} %${Number.isFinite(left) ? ` · ${formatSeconds(left)} left` : ''}`;
+  };
+  const { signal } = runState.controller;
+  const [withRun, withoutRun] = await Promise.all([
+    workers[0].run(caseObj, { signal, onProgress: onProgress(0), fault }),
+    workers[1].run(twinWithoutOscillators(caseObj), { signal, onProgress: onProgress(1) }),
+  ]);
+  return { withRun, withoutRun, summary: sl.summarise(caseObj, withRun.digest, withoutRun.digest) };
 }
 
 /** "friction reduction 95.0 %", or the ratchet in words where net friction pushes the string down. */
@@ -232,37 +278,16 @@ function reductionWords(s) {
 
 async function runCase() {
   if (runBlockReason()) return;
-  if (state.run) state.run.controller.abort();
-  const controller = new AbortController();
-  const runState = { controller };
-  state.run = runState;
+  const runState = beginJob('run');
   const caseObj = structuredClone(state.case);
   const editVersion = state.editVersion;
   const fault = pendingFault;
   pendingFault = null;
-  const fractions = [0, 0];
   const t0 = performance.now();
-  const onProgress = (k) => (p) => {
-    if (state.run !== runState) return;
-    fractions[k] = p.fraction;
-    const f = (fractions[0] + fractions[1]) / 2;
-    const elapsed = (performance.now() - t0) / 1000;
-    const left = f > 0.02 ? (elapsed * (1 - f)) / f : NaN;
-    $('progress-bar').value = f;
-    $('progress-text').textContent = `${Math.floor(f * 100)} %${Number.isFinite(left) ? ` · ${formatSeconds(left)} left` : ''}`;
-  };
-  setRunning(true);
   document.body.dataset.runState = 'running';
-  clearMessage('run');
-  $('progress-bar').value = 0;
-  $('progress-text').textContent = '0 %';
   setStatus('Running the case and its twin without oscillators…');
   try {
-    const [withRun, withoutRun] = await Promise.all([
-      workers[0].run(caseObj, { signal: controller.signal, onProgress: onProgress(0), fault }),
-      workers[1].run(twinWithoutOscillators(caseObj), { signal: controller.signal, onProgress: onProgress(1) }),
-    ]);
-    const summary = sl.summarise(caseObj, withRun.digest, withoutRun.digest);
+    const { withRun, withoutRun, summary } = await runPair(caseObj, runState, { fault });
     let profile = null;
     try {
       profile = sl.wellProfile(caseObj, Math.max(5, caseObj.well.td_md_m / 400));
@@ -270,6 +295,9 @@ async function runCase() {
       console.warn('no well profile', e);
     }
     state.results = { case: caseObj, editVersion, withRun, withoutRun, summary, profile, runMs: performance.now() - t0 };
+    state.grid = null;
+    gridMessage = '';
+    delete document.body.dataset.gridState;
     state.probe = Math.min(state.probe, Math.max(0, withRun.probes.length - 1));
     state.snapshot = Math.min(state.snapshot, Math.max(0, withRun.snapshots.length - 1));
     renderResults();
@@ -278,7 +306,7 @@ async function runCase() {
     setStatus(`Done in ${(ms / 1000).toFixed(2)} s · ${reductionWords(summary)}`);
     document.body.dataset.runState = 'done';
   } catch (err) {
-    controller.abort();
+    runState.controller.abort();
     if (err.name === 'AbortError') {
       if (state.run === runState) {
         setStatus('Run cancelled.');
@@ -292,20 +320,83 @@ async function runCase() {
       document.body.dataset.runState = 'failed';
     }
   } finally {
-    if (state.run === runState) {
-      state.run = null;
-      setRunning(false);
+    endJob(runState);
+  }
+}
+
+/**
+ * The grid check: the case of the results shown and its twin again on the refined grid (Δs and
+ * Δt halved), in the same workers with the same progress and Cancel, then every summary number
+ * of both grids side by side (compareGrids).
+ */
+async function checkGrid() {
+  const base = state.results;
+  if (!base || state.run) return;
+  const sys = state.system;
+  const steps = `Δs ${formatReadout(toDisplay('depth', sys, base.summary.ds_m), 4)} → ${withUnit('depth', sys, base.summary.ds_m / 2, 4)}`;
+  // The refined case can be past the solver's limits (the size of a run) where the case is not.
+  let refined;
+  let problems;
+  try {
+    refined = sl.refinedCase(base.case);
+    problems = sl.validateCase(refined) || [];
+  } catch (e) {
+    problems = e;
+  }
+  if (!Array.isArray(problems) || problems.length) {
+    state.grid = null;
+    renderGrid(`The grid check cannot run the refined grid (${steps}, Δt halved): ${describeProblems(problems)}.`);
+    setStatus('The grid check did not run; the results shown are unchanged.');
+    document.body.dataset.gridState = 'refused';
+    return;
+  }
+  const runState = beginJob('grid');
+  state.grid = null;
+  document.body.dataset.gridState = 'running';
+  renderGrid(`Running the case and its twin with ${steps} and Δt halved…`);
+  setStatus(`Checking the grid: the case and its twin again with ${steps} and Δt halved…`);
+  const t0 = performance.now();
+  try {
+    const pair = await runPair(refined, runState, { label: 'Grid check: ' });
+    const check = sl.compareGrids(base.summary, pair.summary);
+    const ms = performance.now() - t0;
+    state.grid = { results: base, check, refinedSummary: pair.summary, ms };
+    renderGrid();
+    const moved = check.flagged.length;
+    setStatus(`Grid check done in ${(ms / 1000).toFixed(2)} s · ${moved ? `${moved} figure${moved > 1 ? 's' : ''} moved more than 2 %` : 'converged within 2 %'}`);
+    document.body.dataset.gridState = 'done';
+  } catch (err) {
+    runState.controller.abort();
+    if (err.name === 'AbortError') {
+      renderGrid('The grid check was cancelled.');
+      if (state.run === runState) setStatus('Grid check cancelled.');
+      document.body.dataset.gridState = 'cancelled';
+    } else {
+      const why = err?.message ?? String(err);
+      console.error('SlideLab grid check failed:', why);
+      showMessage(`The grid check failed on the refined grid: ${why}`);
+      renderGrid('The grid check failed: see the message above.');
+      setStatus('The grid check failed; the results shown are unchanged.');
+      document.body.dataset.gridState = 'failed';
     }
+  } finally {
+    endJob(runState);
   }
 }
 
 function cancelRun() {
   if (!state.run) return;
+  const { kind } = state.run;
   state.run.controller.abort();
   state.run = null;
   setRunning(false);
-  setStatus('Run cancelled.');
-  document.body.dataset.runState = 'cancelled';
+  if (kind === 'grid') {
+    setStatus('Grid check cancelled.');
+    document.body.dataset.gridState = 'cancelled';
+  } else {
+    setStatus('Run cancelled.');
+    document.body.dataset.runState = 'cancelled';
+  }
 }
 
 // ------------------------------------------------------------------ results
@@ -486,6 +577,161 @@ function renderSummary() {
   $('stale').hidden = r.editVersion === state.editVersion;
 }
 
+// ------------------------------------------------------------------ grid check table
+
+// Readable names of the summary's numbers, where the page has one; others show their field name.
+const GRID_LABELS = {
+  friction_reduction: 'Friction reduction',
+  mean_hook_load_n: 'Mean hook load with oscillators',
+  mean_hook_load_no_osc_n: 'Mean hook load without',
+  hook_load_cycle_swing_n: 'Hook-load swing (mean cycle)',
+  peak_cycle_force_n: 'Peak alternating force (mean cycle)',
+  peak_cycle_md_m: 'Peak alternating force (mean cycle): MD',
+  peak_cycle_stress_pa: 'Peak alternating axial stress (mean cycle)',
+  string_friction_n: 'String friction with oscillators',
+  string_friction_no_osc_n: 'String friction without',
+  string_avg_friction_coefficient: 'String avg. friction coefficient with oscillators',
+  string_avg_friction_coefficient_no_osc: 'String avg. friction coefficient without',
+  wob_n: 'WOB',
+  bit_advance_m: 'Bit advance with oscillators',
+  bit_advance_no_osc_m: 'Bit advance without',
+  hook_load_swing_n: 'Hook-load swing (window extremes)',
+  peak_alternating_force_n: 'Peak alternating force (window extremes)',
+  peak_alternating_md_m: 'Peak alternating force (window extremes): MD',
+};
+// The table's order: the summary's figures first, the margins, then what has no label; the
+// window extremes last.
+const GRID_ORDER = [
+  'friction_reduction', 'mean_hook_load_n', 'mean_hook_load_no_osc_n', 'hook_load_cycle_swing_n',
+  'peak_cycle_force_n', 'peak_cycle_md_m', 'peak_cycle_stress_pa', 'string_friction_n', 'string_friction_no_osc_n',
+  'string_avg_friction_coefficient', 'string_avg_friction_coefficient_no_osc', 'wob_n', 'bit_advance_m', 'bit_advance_no_osc_m',
+  ...['margins', 'margins_no_osc'].flatMap((m) => ALL_CRITERIA.flatMap((c) => [`${m}.${c}.margin`, `${m}.${c}.md_m`])),
+];
+
+/** The readable name of a grid-check row ("Margin without oscillators: Lock-up"). */
+function gridLabel(name) {
+  if (GRID_LABELS[name]) return GRID_LABELS[name];
+  const m = /^(margins|margins_no_osc)\.(\w+)\.(margin|md_m)$/.exec(name);
+  if (m && CRITERIA[m[2]]) {
+    const who = m[1] === 'margins' ? 'with oscillators' : 'without oscillators';
+    const what = m[3] === 'md_m' ? ': MD' : m[2] === 'sliding_to_bottom' ? ' (bit/hook pace − 0.9)' : '';
+    return `Margin ${who}: ${CRITERIA[m[2]].short}${what}`;
+  }
+  return name;
+}
+
+/** The quantity kind of a summary number, from its field name (null: shown as it is). */
+function gridKind(name) {
+  if (/^bit_advance/.test(name)) return 'displacement';
+  if (/\.(hook_load|lockup|vertical_buckling)\.margin$/.test(name)) return 'force';
+  if (name.endsWith('_n')) return 'force';
+  if (name.endsWith('_m')) return 'depth';
+  if (name.endsWith('_pa')) return 'stress';
+  return null;
+}
+
+function gridValue(name, x, sys) {
+  const kind = gridKind(name);
+  if (kind) return withUnit(kind, sys, x, kind === 'depth' ? 5 : 4);
+  if (name.endsWith('_j')) return `${formatReadout(x, 4)} J`;
+  return formatReadout(x, 4);
+}
+
+// compareGrids flags a figure that moved more than this (FLAG_FRACTION of src/study/grid_check.rs).
+const FLAG_PERCENT = 2;
+
+/** "+0.680 %", "−12.0 %", "<0.01 %": signed (refined against this grid), three digits. */
+function changeText(r) {
+  const pct = r.relative_change * 100;
+  if (!Number.isFinite(pct)) return '–';
+  if (pct === 0) return '0 %';
+  const sign = r.refined < r.value ? '−' : '+';
+  if (pct < 0.01) return '<0.01 %';
+  // Enough digits that a flagged change does not read as exactly 2 %.
+  let digits = 3;
+  while (r.flagged && digits < 8 && Number(pct.toPrecision(digits)) <= FLAG_PERCENT) digits++;
+  return `${sign}${pct.toPrecision(digits)} %`;
+}
+
+/** The hook and the bit-follow criterion bind at MD 0 on every grid: those rows say nothing. */
+const gridRowShown = (name) => !/\.(hook_load|sliding_to_bottom)\.md_m$/.test(name);
+
+function updateGridButton() {
+  const b = $('grid-check');
+  if (b) b.disabled = !state.results || !!state.run;
+}
+
+// What the grid check says while there is no check to show (running, cancelled, refused).
+let gridMessage = '';
+
+/** The grid check's sentence and table; `message` replaces the words shown without a check. */
+function renderGrid(message) {
+  if (message !== undefined) gridMessage = message;
+  updateGridButton();
+  const words = $('grid-words');
+  const details = $('grid-details');
+  const table = $('grid-table');
+  const g = state.grid;
+  delete words.dataset.converged;
+  if (!g) {
+    words.textContent = gridMessage;
+    details.hidden = true;
+    table.replaceChildren();
+    return;
+  }
+  const sys = state.system;
+  const c = g.check;
+  const rank = (name) => {
+    const i = GRID_ORDER.indexOf(name);
+    return i >= 0 ? i : GRID_ORDER.length;
+  };
+  const ds = (x) => withUnit('depth', sys, x, 4);
+  const steps = `Δs ${formatReadout(toDisplay('depth', sys, c.ds_m), 4)} → ${ds(c.refined_ds_m)}`;
+  const dts = `Δt ${formatReadout(c.dt_s, 3)} → ${formatReadout(c.refined_dt_s, 3)} s`;
+  const head = c.converged
+    ? `Converged: every figure within 2 % with ${steps} (${dts}).`
+    : `Moved more than 2 % with ${steps} (${dts}): ${[...c.flagged].sort((x, y) => rank(x) - rank(y)).map(gridLabel).join('; ')}.`;
+  const more = [];
+  const extremes = c.rows.filter((r) => r.extreme && r.flagged);
+  more.push(`Window extremes are not counted${extremes.length ? `; ${extremes.length} of them moved more than 2 %, as they do on a finer grid` : ''}.`);
+  // An unsettled run's means drift with time, which alone can move them between the grids.
+  const a = g.results.summary;
+  const b = g.refinedSummary;
+  const where = (here, there) => (here && there ? '' : !here && !there ? 'on either grid' : !here ? 'on this grid' : 'on the refined grid');
+  const unsettled = [['with', where(a.settled, b.settled)], ['without', where(a.settled_no_osc, b.settled_no_osc)]].filter(([, w]) => w);
+  if (unsettled.length) {
+    const runs = unsettled.map(([who, w]) => `the run ${who} oscillators did not settle ${w}`).join(' and ');
+    more.push(`${runs[0].toUpperCase()}${runs.slice(1)}: ${unsettled.length > 1 ? 'their' : 'its'} means may still be drifting, which alone can move them between the grids (simulate longer, or let the runs go on until they settle: numerics.settle).`);
+  }
+  more.push(`The refined runs took ${(g.ms / 1000).toFixed(2)} s, ${formatReadout(g.ms / Math.max(1, g.results.runMs), 2)}× the ${(g.results.runMs / 1000).toFixed(2)} s of the run.`);
+  words.replaceChildren(head, ' ', el('span', { class: 'more', text: more.join(' ') }));
+  words.dataset.converged = String(c.converged);
+
+  const rows = c.rows
+    .filter((r) => gridRowShown(r.name))
+    .map((r, i) => ({ ...r, i }))
+    .sort((x, y) => Number(x.extreme) - Number(y.extreme) || rank(x.name) - rank(y.name) || x.i - y.i);
+  const body = el('tbody');
+  for (const r of rows) {
+    const change = changeText(r);
+    const mark = r.extreme ? 'window extreme — not expected to converge' : r.flagged ? '⚑ moved more than 2 %' : '';
+    const label = r.name === 'friction_reduction' && (a.ratchet || b.ratchet) ? `${gridLabel(r.name)} (ratchet: not a reduction)` : gridLabel(r.name);
+    body.append(el('tr', { 'data-name': r.name, 'data-flagged': String(r.flagged), 'data-extreme': String(r.extreme) },
+      el('th', { scope: 'row', text: label, title: r.name }),
+      el('td', { class: 'num', text: gridValue(r.name, r.value, sys) }),
+      el('td', { class: 'num', text: gridValue(r.name, r.refined, sys) }),
+      el('td', { class: 'num change', text: change, 'data-change': String(r.relative_change) }),
+      el('td', { class: 'mark', text: mark })));
+  }
+  const th = (text, title, second) => el('th', { scope: 'col', title }, text, second && el('br'), second && el('span', { class: 'step', text: second }));
+  table.replaceChildren(
+    el('caption', { text: `Every summary figure on this grid and on the refined one; flagged when it moved more than 2 % (change relative to the larger of the two)` }),
+    el('thead', {}, el('tr', {}, th('Figure'), th('This grid', '', `Δs ${ds(c.ds_m)}`), th('Refined', '', `Δs ${ds(c.refined_ds_m)}`), th('Change'), th('', 'Flagged figures and window extremes'))),
+    body,
+  );
+  details.hidden = false;
+}
+
 function renderChartControls() {
   const r = state.results;
   const sel = $('probe');
@@ -509,6 +755,7 @@ function renderResults() {
   if (!state.results) return;
   if (!EMBED) {
     renderSummary();
+    renderGrid();
     renderChartControls();
   }
   drawCharts();
@@ -699,6 +946,7 @@ async function main() {
     }
   });
   $('cancel').addEventListener('click', cancelRun);
+  $('grid-check').addEventListener('click', checkGrid);
   for (const r of document.querySelectorAll('input[name="units"]')) {
     r.addEventListener('change', () => {
       if (!r.checked) return;
