@@ -662,7 +662,7 @@ fn check_size_and_stability(case: &Case, limits: &RunLimits, c: &mut Checker) {
         c.err(
             "numerics.duration_s",
             format!(
-                "the run is {nodes} nodes × {} steps = {node_steps:.2e} node-steps, more than the {max_node_steps:.0e} allowed: shorten it or use a larger Δs",
+                "the run is {nodes} nodes × {} steps = {node_steps:.3e} node-steps, more than the {max_node_steps:.0e} allowed: shorten it or use a larger Δs",
                 count_text(steps)
             ),
         );

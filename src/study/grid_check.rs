@@ -44,7 +44,7 @@ pub struct GridRow {
     pub name: String,
     pub value: f64,
     pub refined: f64,
-    /// |refined − value| / max(|value|, |refined|).
+    /// |refined − value| / max(|value|, |refined|) (for the bit-follow margin, of the pace).
     pub relative_change: f64,
     pub flagged: bool,
     /// A window extreme: shown, not expected to converge.
@@ -106,7 +106,14 @@ fn walk(a: &serde_json::Value, b: &serde_json::Value, path: &str, rows: &mut Vec
     match (a, b) {
         (Value::Number(x), Value::Number(y)) => {
             let (x, y) = (x.as_f64().unwrap_or(f64::NAN), y.as_f64().unwrap_or(f64::NAN));
-            let size = x.abs().max(y.abs());
+            // The bit-follow margin is the pace less the required fraction: its change is
+            // judged on the pace itself, or a pace of 101 % → 99.5 % would read as 13 %.
+            let offset = if path.ends_with("sliding_to_bottom.margin") {
+                super::limit::LimitSettings::default().min_bit_speed_fraction
+            } else {
+                0.0
+            };
+            let size = (x + offset).abs().max((y + offset).abs());
             let relative_change = if size > 1e-12 { (y - x).abs() / size } else { 0.0 };
             rows.push(GridRow {
                 name: path.to_string(),
