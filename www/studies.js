@@ -539,7 +539,10 @@ export class Studies {
       this.sweep.ms = ms;
       this.renderSweep();
       const bad = plan.filter((p) => p.error).length;
-      this.end('done', `Sweep done: ${plan.length - bad} of ${plan.length} points in ${(ms / 1000).toFixed(2)} s on ${this.pool.size} workers${bad ? ` (${bad} failed: ${plan.find((p) => p.error).error})` : ''}.`);
+      // Every point runs until it settles; say how many reached their maximum duration first.
+      const unsettled = plan.filter((p) => p.row && (!p.row.settled || !p.row.settled_no_osc)).length;
+      const drift = unsettled ? ` ${unsettled} of ${plan.length} points did not settle within their maximum duration (with or without the tools): their means may still be drifting.` : '';
+      this.end('done', `Sweep done: ${plan.length - bad} of ${plan.length} points in ${(ms / 1000).toFixed(2)} s on ${this.pool.size} workers${bad ? ` (${bad} failed: ${plan.find((p) => p.error).error})` : ''}.${drift}`);
     } catch (e) {
       this.failed(e, 'sweep');
     }
@@ -980,7 +983,9 @@ export class Studies {
       const result = this.sl.selectDesign(design, candidates);
       this.design = { design, result, ms, failures, caseName: design.case.name };
       this.renderDesign();
-      this.end('done', `Design search done: ${candidates.length} designs in ${(ms / 1000).toFixed(2)} s${failures.length ? ` (${failures.length} failed: ${failures[0]})` : ''}.`);
+      const unsettled = candidates.filter((c) => c.settled === false).length;
+      const drift = unsettled ? ` ${unsettled} of ${candidates.length} designs did not settle within their maximum duration: their figures may still be drifting.` : '';
+      this.end('done', `Design search done: ${candidates.length} designs in ${(ms / 1000).toFixed(2)} s${failures.length ? ` (${failures.length} failed: ${failures[0]})` : ''}.${drift}`);
     } catch (e) {
       this.failed(e, 'design search');
     }
