@@ -5,7 +5,8 @@
 //! so the dynamic solver starts in exact discrete equilibrium. W_i is the weight along the hole
 //! less the return flow's drag (`StringModel::steady_axial_force_n`), as in the dynamics.
 
-pub mod buckling;
+/// The buckling loads live with the string's properties (the model's contact uses them).
+pub use crate::string::buckling;
 
 use crate::string::StringModel;
 

@@ -5,6 +5,8 @@
 //! midpoint, so continuity of displacement and force at section joints (Eq. 15) holds by
 //! construction. Each node carries half of each adjacent segment (mass, weight, contact).
 
+pub mod buckling;
+
 use crate::case::{Case, NormalForceModel};
 use crate::well::WellPath;
 use std::f64::consts::PI;
@@ -246,7 +248,7 @@ impl StringModel {
             m.steel_area_m2[i] = sec.steel_area_m2;
         }
         if case.friction.buckling_contact {
-            let b = crate::statics::buckling::limits(case, &m);
+            let b = buckling::limits(case, &m);
             m.helix_contact_per_n2 = (0..n_nodes)
                 .map(|i| b.clearance_m[i] * m.tributary_m[i] / (4.0 * b.bending_stiffness_n_m2[i]))
                 .collect();

@@ -1,4 +1,6 @@
 //! Buckling thresholds of a compressed string lying in the hole, and the helix's wall contact.
+//! Here, beside the string's per-node properties, because the model needs them for the helix's
+//! contact (`friction.buckling_contact`); `statics::buckling` is the same module.
 //!
 //! The onset loads come from one balance, Dawson & Paslay's (SPE 11167, 1984) stability of a
 //! pipe on the low side of a straight hole, F² = 4·EI·w_n/r for sinusoidal and Chen, Lin &
@@ -22,7 +24,7 @@
 //! r is the radial clearance (D_hole − OD)/2.
 
 use crate::case::Case;
-use crate::string::StringModel;
+use super::StringModel;
 use std::f64::consts::PI;
 
 /// Helical buckling in hole inclined more than this is lock-up (the helix's wall contact adds
