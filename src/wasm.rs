@@ -349,7 +349,10 @@ fn limit_settings_from_js(
         Ok(Default::default())
     } else {
         serde_wasm_bindgen::from_value(settings).map_err(|e| {
-            errors_to_js(&[FieldError::new("settings", format!("not limit settings: {e}"))])
+            errors_to_js(&[FieldError::new(
+                "settings",
+                format!("not limit settings: {e}"),
+            )])
         })
     }
 }

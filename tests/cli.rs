@@ -183,10 +183,19 @@ fn check_grid_prints_every_figure_on_both_grids() {
     let path = dir.with_extension("json");
     std::fs::write(&path, serde_json::to_string(&case).unwrap()).unwrap();
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_slidelab"))
-        .args(["check-grid", path.to_str().unwrap(), "--out", dir.to_str().unwrap()])
+        .args([
+            "check-grid",
+            path.to_str().unwrap(),
+            "--out",
+            dir.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["refined_ds_m"].as_f64().unwrap(), 6.0);
     assert!(v["rows"].as_array().unwrap().len() > 20);
@@ -210,10 +219,19 @@ fn the_along_md_export_has_no_infinite_row() {
     let path = dir.with_extension("json");
     std::fs::write(&path, serde_json::to_string(&case).unwrap()).unwrap();
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_slidelab"))
-        .args(["run", path.to_str().unwrap(), "--out", dir.to_str().unwrap()])
+        .args([
+            "run",
+            path.to_str().unwrap(),
+            "--out",
+            dir.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let csv = std::fs::read_to_string(dir.join("along_md_with_osc.csv")).unwrap();
     let first = csv.lines().nth(1).unwrap();
     assert!(first.starts_with("0,"), "{first}");

@@ -33,7 +33,9 @@ fn the_mean_cycle_converges_where_the_window_extremes_do_not() {
     assert!(b.peak_cycle_force_n <= b.peak_alternating_force_n);
     assert!(rel(a.hook_load_swing_n, b.hook_load_swing_n) > 0.05);
     // Without tools there is no cycle.
-    let none = run_pair(&paper_auto(6.0).without_oscillators()).unwrap().summary;
+    let none = run_pair(&paper_auto(6.0).without_oscillators())
+        .unwrap()
+        .summary;
     assert_eq!(none.peak_cycle_force_n, 0.0);
 }
 
@@ -52,11 +54,21 @@ fn the_grid_check_halves_the_steps_and_flags_what_moved() {
         }
     }
     let names: Vec<&str> = g.rows.iter().map(|r| r.name.as_str()).collect();
-    for key in ["mean_hook_load_n", "friction_reduction", "peak_cycle_stress_pa", "margins.lockup.margin"] {
+    for key in [
+        "mean_hook_load_n",
+        "friction_reduction",
+        "peak_cycle_stress_pa",
+        "margins.lockup.margin",
+    ] {
         assert!(names.contains(&key), "{key} missing from {names:?}");
     }
     // The tools' means and cycle converge on this grid.
-    for key in ["mean_hook_load_n", "friction_reduction", "peak_cycle_force_n", "hook_load_cycle_swing_n"] {
+    for key in [
+        "mean_hook_load_n",
+        "friction_reduction",
+        "peak_cycle_force_n",
+        "hook_load_cycle_swing_n",
+    ] {
         let row = g.rows.iter().find(|r| r.name == key).unwrap();
         assert!(!row.flagged, "{row:?}");
     }

@@ -87,7 +87,9 @@ fn oscillators_never_shorten_any_criterion() {
     assert!(with > without + 500.0, "{with} vs {without}");
     // Vertical buckling is reported but does not govern by default.
     assert!(r.governing != Some(Criterion::VerticalBuckling));
-    assert!(r.criteria[&Criterion::VerticalBuckling].first_fails_md_m.is_some());
+    assert!(r.criteria[&Criterion::VerticalBuckling]
+        .first_fails_md_m
+        .is_some());
 }
 
 /// A fixed time step that is stable on the case's grid: the search's coarse grid picks its
@@ -119,7 +121,10 @@ fn a_settling_run_goes_on_until_its_window_settles() {
     assert!(d.duration_s >= case.numerics.duration_s - 1e-9);
     assert!(d.duration_s <= case.max_duration_s() + 1e-9);
     if d.settled {
-        assert_eq!(d.settled_at_s.map(|t| (t - d.duration_s).abs() < 1e-6), Some(true));
+        assert_eq!(
+            d.settled_at_s.map(|t| (t - d.duration_s).abs() < 1e-6),
+            Some(true)
+        );
         // The window ends with the run and keeps its length.
         let (w0, w1) = d.analysis_window_s;
         assert!((w1 - d.duration_s).abs() < 1e-6);
@@ -144,7 +149,10 @@ fn settled_means_converge_with_the_grid() {
     let a = slidelab::study::run_case(&coarse).unwrap().digest;
     let b = slidelab::study::run_case(&fine).unwrap().digest;
     assert!(a.settled && b.settled, "{a:?} {b:?}");
-    eprintln!("settled mean hook load: Δs 6 m {:.0} N, Δs 3 m {:.0} N", a.mean_hook_load_n, b.mean_hook_load_n);
+    eprintln!(
+        "settled mean hook load: Δs 6 m {:.0} N, Δs 3 m {:.0} N",
+        a.mean_hook_load_n, b.mean_hook_load_n
+    );
     assert!(rel(a.mean_hook_load_n, b.mean_hook_load_n) < 0.01);
     assert!(rel(a.string_friction_n, b.string_friction_n) < 0.02);
 }
@@ -170,8 +178,16 @@ fn buckling_contact_adds_the_helix_wall_contact() {
     let r = 0.5 * (on.hole[0].diameter_m - s.outer_diameter_m);
     let f = 1.5 * helical;
     let extra = r * f * f / (4.0 * ei) * m_on.tributary_m[i];
-    assert!(rel(m_on.normal_force_n(i, -f) - m_off.normal_force_n(i, -f), extra) < 1e-12);
-    assert_eq!(m_on.normal_force_n(i, -0.9 * helical), m_off.normal_force_n(i, -0.9 * helical));
+    assert!(
+        rel(
+            m_on.normal_force_n(i, -f) - m_off.normal_force_n(i, -f),
+            extra
+        ) < 1e-12
+    );
+    assert_eq!(
+        m_on.normal_force_n(i, -0.9 * helical),
+        m_off.normal_force_n(i, -0.9 * helical)
+    );
     // A long lateral pushed hard enough buckles; its static hook load drops with the contact.
     let deep = |c: &Case| at_depth(c, 5000.0);
     let st = |c: &Case| {
@@ -179,7 +195,12 @@ fn buckling_contact_adds_the_helix_wall_contact() {
         solve(&m, 80e3, &m.mu_static, Motion::Down)
     };
     let (a, b) = (st(&deep(&off)), st(&deep(&on)));
-    assert!(b.hook_load_n < a.hook_load_n, "{} vs {}", b.hook_load_n, a.hook_load_n);
+    assert!(
+        b.hook_load_n < a.hook_load_n,
+        "{} vs {}",
+        b.hook_load_n,
+        a.hook_load_n
+    );
     // The paper preset keeps the paper's model; the teaching presets turn the contact on.
     assert!(!preset("paper").unwrap().friction.buckling_contact);
     assert!(preset("long_lateral").unwrap().friction.buckling_contact);

@@ -54,9 +54,7 @@ pub struct StepChoice {
 /// `NodeCoefficients::spring_normal_cap_n`), so a buckled string does not force a tiny step.
 fn spring_normal_n(model: &StringModel, initial: &StaticState) -> Vec<f64> {
     (0..model.n_nodes())
-        .map(|i| {
-            initial.normal_force_n[i] - model.helix_contact_n(i, initial.node_force_n[i])
-        })
+        .map(|i| initial.normal_force_n[i] - model.helix_contact_n(i, initial.node_force_n[i]))
         .collect()
 }
 
@@ -200,10 +198,14 @@ impl Simulation {
         let (w0, w1) = case.analysis_window_s();
         let window_steps = ((w0 / dt).round() as u64, (w1 / dt).round() as u64);
         // Settling moves the window on only when it ends with the run.
-        let settle = case.numerics.settle.filter(|_| window_steps.1 >= choice.n_steps).map(|s| {
-            let max_steps = ((s.max_duration_s / dt).round() as u64).max(choice.n_steps);
-            (s.tolerance, max_steps)
-        });
+        let settle = case
+            .numerics
+            .settle
+            .filter(|_| window_steps.1 >= choice.n_steps)
+            .map(|s| {
+                let max_steps = ((s.max_duration_s / dt).round() as u64).max(choice.n_steps);
+                (s.tolerance, max_steps)
+            });
         let probe_nodes: Vec<usize> = case
             .numerics
             .probe_md_m
@@ -234,7 +236,9 @@ impl Simulation {
             case.oscillators
                 .iter()
                 .find(|o| o.amplitude_n > 0.0)
-                .map(|o| recorder::Cycle::new(o.frequency_hz, o.start_time_s, record_every as f64 * dt)),
+                .map(|o| {
+                    recorder::Cycle::new(o.frequency_hz, o.start_time_s, record_every as f64 * dt)
+                }),
         );
         Simulation {
             transition: case.friction.transition,
@@ -390,7 +394,9 @@ impl Simulation {
             self.window_steps.1.min(self.n_steps) as f64 * self.dt_s,
         );
         let hook_advance = self.hook.position_m(t1) - self.hook.position_m(t0);
-        let tolerance = self.settle.map_or(crate::case::default_settle_tolerance(), |s| s.0);
+        let tolerance = self
+            .settle
+            .map_or(crate::case::default_settle_tolerance(), |s| s.0);
         (self.recorder.window_settled(tolerance), hook_advance)
     }
 
@@ -578,7 +584,13 @@ impl Simulation {
                     axial_max: &mut w.axial_max_n[r.clone()],
                     friction_work: &mut w.friction_work_j[r],
                 };
-                sweep_dispatch::<L, ACCUMULATE>(law, self.planar, self.helix, self.wide_simd, slices);
+                sweep_dispatch::<L, ACCUMULATE>(
+                    law,
+                    self.planar,
+                    self.helix,
+                    self.wide_simd,
+                    slices,
+                );
             }
         }
 
@@ -659,8 +671,16 @@ impl NodeCoefficients {
             keep: (0..n).map(|i| m.mass_kg[i] / damped(i)).collect(),
             gain: (0..n).map(|i| dt / damped(i)).collect(),
             steady_force_n: (0..n).map(|i| m.steady_axial_force_n(i)).collect(),
-            helical_n: if helix { m.helical_n.clone() } else { vec![f64::INFINITY; n] },
-            helix_coefficient: if helix { m.helix_contact_per_n2.clone() } else { vec![0.0; n] },
+            helical_n: if helix {
+                m.helical_n.clone()
+            } else {
+                vec![f64::INFINITY; n]
+            },
+            helix_coefficient: if helix {
+                m.helix_contact_per_n2.clone()
+            } else {
+                vec![0.0; n]
+            },
             spring_normal_cap_n: initial_normal_n
                 .iter()
                 .map(|nf| CONTACT_FORCE_MARGIN * nf)
@@ -740,7 +760,12 @@ fn sweep_dispatch<L: TransitionLaw, const ACCUMULATE: bool>(
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-unsafe fn sweep_avx2<L: TransitionLaw, const ACCUMULATE: bool, const PLANAR: bool, const HELIX: bool>(
+unsafe fn sweep_avx2<
+    L: TransitionLaw,
+    const ACCUMULATE: bool,
+    const PLANAR: bool,
+    const HELIX: bool,
+>(
     law: L,
     s: Sweep,
 ) {
@@ -815,10 +840,15 @@ fn sweep<L: TransitionLaw, const ACCUMULATE: bool, const PLANAR: bool, const HEL
     let dt = s.dt;
     for i in 0..len {
         let tn = 0.5 * (above[i] + below[i]);
-        let normal = contact_force::<PLANAR, HELIX>(lat[i], build[i], walk[i], helical[i], helix_c[i], tn);
+        let normal =
+            contact_force::<PLANAR, HELIX>(lat[i], build[i], walk[i], helical[i], helix_c[i], tn);
         let vi = v[i];
         let fs = law.mu(mu_s[i], mu_d[i], vi.abs()) * normal;
-        let spring_normal = if HELIX && normal > cap[i] { cap[i] } else { normal };
+        let spring_normal = if HELIX && normal > cap[i] {
+            cap[i]
+        } else {
+            normal
+        };
         let f = clip(fr[i] + kpn[i] * spring_normal * vi, fs);
         fr[i] = f;
         let force = below[i] - above[i] + steady[i] - f;
@@ -831,8 +861,9 @@ fn sweep<L: TransitionLaw, const ACCUMULATE: bool, const PLANAR: bool, const HEL
     if ACCUMULATE {
         for i in 0..len {
             let tn = 0.5 * (above[i] + below[i]);
-            let normal =
-                contact_force::<PLANAR, HELIX>(lat[i], build[i], walk[i], helical[i], helix_c[i], tn);
+            let normal = contact_force::<PLANAR, HELIX>(
+                lat[i], build[i], walk[i], helical[i], helix_c[i], tn,
+            );
             let f = fr[i];
             fsum[i] += f;
             nsum[i] += normal;

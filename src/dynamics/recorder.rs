@@ -280,7 +280,11 @@ impl WindowSums {
                 } else {
                     -self.cycle_wob_sum_n[b]
                 };
-                let f = if i == 0 { below / c } else { 0.5 * (above + below) / c };
+                let f = if i == 0 {
+                    below / c
+                } else {
+                    0.5 * (above + below) / c
+                };
                 lo[i] = lo[i].min(f);
                 hi[i] = hi[i].max(f);
             }
@@ -291,7 +295,9 @@ impl WindowSums {
             .iter()
             .zip(&self.cycle_count)
             .map(|(s, c)| s / *c as f64)
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| (l.min(x), h.max(x)));
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| {
+                (l.min(x), h.max(x))
+            });
         (force, 0.5 * (hook.1 - hook.0))
     }
 
@@ -565,11 +571,13 @@ impl Recorder {
             return false;
         };
         let (a, b) = (first.mean_hook_load_n(), self.window.mean_hook_load_n());
-        let friction = 0.5 * (first.mean_string_friction_n() + self.window.mean_string_friction_n());
+        let friction =
+            0.5 * (first.mean_string_friction_n() + self.window.mean_string_friction_n());
         let scale = a.abs().max(b.abs()).max(friction.abs()).max(1.0);
         let (bit, hook) = first.clone().merged(&self.window).fitted_speeds_m_s();
         let follow = (bit - hook).abs()
-            <= crate::case::SETTLE_BIT_FOLLOW_FRACTION * hook.abs() + crate::case::SETTLE_STILL_SPEED_M_S;
+            <= crate::case::SETTLE_BIT_FOLLOW_FRACTION * hook.abs()
+                + crate::case::SETTLE_STILL_SPEED_M_S;
         (b - a).abs() <= tolerance * scale && follow
     }
 
@@ -582,10 +590,9 @@ impl Recorder {
         settled_at_s: Option<f64>,
         hook_advance_m: f64,
     ) -> RunOutput {
-        let hook_load_drift_n = self
-            .first_half
-            .as_ref()
-            .map_or(0.0, |f| self.window.mean_hook_load_n() - f.mean_hook_load_n());
+        let hook_load_drift_n = self.first_half.as_ref().map_or(0.0, |f| {
+            self.window.mean_hook_load_n() - f.mean_hook_load_n()
+        });
         let window = match &self.first_half {
             Some(first) => first.clone().merged(&self.window),
             None => self.window.clone(),

@@ -23,8 +23,8 @@
 //! dynamics use (`friction.normal_force`): buckling is a property of the pipe in its hole.
 //! r is the radial clearance (D_hole − OD)/2.
 
-use crate::case::Case;
 use super::StringModel;
+use crate::case::Case;
 use std::f64::consts::PI;
 
 /// Helical buckling in hole inclined more than this is lock-up (the helix's wall contact adds
@@ -51,7 +51,12 @@ pub fn bending_stiffness_n_m2(youngs_modulus_pa: f64, od_m: f64, id_m: f64) -> f
 }
 
 /// Lateral load per metre holding the pipe to the wall under compression `f_n`.
-fn lateral_load_n_per_m(w_sin_n_per_m: f64, build_rad_per_m: f64, walk_rad_per_m: f64, f_n: f64) -> f64 {
+fn lateral_load_n_per_m(
+    w_sin_n_per_m: f64,
+    build_rad_per_m: f64,
+    walk_rad_per_m: f64,
+    f_n: f64,
+) -> f64 {
     let high_side = w_sin_n_per_m + f_n * build_rad_per_m;
     let right = f_n * walk_rad_per_m;
     (high_side * high_side + right * right).sqrt()
@@ -61,7 +66,9 @@ fn lateral_load_n_per_m(w_sin_n_per_m: f64, build_rad_per_m: f64, walk_rad_per_m
 /// that keeps the pipe straight on the wall. Returns 0 when w_n(0) = 0 and the curvature adds
 /// nothing (a straight vertical hole: the vertical floors then govern).
 pub fn onset_load_n(c: f64, w_sin_n_per_m: f64, build_rad_per_m: f64, walk_rad_per_m: f64) -> f64 {
-    let g = |f: f64| f * f - c * lateral_load_n_per_m(w_sin_n_per_m, build_rad_per_m, walk_rad_per_m, f);
+    let g = |f: f64| {
+        f * f - c * lateral_load_n_per_m(w_sin_n_per_m, build_rad_per_m, walk_rad_per_m, f)
+    };
     let kappa = build_rad_per_m.hypot(walk_rad_per_m);
     if !(c > 0.0) || (w_sin_n_per_m <= 0.0 && kappa == 0.0) {
         return 0.0;
@@ -106,7 +113,8 @@ pub fn limits(case: &Case, model: &StringModel) -> BucklingLimits {
     for i in 0..n {
         let seg = model.segment_section[i.min(n - 2)];
         let s = &case.string[seg];
-        let ei = bending_stiffness_n_m2(s.youngs_modulus_pa, s.outer_diameter_m, s.inner_diameter_m);
+        let ei =
+            bending_stiffness_n_m2(s.youngs_modulus_pa, s.outer_diameter_m, s.inner_diameter_m);
         let w = model.buoyed_weight_n_per_m[i];
         let r = 0.5 * (model.hole_diameter_m[i] - model.outer_diameter_m[i]);
         let w_sin = w * model.inclination_rad[i].sin();
@@ -127,7 +135,12 @@ pub fn limits(case: &Case, model: &StringModel) -> BucklingLimits {
 /// Extra wall contact per metre of a helically buckled pipe under compression F, Mitchell's
 /// r·F²/(4EI) (SPE 14729, 1986). Zero below the helical load. (Past the sinusoidal load but
 /// below the helical one the contact added is small and is left out.)
-pub fn helix_contact_n_per_m(compression_n: f64, helical_n: f64, ei_n_m2: f64, clearance_m: f64) -> f64 {
+pub fn helix_contact_n_per_m(
+    compression_n: f64,
+    helical_n: f64,
+    ei_n_m2: f64,
+    clearance_m: f64,
+) -> f64 {
     if compression_n > helical_n && ei_n_m2 > 0.0 {
         clearance_m * compression_n * compression_n / (4.0 * ei_n_m2)
     } else {
@@ -148,7 +161,8 @@ mod tests {
         let b = limits(&case, &model);
         let i = model.node_at(2500.0);
         let s = &case.string[0];
-        let ei = bending_stiffness_n_m2(s.youngs_modulus_pa, s.outer_diameter_m, s.inner_diameter_m);
+        let ei =
+            bending_stiffness_n_m2(s.youngs_modulus_pa, s.outer_diameter_m, s.inner_diameter_m);
         let w = model.lateral_weight_n[i] / model.tributary_m[i];
         let r = 0.5 * (0.2159 - 0.1397);
         let expected = 2.0 * SQRT_2 * (ei * w / r).sqrt();
@@ -185,11 +199,31 @@ mod tests {
         let mut case = paper_case();
         case.well.trajectory = Trajectory::Survey {
             stations: vec![
-                SurveyStation { md_m: 0.0, inclination_deg: 0.0, azimuth_deg: 0.0 },
-                SurveyStation { md_m: 500.0, inclination_deg: 0.0, azimuth_deg: 0.0 },
-                SurveyStation { md_m: 800.0, inclination_deg: 30.0, azimuth_deg: 0.0 },
-                SurveyStation { md_m: 1500.0, inclination_deg: 30.0, azimuth_deg: 0.0 },
-                SurveyStation { md_m: 1800.0, inclination_deg: 0.0, azimuth_deg: 0.0 },
+                SurveyStation {
+                    md_m: 0.0,
+                    inclination_deg: 0.0,
+                    azimuth_deg: 0.0,
+                },
+                SurveyStation {
+                    md_m: 500.0,
+                    inclination_deg: 0.0,
+                    azimuth_deg: 0.0,
+                },
+                SurveyStation {
+                    md_m: 800.0,
+                    inclination_deg: 30.0,
+                    azimuth_deg: 0.0,
+                },
+                SurveyStation {
+                    md_m: 1500.0,
+                    inclination_deg: 30.0,
+                    azimuth_deg: 0.0,
+                },
+                SurveyStation {
+                    md_m: 1800.0,
+                    inclination_deg: 0.0,
+                    azimuth_deg: 0.0,
+                },
             ],
         };
         case.well.td_md_m = 2500.0;
@@ -201,7 +235,8 @@ mod tests {
         assert!(b.curved[dropping] && model.build_rate_rad_per_m[dropping] < 0.0);
         let inc = model.inclination_rad[dropping];
         let s = &case.string[0];
-        let ei = bending_stiffness_n_m2(s.youngs_modulus_pa, s.outer_diameter_m, s.inner_diameter_m);
+        let ei =
+            bending_stiffness_n_m2(s.youngs_modulus_pa, s.outer_diameter_m, s.inner_diameter_m);
         let r = b.clearance_m[dropping];
         let w_sin = model.buoyed_weight_n_per_m[dropping] * inc.sin();
         let straight_here = 2.0 * SQRT_2 * (ei * w_sin / r).sqrt();
@@ -224,15 +259,24 @@ mod tests {
         // A very gentle build: 90° over 90 km would be κ = 1.7e-5 rad/m.
         case.well.trajectory = Trajectory::Survey {
             stations: vec![
-                SurveyStation { md_m: 0.0, inclination_deg: 60.0, azimuth_deg: 0.0 },
-                SurveyStation { md_m: 3000.0, inclination_deg: 60.003, azimuth_deg: 0.0 },
+                SurveyStation {
+                    md_m: 0.0,
+                    inclination_deg: 60.0,
+                    azimuth_deg: 0.0,
+                },
+                SurveyStation {
+                    md_m: 3000.0,
+                    inclination_deg: 60.003,
+                    azimuth_deg: 0.0,
+                },
             ],
         };
         let model = StringModel::new(&case);
         let b = limits(&case, &model);
         let i = model.node_at(1500.0);
         let s = &case.string[0];
-        let ei = bending_stiffness_n_m2(s.youngs_modulus_pa, s.outer_diameter_m, s.inner_diameter_m);
+        let ei =
+            bending_stiffness_n_m2(s.youngs_modulus_pa, s.outer_diameter_m, s.inner_diameter_m);
         let w_sin = model.lateral_weight_n[i] / model.tributary_m[i];
         let straight = 2.0 * (ei * w_sin / (0.5 * (0.2159 - 0.1397))).sqrt();
         assert!(b.curved[i]);

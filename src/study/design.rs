@@ -218,7 +218,10 @@ pub fn fatigue_utilisation(env: Envelope, d: &Design) -> (f64, f64) {
         .min(env.axial_force_cycle_amplitude_n.len())
         .min(env.steel_area_m2.len());
     for i in 0..n {
-        let (mean, amplitude) = (env.axial_force_mean_n[i], env.axial_force_cycle_amplitude_n[i]);
+        let (mean, amplitude) = (
+            env.axial_force_mean_n[i],
+            env.axial_force_cycle_amplitude_n[i],
+        );
         if !(mean.is_finite() && amplitude.is_finite()) {
             continue;
         }

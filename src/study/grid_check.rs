@@ -105,7 +105,10 @@ fn walk(a: &serde_json::Value, b: &serde_json::Value, path: &str, rows: &mut Vec
     }
     match (a, b) {
         (Value::Number(x), Value::Number(y)) => {
-            let (x, y) = (x.as_f64().unwrap_or(f64::NAN), y.as_f64().unwrap_or(f64::NAN));
+            let (x, y) = (
+                x.as_f64().unwrap_or(f64::NAN),
+                y.as_f64().unwrap_or(f64::NAN),
+            );
             // The bit-follow margin is the pace less the required fraction: its change is
             // judged on the pace itself, or a pace of 101 % → 99.5 % would read as 13 %.
             let offset = if path.ends_with("sliding_to_bottom.margin") {
@@ -114,7 +117,11 @@ fn walk(a: &serde_json::Value, b: &serde_json::Value, path: &str, rows: &mut Vec
                 0.0
             };
             let size = (x + offset).abs().max((y + offset).abs());
-            let relative_change = if size > 1e-12 { (y - x).abs() / size } else { 0.0 };
+            let relative_change = if size > 1e-12 {
+                (y - x).abs() / size
+            } else {
+                0.0
+            };
             rows.push(GridRow {
                 name: path.to_string(),
                 value: x,

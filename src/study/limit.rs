@@ -87,8 +87,11 @@ pub const ALL_CRITERIA: [Criterion; 4] = [
     Criterion::Lockup,
     Criterion::VerticalBuckling,
 ];
-pub const DEFAULT_CRITERIA: [Criterion; 3] =
-    [Criterion::HookLoad, Criterion::SlidingToBottom, Criterion::Lockup];
+pub const DEFAULT_CRITERIA: [Criterion; 3] = [
+    Criterion::HookLoad,
+    Criterion::SlidingToBottom,
+    Criterion::Lockup,
+];
 
 impl Criterion {
     fn index(self) -> usize {
@@ -345,7 +348,12 @@ pub struct Search {
 fn static_margins(case: &Case, mu: f64, settings: &LimitSettings) -> [Option<f64>; 4] {
     let model = StringModel::new(case);
     let mu_nodes = vec![mu; model.n_nodes()];
-    let st = statics::solve(&model, case.operation.wob.force_n(0.0), &mu_nodes, Motion::Down);
+    let st = statics::solve(
+        &model,
+        case.operation.wob.force_n(0.0),
+        &mu_nodes,
+        Motion::Down,
+    );
     let b = buckling::limits(case, &model);
     let angle = buckling::LOCKUP_MIN_INCLINATION_DEG.to_radians();
     let pick = |inclined: bool| {
@@ -619,9 +627,19 @@ pub fn search(case: &Case, settings: &LimitSettings) -> Result<Search, CheckErro
         .criteria
         .iter()
         .copied()
-        .chain(others.into_iter().filter(|c| !settings.criteria.contains(c)))
+        .chain(
+            others
+                .into_iter()
+                .filter(|c| !settings.criteria.contains(c)),
+        )
         .collect();
-    coarse.resolve(&order, coarse_tol, &mut guesses, &mut coarse_tried, &mut budget)?;
+    coarse.resolve(
+        &order,
+        coarse_tol,
+        &mut guesses,
+        &mut coarse_tried,
+        &mut budget,
+    )?;
 
     // Fine: the selected criteria that may govern, from their coarse brackets.
     let shallowest_fail = settings
@@ -687,7 +705,11 @@ fn summarise_search(
         criteria.insert(
             c,
             CriterionSearch {
-                limit_md_m: if bound.is_none() { b.pass.map(|p| p.0) } else { None },
+                limit_md_m: if bound.is_none() {
+                    b.pass.map(|p| p.0)
+                } else {
+                    None
+                },
                 first_fails_md_m: b.fail.map(|f| f.0),
                 binds_at_md_m: b.fail.map(|f| f.2),
                 bound,
@@ -732,7 +754,11 @@ fn summarise_search(
         governing_md_m: governing.and_then(|g| criteria[&g].binds_at_md_m),
         criteria,
         evaluations: tried.len(),
-        unsettled_td_m: tried.iter().filter(|e| !e.settled).map(|e| e.td_m).collect(),
+        unsettled_td_m: tried
+            .iter()
+            .filter(|e| !e.settled)
+            .map(|e| e.td_m)
+            .collect(),
         tried,
     }
 }

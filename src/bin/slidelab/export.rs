@@ -196,7 +196,9 @@ pub fn write_limit(dir: &Path, r: &slidelab::study::limit::LimitResult) -> std::
         opt(r.governing_md_m),
         opt(r.governing_md_no_osc_m),
         r.governing.as_ref().map_or("none".into(), |g| name(g)),
-        r.governing_no_osc.as_ref().map_or("none".into(), |g| name(g)),
+        r.governing_no_osc
+            .as_ref()
+            .map_or("none".into(), |g| name(g)),
     );
     std::fs::write(dir.join("limit.csv"), s)
 }
