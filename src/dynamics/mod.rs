@@ -138,8 +138,6 @@ pub struct Simulation {
     audit: Option<Box<EnergyAudit>>,
     initial: StaticState,
     diverged_at_s: Option<f64>,
-    /// Helical buckling load of each node, for the lock-up and buckling margins.
-    helical_n: Vec<f64>,
 }
 
 /// Why a run stopped early.
@@ -264,7 +262,6 @@ impl Simulation {
             recorder,
             audit: None,
             diverged_at_s: None,
-            helical_n: crate::statics::buckling::limits(case, &model).helical_n,
             initial,
             model,
         }
@@ -377,7 +374,7 @@ impl Simulation {
         let lockup_angle = crate::statics::buckling::LOCKUP_MIN_INCLINATION_DEG.to_radians();
         let inclined = |i: usize| m.inclination_rad[i] > lockup_angle;
         let margin = |axial: &[f64], pick: &dyn Fn(usize) -> bool| {
-            recorder::buckling_margin(&self.helical_n, axial, &m.md_m, pick)
+            recorder::buckling_margin(&m.helical_n, axial, &m.md_m, pick)
         };
         let d = &mut out.digest;
         d.lockup = margin(&out.axial_force_mean_n, &inclined);
@@ -570,7 +567,7 @@ impl Simulation {
                     keep: &c.keep[r.clone()],
                     gain: &c.gain[r.clone()],
                     steady_force_n: &c.steady_force_n[r.clone()],
-                    helical_n: &c.helical_n[r.clone()],
+                    helical_n: &m.helical_n[r.clone()],
                     helix_coefficient: &c.helix_coefficient[r.clone()],
                     spring_normal_cap_n: &c.spring_normal_cap_n[r.clone()],
                     dt,
@@ -625,10 +622,9 @@ impl Simulation {
         if ACCUMULATE {
             self.recorder.window.steps += 1;
             let w = &mut self.recorder.window;
-            w.add_positions(t + dt, self.displacement_m[bit], self.displacement_m[0]);
-            let long = &mut self.recorder.since_first_window;
-            long.steps += 1;
-            long.add_positions(t + dt, self.displacement_m[bit], self.displacement_m[0]);
+            let (bit_m, hook_m) = (self.displacement_m[bit], self.displacement_m[0]);
+            w.speed_fit.add(t + dt, bit_m, hook_m);
+            self.recorder.since_first_window.add(t + dt, bit_m, hook_m);
             w.hook_load_sum_n += hook_load_n;
             w.hook_load_min_n = w.hook_load_min_n.min(hook_load_n);
             w.hook_load_max_n = w.hook_load_max_n.max(hook_load_n);
@@ -652,11 +648,10 @@ struct NodeCoefficients {
     gain: Vec<f64>,
     /// Weight along the hole minus the return flow's steady drag.
     steady_force_n: Vec<f64>,
-    /// With buckling contact: the helical load, r·ℓ/(4EI), and the contact force up to which
+    /// With buckling contact: r·ℓ/(4EI) (zero without), and the contact force up to which
     /// the friction spring stiffens (the one the time step was chosen for, with its margin):
     /// past it the spring keeps that stiffness, so a helix pressing harder cannot make the
     /// explicit step unstable; only the tiny elastic travel x_s grows there.
-    helical_n: Vec<f64>,
     helix_coefficient: Vec<f64>,
     spring_normal_cap_n: Vec<f64>,
 }
@@ -671,11 +666,6 @@ impl NodeCoefficients {
             keep: (0..n).map(|i| m.mass_kg[i] / damped(i)).collect(),
             gain: (0..n).map(|i| dt / damped(i)).collect(),
             steady_force_n: (0..n).map(|i| m.steady_axial_force_n(i)).collect(),
-            helical_n: if helix {
-                m.helical_n.clone()
-            } else {
-                vec![f64::INFINITY; n]
-            },
             helix_coefficient: if helix {
                 m.helix_contact_per_n2.clone()
             } else {

@@ -40,10 +40,7 @@ pub struct WindowSums {
     pub axial_max_n: Vec<f64>,
     pub friction_work_j: Vec<f64>,
     pub oscillator_work_j: f64,
-    /// Σt, Σt², Σu_bit, Σt·u_bit, Σu_hook, Σt·u_hook over the window's steps: least-squares
-    /// speeds of the bit and the hook, which stick-slip bursts do not throw off the way the
-    /// displacements at the window's two ends are.
-    pub speed_fit: [f64; 6],
+    pub speed_fit: SpeedFit,
     /// The mean cycle at the tools' frequency: the segment forces (bin-major: one whole copy of
     /// the segment forces per phase bin, so each recorded step adds one contiguous slice), the
     /// WOB and the hook load summed into phase bins at the recorded steps, with the count of
@@ -113,6 +110,52 @@ pub struct RunDigest {
     pub lockup_envelope: Option<BucklingMargin>,
     pub vertical_buckling: Option<BucklingMargin>,
     pub vertical_buckling_envelope: Option<BucklingMargin>,
+}
+
+/// Σt, Σt², Σu_bit, Σt·u_bit, Σu_hook, Σt·u_hook over some steps: least-squares speeds of the
+/// bit and the hook, which stick-slip bursts do not throw off the way the displacements at the
+/// two ends of the span are.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SpeedFit {
+    steps: u64,
+    sums: [f64; 6],
+}
+
+impl SpeedFit {
+    /// Add one step's bit and hook positions.
+    #[inline]
+    pub fn add(&mut self, t_s: f64, bit_m: f64, hook_m: f64) {
+        let f = &mut self.sums;
+        self.steps += 1;
+        f[0] += t_s;
+        f[1] += t_s * t_s;
+        f[2] += bit_m;
+        f[3] += t_s * bit_m;
+        f[4] += hook_m;
+        f[5] += t_s * hook_m;
+    }
+
+    fn merged(mut self, other: &SpeedFit) -> SpeedFit {
+        self.steps += other.steps;
+        for (a, b) in self.sums.iter_mut().zip(&other.sums) {
+            *a += b;
+        }
+        self
+    }
+
+    /// Least-squares speeds (bit, hook) over the steps added, m/s.
+    pub fn speeds_m_s(&self) -> (f64, f64) {
+        let n = self.steps as f64;
+        let f = &self.sums;
+        let denominator = n * f[1] - f[0] * f[0];
+        if self.steps < 2 || denominator <= 0.0 {
+            return (0.0, 0.0);
+        }
+        (
+            (n * f[3] - f[0] * f[2]) / denominator,
+            (n * f[5] - f[0] * f[4]) / denominator,
+        )
+    }
 }
 
 /// Helical load minus compression (N; negative when buckled) at the node where it is least.
@@ -197,7 +240,7 @@ pub struct Recorder {
     first_half: Option<WindowSums>,
     /// The bit and hook speed fit from the start of the first analysis window to the end of
     /// the run (the window may have moved on): the longest baseline against stick-slip.
-    pub since_first_window: WindowSums,
+    pub since_first_window: SpeedFit,
     /// The tools' cycle: frequency, start time and phase bins (None without tools).
     cycle: Option<Cycle>,
 }
@@ -241,7 +284,7 @@ impl WindowSums {
             axial_max_n: vec![f64::NEG_INFINITY; n_nodes],
             friction_work_j: vec![0.0; n_nodes],
             oscillator_work_j: 0.0,
-            speed_fit: [0.0; 6],
+            speed_fit: SpeedFit::default(),
             cycle_segment_sum_n: Vec::new(),
             cycle_wob_sum_n: Vec::new(),
             cycle_hook_sum_n: Vec::new(),
@@ -301,32 +344,6 @@ impl WindowSums {
         (force, 0.5 * (hook.1 - hook.0))
     }
 
-    /// Add one step's bit and hook positions to the speed fit.
-    #[inline]
-    pub fn add_positions(&mut self, t_s: f64, bit_m: f64, hook_m: f64) {
-        let f = &mut self.speed_fit;
-        f[0] += t_s;
-        f[1] += t_s * t_s;
-        f[2] += bit_m;
-        f[3] += t_s * bit_m;
-        f[4] += hook_m;
-        f[5] += t_s * hook_m;
-    }
-
-    /// Least-squares speeds (bit, hook) over the steps summed, m/s.
-    pub fn fitted_speeds_m_s(&self) -> (f64, f64) {
-        let n = self.steps as f64;
-        let f = &self.speed_fit;
-        let denominator = n * f[1] - f[0] * f[0];
-        if self.steps < 2 || denominator <= 0.0 {
-            return (0.0, 0.0);
-        }
-        (
-            (n * f[3] - f[0] * f[2]) / denominator,
-            (n * f[5] - f[0] * f[4]) / denominator,
-        )
-    }
-
     /// Both halves as one window.
     fn merged(mut self, other: &WindowSums) -> WindowSums {
         self.steps += other.steps;
@@ -345,9 +362,7 @@ impl WindowSums {
             *a = a.max(*b);
         }
         self.oscillator_work_j += other.oscillator_work_j;
-        for (a, b) in self.speed_fit.iter_mut().zip(&other.speed_fit) {
-            *a += b;
-        }
+        self.speed_fit = self.speed_fit.merged(&other.speed_fit);
         add(&mut self.cycle_segment_sum_n, &other.cycle_segment_sum_n);
         add(&mut self.cycle_wob_sum_n, &other.cycle_wob_sum_n);
         add(&mut self.cycle_hook_sum_n, &other.cycle_hook_sum_n);
@@ -409,7 +424,7 @@ impl Recorder {
             bit_end_m: 0.0,
             window: WindowSums::new(n_nodes).with_cycle(cycle.map_or(0, |c| c.bins)),
             first_half: None,
-            since_first_window: WindowSums::new(0),
+            since_first_window: SpeedFit::default(),
             cycle,
         }
     }
@@ -574,7 +589,7 @@ impl Recorder {
         let friction =
             0.5 * (first.mean_string_friction_n() + self.window.mean_string_friction_n());
         let scale = a.abs().max(b.abs()).max(friction.abs()).max(1.0);
-        let (bit, hook) = first.clone().merged(&self.window).fitted_speeds_m_s();
+        let (bit, hook) = first.speed_fit.merged(&self.window.speed_fit).speeds_m_s();
         let follow = (bit - hook).abs()
             <= crate::case::SETTLE_BIT_FOLLOW_FRACTION * hook.abs()
                 + crate::case::SETTLE_STILL_SPEED_M_S;
@@ -582,7 +597,7 @@ impl Recorder {
     }
 
     pub fn finish(
-        self,
+        mut self,
         model: &StringModel,
         initial: &StaticState,
         n_steps: u64,
@@ -593,9 +608,10 @@ impl Recorder {
         let hook_load_drift_n = self.first_half.as_ref().map_or(0.0, |f| {
             self.window.mean_hook_load_n() - f.mean_hook_load_n()
         });
-        let window = match &self.first_half {
-            Some(first) => first.clone().merged(&self.window),
-            None => self.window.clone(),
+        let current = std::mem::replace(&mut self.window, WindowSums::new(0));
+        let window = match self.first_half.take() {
+            Some(first) => first.merged(&current),
+            None => current,
         };
         let w = &window;
         let steps = w.steps.max(1) as f64;
@@ -630,9 +646,9 @@ impl Recorder {
         // The bit's pace: over the settled window when the run settled; otherwise from the
         // first window's start, the longest baseline against stick-slip bursts.
         let speeds = if settled {
-            w.fitted_speeds_m_s()
+            w.speed_fit.speeds_m_s()
         } else {
-            self.since_first_window.fitted_speeds_m_s()
+            self.since_first_window.speeds_m_s()
         };
         let (cycle_force, hook_cycle) = w.cycle_amplitudes_n();
         let (mut peak_cycle_force_n, mut peak_cycle_md_m, mut peak_cycle_stress_pa) =

@@ -40,10 +40,11 @@ pub struct StringModel {
     pub build_rate_rad_per_m: Vec<f64>,
     pub walk_rate_rad_per_m: Vec<f64>,
     pub buoyed_weight_n_per_m: Vec<f64>,
-    /// With `friction.buckling_contact`: the helical buckling load of each node and r·ℓ/(4EI),
-    /// which times F² is the helix's extra wall contact over the node (Mitchell). Empty when
-    /// off.
+    /// The helical buckling load of each node (`buckling::limits`), for the lock-up margins and
+    /// the helix's contact.
     pub helical_n: Vec<f64>,
+    /// With `friction.buckling_contact`: r·ℓ/(4EI), which times F² is the helix's extra wall
+    /// contact over the node (Mitchell). Empty when off.
     pub helix_contact_per_n2: Vec<f64>,
     /// Viscous drag coefficient π·D_o·C·ℓ of Eq. 6 (N per m/s).
     pub viscous_n_s_per_m: Vec<f64>,
@@ -247,19 +248,19 @@ impl StringModel {
             m.outer_diameter_m[i] = od;
             m.steel_area_m2[i] = sec.steel_area_m2;
         }
+        let b = buckling::limits(case, &m);
         if case.friction.buckling_contact {
-            let b = buckling::limits(case, &m);
             m.helix_contact_per_n2 = (0..n_nodes)
                 .map(|i| b.clearance_m[i] * m.tributary_m[i] / (4.0 * b.bending_stiffness_n_m2[i]))
                 .collect();
-            m.helical_n = b.helical_n;
         }
+        m.helical_n = b.helical_n;
         m
     }
 
     /// Whether the contact force includes the helix's wall contact.
     pub fn has_helix_contact(&self) -> bool {
-        !self.helical_n.is_empty()
+        !self.helix_contact_per_n2.is_empty()
     }
 
     /// The helix's wall contact over node i at node axial force `tension_n` (0 unless the

@@ -354,12 +354,11 @@ fn static_margins(case: &Case, mu: f64, settings: &LimitSettings) -> [Option<f64
         &mu_nodes,
         Motion::Down,
     );
-    let b = buckling::limits(case, &model);
     let angle = buckling::LOCKUP_MIN_INCLINATION_DEG.to_radians();
     let pick = |inclined: bool| {
         (0..model.n_nodes())
             .filter(|&i| (model.inclination_rad[i] > angle) == inclined)
-            .map(|i| b.helical_n[i] + st.node_force_n[i])
+            .map(|i| model.helical_n[i] + st.node_force_n[i])
             .reduce(f64::min)
     };
     let hook = st.hook_load_n - settings.min_hook_load_n;
@@ -858,21 +857,8 @@ pub fn combine(with: &Search, without: &Search, settings: &LimitSettings) -> Lim
     }
 }
 
-/// Problems with the search settings, by field: the ranges of `limit_settings_check`, and the
-/// criteria.
-pub fn check_settings(s: &LimitSettings) -> Vec<FieldError> {
-    let mut e = super::limit_settings_check::validate_settings(s);
-    if !(s.min_bit_speed_fraction.is_finite() && (0.0..=1.0).contains(&s.min_bit_speed_fraction)) {
-        e.push(FieldError::new(
-            "min_bit_speed_fraction",
-            format!("must be between 0 and 1, got {}", s.min_bit_speed_fraction),
-        ));
-    }
-    if s.criteria.is_empty() {
-        e.push(FieldError::new("criteria", "select at least one criterion"));
-    }
-    e
-}
+/// Problems with the search settings, by field.
+pub use super::limit_settings_check::validate_settings as check_settings;
 
 /// The sliding limit with the case's oscillators and without them (searched in parallel).
 pub fn sliding_limit(

@@ -46,6 +46,16 @@ pub fn validate_settings(s: &LimitSettings) -> Vec<FieldError> {
             format!("must be greater than 0 and at most {MAX_MD_M} m, got {x}"),
         ));
     }
+    let x = s.min_bit_speed_fraction;
+    if !(x.is_finite() && (0.0..=1.0).contains(&x)) {
+        errors.push(FieldError::new(
+            "min_bit_speed_fraction",
+            format!("must be between 0 and 1, got {x}"),
+        ));
+    }
+    if s.criteria.is_empty() {
+        errors.push(FieldError::new("criteria", "select at least one criterion"));
+    }
     errors
 }
 

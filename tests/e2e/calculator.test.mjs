@@ -5,7 +5,7 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import http from 'node:http';
 import zlib from 'node:zlib';
-import { launch, waitForRun, inkedPixels } from './helpers.mjs';
+import { launch, waitForRun, inkedPixels, clearUnits } from './helpers.mjs';
 
 let b;
 before(async () => {
@@ -15,13 +15,6 @@ after(async () => {
   await b?.close();
 });
 
-function clearUnits() {
-  try {
-    localStorage.removeItem('slidelab.units');
-  } catch {
-    // storage refused (third-party frame)
-  }
-}
 const caseOf = (page) => page.evaluate(() => window.slidelab.case());
 const hashOf = (page) => page.evaluate(() => location.hash);
 

@@ -3,7 +3,7 @@
 // both grids in a table.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { launch, waitForRun } from './helpers.mjs';
+import { launch, waitForRun, clearUnits } from './helpers.mjs';
 
 let b;
 before(async () => {
@@ -13,13 +13,6 @@ after(async () => {
   await b?.close();
 });
 
-function clearUnits() {
-  try {
-    localStorage.removeItem('slidelab.units');
-  } catch {
-    // storage refused
-  }
-}
 
 async function freshPage() {
   const page = await b.newPage();

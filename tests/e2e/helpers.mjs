@@ -66,6 +66,16 @@ export async function launch() {
   return { url, context, newPage, close };
 }
 
+/** An init script for a page: forget the unit system a previous test chose (each test starts
+ * in the page's default units). */
+export function clearUnits() {
+  try {
+    localStorage.removeItem('slidelab.units');
+  } catch {
+    // storage refused (third-party frame)
+  }
+}
+
 /** Wait until the page's run has finished (body[data-run-state] is set to `state`). */
 export async function waitForRun(page, state = 'done', timeout = 30000) {
   await page.waitForFunction(
