@@ -8,11 +8,16 @@
 
 pub mod case;
 pub mod dynamics;
+pub mod error;
+pub mod export;
 pub mod plot;
 pub mod statics;
 pub mod string;
 pub mod study;
 pub mod well;
+
+pub use dynamics::{validate, validate_with_limits, NATIVE_LIMITS, PAGE_LIMITS};
+pub use error::Error;
 
 #[cfg(target_arch = "wasm32")]
 mod wasm;

@@ -35,10 +35,19 @@ fn preset_then_run_from_stdin_prints_the_summary() {
         assert!(s[key].is_f64(), "{key} missing: {s}");
     }
     assert!(s["warnings"].is_array());
-    let hook = std::fs::read_to_string(dir.join("hook_load_with_osc.csv")).unwrap();
-    assert!(hook.starts_with("time_s,hook_load_n,wob_n\n"));
-    assert!(hook.lines().count() > 1000);
-    assert!(dir.join("along_md_no_osc.csv").exists());
+    let series = std::fs::read_to_string(dir.join("time_series.csv")).unwrap();
+    assert!(
+        series.starts_with("time_s,hook_load_n_with_osc,wob_n_with_osc,"),
+        "{}",
+        series.lines().next().unwrap_or("")
+    );
+    assert!(series.lines().count() > 1000);
+    let along = std::fs::read_to_string(dir.join("along_string.csv")).unwrap();
+    assert!(along
+        .lines()
+        .next()
+        .unwrap()
+        .contains("mean_friction_n_per_m_no_osc"));
     std::fs::remove_dir_all(dir).ok();
 }
 
@@ -209,7 +218,7 @@ fn check_grid_prints_every_figure_on_both_grids() {
 /// Every row of the along-MD export is finite, the hook's (md = 0) too: its window sums are
 /// kept like every other node's.
 #[test]
-fn the_along_md_export_has_no_infinite_row() {
+fn the_along_string_export_has_no_infinite_row() {
     let dir = std::env::temp_dir().join(format!("slidelab-along-{}", std::process::id()));
     let mut case = slidelab::case::paper_case();
     case.numerics.ds_m = 12.0;
@@ -232,7 +241,7 @@ fn the_along_md_export_has_no_infinite_row() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let csv = std::fs::read_to_string(dir.join("along_md_with_osc.csv")).unwrap();
+    let csv = std::fs::read_to_string(dir.join("along_string.csv")).unwrap();
     let first = csv.lines().nth(1).unwrap();
     assert!(first.starts_with("0,"), "{first}");
     for line in csv.lines().skip(1) {

@@ -6,6 +6,7 @@ use slidelab::case::*;
 use slidelab::dynamics::Simulation;
 use slidelab::statics::{solve, Motion};
 use slidelab::study::{run_case, run_pair};
+use slidelab::validate;
 use std::f64::consts::PI;
 
 /// Frictionless, undamped vertical rod, fixed at the hook and free at the bit, set ringing by a

@@ -8,6 +8,7 @@ use slidelab::string::StringModel;
 use slidelab::study::limit::{
     at_depth, search, sliding_limit, Bound, Criterion, LimitSettings, ALL_CRITERIA,
 };
+use slidelab::validate;
 
 /// The paper case made cheap for a search: a 6 m grid and 20 s runs.
 fn quick_paper() -> Case {

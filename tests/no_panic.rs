@@ -25,6 +25,7 @@ use slidelab::study::design::{self, Design};
 use slidelab::study::limit::{self, Basis, LimitResult, LimitSettings};
 use slidelab::study::sweep::{self, Form, Parameter, Study};
 use slidelab::study::{self, StudyError};
+use slidelab::{validate, validate_with_limits, PAGE_LIMITS};
 use std::fmt::Write as _;
 use std::panic::{self, AssertUnwindSafe};
 use std::sync::{Mutex, Once};
@@ -584,14 +585,6 @@ impl Report {
             StudyError::Invalid(errors) => self.named(command, input, &errors),
             // Validation promises a stable run: a valid case that diverges is a gap in it.
             StudyError::Run(e) => self.problem(format!("{command} of {input} diverged: {e}")),
-            StudyError::Search(e) => {
-                self.search_stops += 1;
-                if e.is_empty() {
-                    self.problem(format!(
-                        "{command} of {input}: a search error without words"
-                    ));
-                }
-            }
             // A depth past the case's own that does not validate names its fields.
             StudyError::Limit(slidelab::study::limit::CheckError::Invalid { errors, .. }) => {
                 self.search_stops += 1;

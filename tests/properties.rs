@@ -4,6 +4,7 @@
 use proptest::prelude::*;
 use slidelab::case::*;
 use slidelab::dynamics::Simulation;
+use slidelab::validate;
 
 fn waveform() -> impl Strategy<Value = Waveform> {
     prop_oneof![

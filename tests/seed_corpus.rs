@@ -26,7 +26,7 @@ fn seeds(dir: &str) -> Vec<(String, String)> {
 fn case_seeds_decode_and_only_the_invalid_one_is_refused() {
     for (name, text) in seeds("case_json") {
         let case = slidelab::case::from_json(&text).unwrap_or_else(|e| panic!("{name}: {e:?}"));
-        let problems = slidelab::case::validate(&case);
+        let problems = slidelab::validate(&case);
         if name.starts_with("invalid") {
             assert!(
                 problems

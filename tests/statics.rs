@@ -116,7 +116,7 @@ fn sections_add_their_own_buoyed_weights_and_join_continuously() {
     hwdp.linear_mass_kg_per_m = 74.5;
     hwdp.length_m = 300.0;
     case.string = vec![bha.clone(), hwdp.clone(), pipe.clone()];
-    assert_eq!(slidelab::case::validate(&case), vec![]);
+    assert_eq!(slidelab::validate(&case), vec![]);
     let model = StringModel::new(&case);
     let q = |s: &slidelab::case::StringSection| {
         let a_in = PI / 4.0 * s.inner_diameter_m.powi(2);

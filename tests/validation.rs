@@ -1,6 +1,7 @@
 //! Bad input: every problem at once, each naming its field and the reason.
 
 use slidelab::case::*;
+use slidelab::{validate, validate_with_limits, PAGE_LIMITS};
 
 fn fields(errors: &[FieldError]) -> Vec<&str> {
     errors.iter().map(|e| e.field.as_str()).collect()

@@ -9,10 +9,7 @@ mod validate;
 
 pub use presets::{paper_case, preset, preset_names};
 pub use survey::{parse_survey_csv, MAX_SURVEY_BYTES, MAX_SURVEY_ROWS};
-pub use validate::{
-    validate, validate_with_limits, FieldError, RunLimits, MAX_OSCILLATORS, NATIVE_LIMITS,
-    PAGE_LIMITS,
-};
+pub use validate::{validate_fields, FieldError, MAX_OSCILLATORS};
 
 use serde::{Deserialize, Serialize};
 
@@ -69,6 +66,20 @@ pub struct SurveyStation {
     pub md_m: f64,
     pub inclination_deg: f64,
     pub azimuth_deg: f64,
+}
+
+impl SurveyStation {
+    /// The angle between this station's direction and `next`'s, in radians (the dogleg of the
+    /// arc between them): 2·asin(|t₂ − t₁|/2) with t the unit tangents, as in minimum curvature.
+    pub fn dogleg_to_rad(&self, next: &SurveyStation) -> f64 {
+        let tangent = |s: &SurveyStation| {
+            let (i, a) = (s.inclination_deg.to_radians(), s.azimuth_deg.to_radians());
+            [i.sin() * a.cos(), i.sin() * a.sin(), i.cos()]
+        };
+        let (t1, t2) = (tangent(self), tangent(next));
+        let chord = (0..3).map(|k| (t2[k] - t1[k]).powi(2)).sum::<f64>().sqrt();
+        2.0 * (0.5 * chord).min(1.0).asin()
+    }
 }
 
 #[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]

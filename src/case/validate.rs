@@ -3,11 +3,19 @@
 use super::*;
 use serde::Serialize;
 
-/// A problem with one input: `field` is a dotted path such as `oscillators[2].md_m`.
+/// A problem with one input: `field` is a dotted path such as `oscillators[2].md_m`. A numeric
+/// check also gives the value it saw, the limit it broke and their SI unit, so that a page can
+/// restate the problem in its own units instead of rewriting the message's text.
 #[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
 pub struct FieldError {
     pub field: String,
     pub message: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub value: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limit: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unit: Option<String>,
 }
 
 impl FieldError {
@@ -15,7 +23,19 @@ impl FieldError {
         FieldError {
             field: field.into(),
             message: message.into(),
+            value: None,
+            limit: None,
+            unit: None,
         }
+    }
+
+    /// The same problem with the value seen, the limit broken and their SI unit ("" when the
+    /// quantity has none).
+    pub fn with_numbers(mut self, value: f64, limit: f64, unit: &str) -> FieldError {
+        self.value = value.is_finite().then_some(value);
+        self.limit = limit.is_finite().then_some(limit);
+        self.unit = Some(unit.to_string());
+        self
     }
 
     pub(crate) fn from_serde<E: std::fmt::Display>(e: serde_path_to_error::Error<E>) -> FieldError {
@@ -35,31 +55,6 @@ impl std::fmt::Display for FieldError {
         }
     }
 }
-
-/// The largest run accepted: node-steps (time), estimated memory and grid size. A bigger case
-/// gets a message naming its size rather than a process or tab that hangs or runs out of memory.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct RunLimits {
-    pub max_node_steps: f64,
-    pub max_bytes: f64,
-    pub max_nodes: usize,
-}
-
-/// Native runs: 2e9 node-steps is about 5 s on one core.
-pub const NATIVE_LIMITS: RunLimits = RunLimits {
-    max_node_steps: 2.0e9,
-    max_bytes: 512.0 * 1024.0 * 1024.0,
-    max_nodes: 200_000,
-};
-
-/// Runs in the page: WebAssembly runs about 2.5 times slower than native code, and a tab has
-/// less memory to spare. 6e8 node-steps (eight paper cases) takes about 5 s in a browser;
-/// 128 MB of results still draws and exports.
-pub const PAGE_LIMITS: RunLimits = RunLimits {
-    max_node_steps: 6.0e8,
-    max_bytes: 128.0 * 1024.0 * 1024.0,
-    max_nodes: 50_000,
-};
 
 /// The most oscillators a case may have: each one costs every time step, and no string carries
 /// more than a handful.
@@ -82,22 +77,28 @@ impl Checker {
             false
         }
     }
+    /// A numeric problem: the value seen, the limit broken and the unit go with the message.
+    fn err_numbers(&mut self, field: &str, message: String, x: f64, limit: f64, unit: &str) {
+        self.errors
+            .push(FieldError::new(field, message).with_numbers(x, limit, unit));
+    }
     fn positive(&mut self, field: &str, x: f64, unit: &str) {
         if self.finite(field, x) && x <= 0.0 {
-            self.err(field, format!("must be greater than 0 {unit}, got {x}"));
+            let message = format!("must be greater than 0 {unit}, got {x}");
+            self.err_numbers(field, message, x, 0.0, unit);
         }
     }
     fn non_negative(&mut self, field: &str, x: f64, unit: &str) {
         if self.finite(field, x) && x < 0.0 {
-            self.err(field, format!("must not be negative, got {x} {unit}"));
+            let message = format!("must not be negative, got {x} {unit}");
+            self.err_numbers(field, message, x, 0.0, unit);
         }
     }
     fn range(&mut self, field: &str, x: f64, lo: f64, hi: f64, unit: &str) {
         if self.finite(field, x) && !(lo..=hi).contains(&x) {
-            self.err(
-                field,
-                format!("must be between {lo} and {hi} {unit}, got {x}"),
-            );
+            let message = format!("must be between {lo} and {hi} {unit}, got {x}");
+            let limit = if x < lo { lo } else { hi };
+            self.err_numbers(field, message, x, limit, unit);
         }
     }
     fn table(&mut self, field: &str, xs: &[f64], ys: &[f64], x_name: &str, y_name: &str) {
@@ -122,14 +123,10 @@ impl Checker {
     }
 }
 
-/// Check a case for a native run. Returns every problem found; an empty list means the case
-/// will run.
-pub fn validate(case: &Case) -> Vec<FieldError> {
-    validate_with_limits(case, &NATIVE_LIMITS)
-}
-
-/// Check a case against the given size limits.
-pub fn validate_with_limits(case: &Case, limits: &RunLimits) -> Vec<FieldError> {
+/// Check a case's inputs against the schema's rules: every problem found, each named by its
+/// field. The checks that need the grid (the time step's stability and the run's size) belong
+/// to the solver's setup (`crate::validate`), which runs these first.
+pub fn validate_fields(case: &Case) -> Vec<FieldError> {
     let mut c = Checker { errors: Vec::new() };
     if case.schema_version != SCHEMA_VERSION {
         c.err(
@@ -217,7 +214,7 @@ pub fn validate_with_limits(case: &Case, limits: &RunLimits) -> Vec<FieldError> 
                 if k > 0 {
                     let prev = &stations[k - 1];
                     let len = st.md_m - prev.md_m;
-                    let dogleg_deg = crate::well::dogleg_between(prev, st).to_degrees();
+                    let dogleg_deg = prev.dogleg_to_rad(st).to_degrees();
                     if len > 0.0 && dogleg_deg / len * 30.0 > 30.0 {
                         c.err(
                             f.clone(),
@@ -587,107 +584,7 @@ pub fn validate_with_limits(case: &Case, limits: &RunLimits) -> Vec<FieldError> 
         c.err("numerics.snapshot_times_s", "at most 200 snapshot times");
     }
 
-    if c.errors.is_empty() {
-        check_size_and_stability(case, limits, &mut c);
-    }
     c.errors
-}
-
-/// Checks that need the grid: the time step against the stability limit, and the run's size.
-/// Every size is first worked out from the inputs alone in f64 (which cannot wrap around) and
-/// compared with the limits; the grid is built only when it is known to fit.
-fn check_size_and_stability(case: &Case, limits: &RunLimits, c: &mut Checker) {
-    let (max_nodes, max_node_steps, max_bytes) =
-        (limits.max_nodes, limits.max_node_steps, limits.max_bytes);
-    let n = &case.numerics;
-    let td = case.well.td_md_m;
-    let nodes = crate::string::segment_count_f64(td, n.ds_m) + 1.0;
-    if nodes > max_nodes as f64 {
-        c.err(
-            "numerics.ds_m",
-            format!(
-                "{} nodes is more than the {max_nodes} a run can hold: use a step of at least {:.3} m",
-                count_text(nodes),
-                td / (max_nodes - 1) as f64
-            ),
-        );
-        return;
-    }
-    let model = crate::string::StringModel::new(case);
-    let initial = crate::dynamics::initial_state(case, &model);
-    if let Some(md) = initial.locked_up_at_md_m {
-        c.err(
-            "friction.buckling_contact",
-            format!(
-                "the string locks up: at {md:.0} m MD the helically buckled pipe's wall contact makes the compression run away, so no WOB can reach the bit from the hook (shorten the well, lower the WOB or friction, or turn off buckling contact to see the model without it)"
-            ),
-        );
-        return;
-    }
-    let choice = crate::dynamics::choose_time_step(case, &model, &initial);
-    if !(choice.limit_s.is_finite() && choice.limit_s > 0.0) {
-        c.err(
-            "numerics.dt",
-            format!(
-                "the stability limit of this string works out as {:e} s, which no time step can meet: check the string's mass, stiffness and the slip displacement",
-                choice.limit_s
-            ),
-        );
-        return;
-    }
-    if let TimeStep::Seconds(dt) = n.dt {
-        if dt > choice.limit_s {
-            c.err(
-                "numerics.dt",
-                format!(
-                    "{dt:.3e} s is above the stability limit of {:.3e} s for Δs = {:.3} m (use at most that, or \"auto\")",
-                    choice.limit_s, model.ds_m
-                ),
-            );
-            return;
-        }
-    }
-    let dt = choice.dt_s;
-    if n.record_interval_s < dt * 0.999 {
-        c.err(
-            "numerics.record_interval_s",
-            format!("must be at least the time step ({dt:.3e} s)"),
-        );
-    }
-    // The solver's step counts are these, rounded to whole numbers; here they stay in f64.
-    let steps = (n.duration_s / dt).round().max(1.0);
-    let nodes = model.n_nodes() as f64;
-    let node_steps = nodes * steps;
-    if node_steps > max_node_steps {
-        c.err(
-            "numerics.duration_s",
-            format!(
-                "the run is {nodes} nodes × {} steps = {node_steps:.3e} node-steps, more than the {max_node_steps:.0e} allowed: shorten it or use a larger Δs",
-                count_text(steps)
-            ),
-        );
-    }
-    let bytes = estimated_bytes(case, nodes, steps, dt);
-    if bytes > max_bytes {
-        c.err(
-            "numerics.record_interval_s",
-            format!(
-                "the recorded results would take about {:.0} MB, more than the {:.0} MB allowed: record less often or fewer probes and snapshots",
-                bytes / 1e6,
-                max_bytes / 1e6
-            ),
-        );
-    }
-    // The window's averages need at least one step in it, or they would be 0/0.
-    let (w0, w1) = case.analysis_window_s();
-    if (w1 / dt).round() - (w0 / dt).round() < 1.0 {
-        c.err(
-            "numerics.analysis_end_s",
-            format!(
-                "the analysis window ({w0} s to {w1} s) must hold at least one time step ({dt:.3e} s)"
-            ),
-        );
-    }
 }
 
 /// A number for a message: three decimals in the everyday range, scientific notation outside.
@@ -697,25 +594,4 @@ fn number_text(x: f64) -> String {
     } else {
         format!("{x:.3e}")
     }
-}
-
-/// A count for a message: whole below a trillion, in scientific notation above.
-fn count_text(x: f64) -> String {
-    if x < 1e12 {
-        format!("{x:.0}")
-    } else {
-        format!("{x:.3e}")
-    }
-}
-
-/// Memory a run needs: the grid's arrays plus what the recorder keeps.
-pub fn estimated_bytes(case: &Case, nodes: f64, steps: f64, dt_s: f64) -> f64 {
-    let n = &case.numerics;
-    let record_every = (n.record_interval_s / dt_s).round().max(1.0);
-    let samples = steps / record_every + 1.0;
-    let series = 3.0 + 4.0 * n.probe_md_m.len() as f64;
-    // The time loop's arrays and window sums, and the mean-cycle bins (16 a node, two halves).
-    let per_node_arrays = 40.0 + 32.0;
-    let snapshot_arrays = 5.0 * (n.snapshot_times_s.len() as f64 + 1.0);
-    8.0 * (samples * series + nodes * (per_node_arrays + snapshot_arrays))
 }

@@ -8,18 +8,21 @@
 
 pub mod friction;
 mod recorder;
+mod setup;
+
+use setup::spring_normal_n;
 
 pub use recorder::{BucklingMargin, Cycle, ProbeSeries, RunDigest, RunOutput, Snapshot};
+pub use setup::{
+    choose_time_step, estimated_bytes, initial_state, validate, validate_with_limits, RunLimits,
+    StepChoice, CONTACT_FORCE_MARGIN, NATIVE_LIMITS, PAGE_LIMITS,
+};
 
-use crate::case::{Case, FrictionTransition, HookMotion, TimeStep, Waveform, WobSchedule};
-use crate::statics::{self, Motion, StaticState};
+use crate::case::{Case, FrictionTransition, HookMotion, Waveform, WobSchedule};
+use crate::statics::StaticState;
 use crate::string::StringModel;
 use friction::{Exponential, Parabolic, TransitionLaw};
 use recorder::Recorder;
-
-/// Margin on the static contact force when bounding the friction springs' stiffness for the
-/// stability limit: the contact force may grow while the string vibrates.
-pub const CONTACT_FORCE_MARGIN: f64 = 2.0;
 
 /// One oscillator as the solver drives it.
 #[derive(Clone, Debug)]
@@ -39,69 +42,6 @@ impl Drive {
         let cycles = (t_s - self.start_time_s) * self.frequency_hz;
         self.amplitude_n * self.waveform.fraction_at(cycles - cycles.floor())
     }
-}
-
-/// The time step the case asks for and the stability limit it is checked against.
-#[derive(Clone, Copy, Debug)]
-pub struct StepChoice {
-    pub dt_s: f64,
-    pub limit_s: f64,
-    pub n_steps: u64,
-}
-
-/// The contact force the friction springs stiffen with: the soft-string part of the static
-/// contact, without a helix's wall contact (past it the springs keep their stiffness, see
-/// `NodeCoefficients::spring_normal_cap_n`), so a buckled string does not force a tiny step.
-fn spring_normal_n(model: &StringModel, initial: &StaticState) -> Vec<f64> {
-    (0..model.n_nodes())
-        .map(|i| initial.normal_force_n[i] - model.helix_contact_n(i, initial.node_force_n[i]))
-        .collect()
-}
-
-/// Friction-spring stiffness k_s = μ_s·N/x_s of each node for the stability bound.
-fn friction_stiffness(model: &StringModel, normal_n: &[f64], slip_m: f64) -> Vec<f64> {
-    normal_n
-        .iter()
-        .zip(&model.mu_static)
-        .map(|(n, mu)| mu * n * CONTACT_FORCE_MARGIN / slip_m)
-        .collect()
-}
-
-/// Resolve Δt ("auto" or seconds) against the stability limit.
-pub fn choose_time_step(case: &Case, model: &StringModel, initial: &StaticState) -> StepChoice {
-    let ks = friction_stiffness(
-        model,
-        &spring_normal_n(model, initial),
-        case.friction.slip_displacement_m,
-    );
-    let limit_s = model.stable_time_step_s(&ks);
-    let dt_s = match case.numerics.dt {
-        TimeStep::Seconds(dt) => dt,
-        TimeStep::Keyword(_) => case.numerics.dt_safety * limit_s,
-    };
-    let n_steps = (case.numerics.duration_s / dt_s).round().max(1.0) as u64;
-    StepChoice {
-        dt_s,
-        limit_s,
-        n_steps,
-    }
-}
-
-/// The static state the run starts from: at the verge of sliding down with μ_s (Eq. 8). Where
-/// a helix's wall contact makes that state run away (lock-up at static friction), the run
-/// starts from the state sliding with μ_d instead, so that whether the string locks up while
-/// it slides (and vibrates) is for the dynamics to say; only if that too runs away is there no
-/// state to start from.
-pub fn initial_state(case: &Case, model: &StringModel) -> StaticState {
-    let wob = case.operation.wob.force_n(0.0);
-    let at_rest = statics::solve(model, wob, &model.mu_static, Motion::Down);
-    if at_rest.locked_up_at_md_m.is_some() {
-        let sliding = statics::solve(model, wob, &model.mu_dynamic, Motion::Down);
-        if sliding.locked_up_at_md_m.is_none() {
-            return sliding;
-        }
-    }
-    at_rest
 }
 
 /// A run in progress. `advance` moves it on by a number of steps so that a caller (the web

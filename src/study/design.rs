@@ -7,8 +7,9 @@
 //! a stress concentration factor, in the Goodman relation σ_a/S_e + max(σ_m, 0)/S_u ≤ 1.
 
 use super::{parallel, sweep};
-use crate::case::{validate, Case, FieldError, Oscillator};
+use crate::case::{Case, FieldError, Oscillator};
 use crate::dynamics::{RunDigest, Simulation};
+use crate::validate;
 use serde::{Deserialize, Serialize};
 
 #[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
@@ -349,33 +350,79 @@ pub fn select(d: &Design, candidates: Vec<Candidate>) -> DesignResult {
     }
 }
 
-/// Run every design (on every core) and select.
+/// The runs a design search needs, planned once for every caller: the base case's twin
+/// without oscillators (the reference every design is judged against) and each design.
+#[derive(Clone, Debug, Serialize)]
+pub struct DesignPlan {
+    pub base: Case,
+    /// The cases to run; `runs[twin_run]` is the twin, `runs[designs[k].run]` design k.
+    pub runs: Vec<Case>,
+    pub twin_run: usize,
+    pub designs: Vec<PlannedDesign>,
+}
+
+/// One design to run: `{count, spacing_m, case, run}`, `run` its index in `DesignPlan::runs`.
+#[derive(Clone, Debug, Serialize)]
+pub struct PlannedDesign {
+    #[serde(flatten)]
+    pub design: DesignCase,
+    pub run: usize,
+}
+
+/// Plan a design search: check the design file (every problem named by field) and list the runs.
+pub fn plan(d: &Design) -> Result<DesignPlan, Vec<FieldError>> {
+    let (base, designs) = expand(d)?;
+    let mut runs = vec![base.without_oscillators()];
+    let designs = designs
+        .into_iter()
+        .map(|dc| {
+            runs.push(dc.case.clone());
+            PlannedDesign {
+                design: dc,
+                run: runs.len() - 1,
+            }
+        })
+        .collect();
+    Ok(DesignPlan {
+        base,
+        runs,
+        twin_run: 0,
+        designs,
+    })
+}
+
+/// Run every design as planned (on every core) and select.
 pub fn optimise(d: &Design) -> Result<DesignResult, super::StudyError> {
-    let (base, designs) = expand(d).map_err(super::StudyError::Invalid)?;
-    let twin = base.without_oscillators();
-    let mut cases: Vec<&Case> = designs.iter().map(|dc| &dc.case).collect();
-    cases.push(&twin);
+    let plan = plan(d).map_err(super::StudyError::Invalid)?;
+    let cases: Vec<&Case> = plan.runs.iter().collect();
     let outputs = parallel::map(&cases, |c| {
         let sim = Simulation::new(c);
         let area = sim.model().steel_area_m2.clone();
         sim.run().map(|o| (o, area))
     });
-    let mut outputs: Vec<_> = outputs
+    let outputs: Vec<_> = outputs
         .into_iter()
         .collect::<Result<_, _>>()
         .map_err(super::StudyError::Run)?;
-    let (twin_out, _) = outputs.pop().expect("twin ran");
-    let candidates = designs
+    let twin_out = &outputs[plan.twin_run].0;
+    let candidates = plan
+        .designs
         .iter()
-        .zip(&outputs)
-        .map(|(dc, (out, area))| {
+        .map(|pd| {
+            let (out, area) = &outputs[pd.run];
             let env = Envelope {
                 md_m: &out.md_m,
                 axial_force_mean_n: &out.axial_force_mean_n,
                 axial_force_cycle_amplitude_n: &out.axial_force_cycle_amplitude_n,
                 steel_area_m2: area,
             };
-            evaluate(d, dc, &out.digest, env, twin_out.digest.string_friction_n)
+            evaluate(
+                d,
+                &pd.design,
+                &out.digest,
+                env,
+                twin_out.digest.string_friction_n,
+            )
         })
         .collect();
     Ok(select(d, candidates))

@@ -19,10 +19,12 @@
 //! oscillators and the BHA move down with it as the well gets deeper.
 
 use super::parallel;
-use crate::case::{validate, Case, FieldError};
+use crate::case::{Case, FieldError};
+use crate::dynamics::{validate_with_limits, RunLimits, NATIVE_LIMITS};
 use crate::dynamics::{RunDigest, Simulation};
 use crate::statics::{self, buckling, Motion};
 use crate::string::StringModel;
+use crate::validate;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -240,8 +242,17 @@ impl std::fmt::Display for CheckError {
 /// Run the case at its own TD (as it is: the caller decides on settling) and measure its
 /// margin to each criterion. Also returns the digest.
 pub fn check(case: &Case, settings: &LimitSettings) -> Result<(Evaluation, RunDigest), CheckError> {
+    check_with_limits(case, settings, &NATIVE_LIMITS)
+}
+
+/// [`check`] with the run-size limits of the caller (the page's are smaller than native ones).
+pub fn check_with_limits(
+    case: &Case,
+    settings: &LimitSettings,
+    limits: &RunLimits,
+) -> Result<(Evaluation, RunDigest), CheckError> {
     let td_m = case.well.td_md_m;
-    let errors = validate(case);
+    let errors = validate_with_limits(case, limits);
     if let [only] = &errors[..] {
         if only.field == "friction.buckling_contact" {
             // Locked up in the statics already: it fails the hook load and lock-up outright.
@@ -457,6 +468,7 @@ fn coarser(case: &Case) -> Case {
 struct Searcher<'a> {
     case: Case,
     settings: &'a LimitSettings,
+    limits: &'a RunLimits,
     min_md: f64,
     max_md: f64,
 }
@@ -466,7 +478,8 @@ impl Searcher<'_> {
         if tried.iter().any(|e| (e.td_m - td).abs() < 1e-6) {
             return Ok(());
         }
-        let (e, _) = check(&at_depth_for_search(&self.case, td), self.settings)?;
+        let at_depth = at_depth_for_search(&self.case, td);
+        let (e, _) = check_with_limits(&at_depth, self.settings, self.limits)?;
         tried.push(e);
         Ok(())
     }
@@ -560,6 +573,15 @@ impl Searcher<'_> {
 /// that may govern (those failing within one coarse resolution of the shallowest) to the
 /// tolerance. The others keep the coarse resolution, which each result states.
 pub fn search(case: &Case, settings: &LimitSettings) -> Result<Search, CheckError> {
+    search_with_limits(case, settings, &NATIVE_LIMITS)
+}
+
+/// [`search`] with every depth checked against the caller's run-size limits.
+pub fn search_with_limits(
+    case: &Case,
+    settings: &LimitSettings,
+    limits: &RunLimits,
+) -> Result<Search, CheckError> {
     // Settings out of range could hang the search (a resolution of 0): refuse them first.
     let problems = check_settings(settings);
     if !problems.is_empty() {
@@ -592,10 +614,12 @@ pub fn search(case: &Case, settings: &LimitSettings) -> Result<Search, CheckErro
     let coarse = Searcher {
         case: coarser(&case),
         settings,
+        limits,
         min_md,
         max_md,
     };
-    let (first, digest) = check(&at_depth_for_search(&coarse.case, base), settings)?;
+    let (first, digest) =
+        check_with_limits(&at_depth_for_search(&coarse.case, base), settings, limits)?;
     let mut coarse_tried = vec![first.clone()];
     let mu = digest.string_avg_friction_coefficient.abs();
     let statics_here = static_margins(&at_depth(&case, base), mu, settings);
@@ -649,6 +673,7 @@ pub fn search(case: &Case, settings: &LimitSettings) -> Result<Search, CheckErro
     let fine = Searcher {
         case,
         settings,
+        limits,
         min_md,
         max_md,
     };
@@ -763,7 +788,7 @@ fn summarise_search(
 }
 
 /// One criterion with and without the oscillators.
-#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
 pub struct CriterionLimit {
     pub limit_md_m: Option<f64>,
     pub limit_md_no_osc_m: Option<f64>,
@@ -779,7 +804,7 @@ pub struct CriterionLimit {
     pub selected: bool,
 }
 
-#[derive(Clone, Debug, Serialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct LimitResult {
     /// Deepest TD at which every selected criterion holds, or None if even the shallowest
     /// searched depth fails one.
@@ -860,6 +885,12 @@ pub fn combine(with: &Search, without: &Search, settings: &LimitSettings) -> Lim
 /// Problems with the search settings, by field.
 pub use super::limit_settings_check::validate_settings as check_settings;
 
+/// The two searches of a sliding limit: the case as it is and its twin without oscillators
+/// (the page runs them in two workers, the command line on two cores).
+pub fn plan(case: &Case) -> [Case; 2] {
+    [case.clone(), case.without_oscillators()]
+}
+
 /// The sliding limit with the case's oscillators and without them (searched in parallel).
 pub fn sliding_limit(
     case: &Case,
@@ -870,7 +901,7 @@ pub fn sliding_limit(
     if !errors.is_empty() {
         return Err(super::StudyError::Invalid(errors));
     }
-    let variants = [case.clone(), case.without_oscillators()];
+    let variants = plan(case);
     let found = parallel::map(&variants, |c| search(c, settings));
     let mut it = found.into_iter();
     let with = it.next().expect("two").map_err(super::StudyError::Limit)?;

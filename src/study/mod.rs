@@ -8,8 +8,9 @@ pub mod limit_settings_check;
 pub mod parallel;
 pub mod sweep;
 
-use crate::case::{validate, Case, FieldError};
+use crate::case::{Case, FieldError};
 use crate::dynamics::{RunDigest, RunError, RunOutput, Simulation};
+use crate::validate;
 use serde::Serialize;
 
 /// The numbers the page and the command line report for a case and its twin.
@@ -100,8 +101,6 @@ pub struct PairOutput {
 pub enum StudyError {
     Invalid(Vec<FieldError>),
     Run(RunError),
-    /// A search stopped on a design that could not run.
-    Search(String),
     /// The limit search stopped on a depth that could not be judged.
     Limit(limit::CheckError),
 }
@@ -116,7 +115,6 @@ impl std::fmt::Display for StudyError {
                 Ok(())
             }
             StudyError::Run(e) => write!(f, "{e}"),
-            StudyError::Search(e) => write!(f, "{e}"),
             StudyError::Limit(e) => write!(f, "{e}"),
         }
     }

@@ -266,7 +266,7 @@ pub fn expand(study: &Study) -> Result<Vec<StudyCase>, Vec<FieldError>> {
         }
         // Every point is judged on a settled run (the case's own rule, or the studies').
         let c = c.settling();
-        let problems = case::validate(&c);
+        let problems = crate::validate(&c);
         if !problems.is_empty() {
             return Err(problems
                 .into_iter()
@@ -409,37 +409,80 @@ fn set_steps(v: &mut Value, steps: &[Step], x: &Value) -> usize {
     }
 }
 
-/// Run a study natively: each point with its zero-amplitude twin; twins shared between points
-/// whose twin is the same case (an amplitude sweep runs its twin once).
-pub fn run(study: &Study) -> Result<StudyResult, super::StudyError> {
-    let cases = expand(study).map_err(super::StudyError::Invalid)?;
-    let mut twins: Vec<Case> = Vec::new();
-    let mut twin_of = Vec::with_capacity(cases.len());
-    for sc in &cases {
-        let t = sc.case.without_oscillators();
-        let k = match twins.iter().position(|x| *x == t) {
-            Some(k) => k,
-            None => {
-                twins.push(t);
-                twins.len() - 1
-            }
-        };
-        twin_of.push(k);
-    }
-    let mut all: Vec<&Case> = cases.iter().map(|c| &c.case).collect();
-    all.extend(twins.iter());
-    let digests = parallel::map(&all, |c| Simulation::new(c).run().map(|o| o.digest));
+/// The runs a sweep needs, planned once for every caller (the command line runs them on its
+/// cores, the page spreads them over workers): each point's case and its zero-amplitude twin,
+/// every distinct case once (an amplitude sweep runs its twin once; a point of zero amplitude
+/// is its own twin).
+#[derive(Clone, Debug, Serialize)]
+pub struct SweepPlan {
+    /// The parameters' labels, the coordinates' column names.
+    pub parameters: Vec<String>,
+    pub points: Vec<PlannedPoint>,
+    /// The distinct cases to run.
+    pub runs: Vec<Case>,
+}
+
+/// One point of a sweep: its case and the indices of its run and its twin's in `runs`.
+#[derive(Clone, Debug, Serialize)]
+pub struct PlannedPoint {
+    pub coordinates: Vec<f64>,
+    pub label: String,
+    pub case: Case,
+    pub run: usize,
+    pub twin_run: usize,
+}
+
+/// Plan a study: expand it (every problem named by field) and list its distinct runs.
+pub fn plan(study: &Study) -> Result<SweepPlan, Vec<FieldError>> {
+    let cases = expand(study)?;
+    let mut runs: Vec<Case> = Vec::new();
+    let index_of = |c: Case, runs: &mut Vec<Case>| match runs.iter().position(|x| *x == c) {
+        Some(k) => k,
+        None => {
+            runs.push(c);
+            runs.len() - 1
+        }
+    };
     let mut points = Vec::with_capacity(cases.len());
-    for (k, sc) in cases.iter().enumerate() {
-        let with = digests[k].clone().map_err(super::StudyError::Run)?;
-        let without = digests[cases.len() + twin_of[k]]
+    for sc in cases {
+        let run = index_of(sc.case.clone(), &mut runs);
+        let twin_run = index_of(sc.case.without_oscillators(), &mut runs);
+        points.push(PlannedPoint {
+            coordinates: sc.coordinates,
+            label: sc.label,
+            case: sc.case,
+            run,
+            twin_run,
+        });
+    }
+    Ok(SweepPlan {
+        parameters: study.parameters.iter().map(Parameter::label).collect(),
+        points,
+        runs,
+    })
+}
+
+/// Run a study natively, as planned, on every core.
+pub fn run(study: &Study) -> Result<StudyResult, super::StudyError> {
+    let plan = plan(study).map_err(super::StudyError::Invalid)?;
+    let all: Vec<&Case> = plan.runs.iter().collect();
+    let digests = parallel::map(&all, |c| Simulation::new(c).run().map(|o| o.digest));
+    let mut points = Vec::with_capacity(plan.points.len());
+    for p in plan.points {
+        let with = digests[p.run].clone().map_err(super::StudyError::Run)?;
+        let without = digests[p.twin_run]
             .clone()
             .map_err(super::StudyError::Run)?;
-        let summary = summarise(&sc.case, &with, &without);
-        points.push(StudyPoint::new(sc, &summary, &with));
+        let summary = summarise(&p.case, &with, &without);
+        let sc = StudyCase {
+            coordinates: p.coordinates,
+            label: p.label,
+            case: p.case,
+        };
+        points.push(StudyPoint::new(&sc, &summary, &with));
     }
     Ok(StudyResult {
-        parameters: study.parameters.iter().map(Parameter::label).collect(),
+        parameters: plan.parameters,
         points,
     })
 }

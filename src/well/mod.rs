@@ -102,14 +102,6 @@ fn along_arc(
     )
 }
 
-/// Dogleg angle (rad) between two survey stations.
-pub fn dogleg_between(a: &SurveyStation, b: &SurveyStation) -> f64 {
-    dogleg(
-        tangent(a.inclination_deg.to_radians(), a.azimuth_deg.to_radians()),
-        tangent(b.inclination_deg.to_radians(), b.azimuth_deg.to_radians()),
-    )
-}
-
 impl WellPath {
     /// Stations of the case's trajectory; a survey that does not start at the surface gets a
     /// vertical tie-in station at MD 0.

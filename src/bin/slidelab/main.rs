@@ -139,7 +139,7 @@ fn run(args: &[String]) -> Result<ExitCode, ExitCode> {
         }
         "validate" => {
             let c = read_input(args, case::from_json)?;
-            let errors = case::validate(&c);
+            let errors = slidelab::validate(&c);
             if !errors.is_empty() {
                 return Err(report(&errors));
             }

@@ -1,0 +1,222 @@
+//! CSV text of every result, in one layout for the command line (which writes it to files)
+//! and the page (which offers it as downloads). SI throughout, the unit in each column's name;
+//! full resolution (nothing decimated). A run and its twin without oscillators share one file,
+//! their columns tagged `with_osc` and `no_osc`.
+
+use crate::dynamics::RunOutput;
+use crate::study::design::Candidate;
+use crate::study::grid_check::GridCheck;
+use crate::study::limit::LimitResult;
+use crate::study::sweep::StudyPoint;
+use std::fmt::Write as _;
+
+const TAGS: [&str; 2] = ["with_osc", "no_osc"];
+
+/// A CSV field, quoted when it holds a comma, a quote or a line break.
+fn quoted(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// CSV from column names and columns (a shorter column leaves its cells empty; a non-finite
+/// value is an empty cell).
+fn columns(header: &[String], cols: &[&[f64]]) -> String {
+    let names: Vec<String> = header.iter().map(|h| quoted(h)).collect();
+    let mut s = names.join(",");
+    s.push('\n');
+    let rows = cols.iter().map(|c| c.len()).max().unwrap_or(0);
+    for r in 0..rows {
+        for (k, c) in cols.iter().enumerate() {
+            if k > 0 {
+                s.push(',');
+            }
+            if let Some(v) = c.get(r).filter(|v| v.is_finite()) {
+                let _ = write!(s, "{v}");
+            }
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// Time series of a run and its twin: hook load, WOB and every probe against time.
+pub fn time_series_csv(with: &RunOutput, without: &RunOutput) -> String {
+    let mut header = vec!["time_s".to_string()];
+    let mut cols: Vec<&[f64]> = vec![&with.time_s];
+    for (run, tag) in [with, without].into_iter().zip(TAGS) {
+        header.push(format!("hook_load_n_{tag}"));
+        header.push(format!("wob_n_{tag}"));
+        cols.push(&run.hook_load_n);
+        cols.push(&run.wob_n);
+        for p in &run.probes {
+            let at = format!("at_{}m_{tag}", p.md_m);
+            for (name, col) in [
+                ("displacement_m", &p.displacement_m),
+                ("velocity_m_s", &p.velocity_m_s),
+                ("friction_coefficient", &p.friction_coefficient),
+                ("axial_force_n", &p.axial_force_n),
+            ] {
+                header.push(format!("{name}_{at}"));
+                cols.push(col);
+            }
+        }
+    }
+    columns(&header, &cols)
+}
+
+/// Results along the string of a run and its twin: window means and extremes, the static
+/// state, and every snapshot, against MD.
+pub fn along_string_csv(with: &RunOutput, without: &RunOutput) -> String {
+    let mut header = vec!["md_m".to_string()];
+    let mut cols: Vec<&[f64]> = vec![&with.md_m];
+    for (run, tag) in [with, without].into_iter().zip(TAGS) {
+        for (name, col) in [
+            ("mean_friction_n_per_m", &run.mean_friction_n_per_m),
+            ("mean_contact_n_per_m", &run.mean_contact_n_per_m),
+            ("avg_friction_coefficient", &run.avg_friction_coefficient),
+            ("axial_force_mean_n", &run.axial_force_mean_n),
+            ("axial_force_min_n", &run.axial_force_min_n),
+            ("axial_force_max_n", &run.axial_force_max_n),
+            ("static_axial_force_n", &run.static_axial_force_n),
+            ("static_contact_n_per_m", &run.static_contact_n_per_m),
+        ] {
+            header.push(format!("{name}_{tag}"));
+            cols.push(col);
+        }
+        for s in &run.snapshots {
+            let at = format!("at_{}s_{tag}", s.time_s);
+            for (name, col) in [
+                ("axial_force_n", &s.axial_force_n),
+                ("contact_force_n_per_m", &s.contact_force_n_per_m),
+                ("displacement_m", &s.displacement_m),
+                ("velocity_m_s", &s.velocity_m_s),
+                ("friction_coefficient", &s.friction_coefficient),
+            ] {
+                header.push(format!("{name}_{at}"));
+                cols.push(col);
+            }
+        }
+    }
+    columns(&header, &cols)
+}
+
+/// The sweep's table: one row per point, its coordinates (one column per parameter, named by
+/// the parameter's label), its label and its outputs.
+pub fn sweep_csv(parameters: &[String], points: &[StudyPoint]) -> String {
+    let mut s = String::new();
+    for p in parameters {
+        let _ = write!(s, "{},", quoted(p));
+    }
+    s.push_str("label,mean_hook_load_n,hook_load_swing_n,string_friction_n,friction_reduction,string_avg_friction_coefficient,peak_alternating_stress_pa,hook_load_cycle_swing_n,peak_cycle_stress_pa,settled,settled_no_osc\n");
+    for p in points {
+        for c in &p.coordinates {
+            let _ = write!(s, "{c},");
+        }
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{},{}",
+            quoted(&p.label),
+            p.mean_hook_load_n,
+            p.hook_load_swing_n,
+            p.string_friction_n,
+            p.friction_reduction,
+            p.string_avg_friction_coefficient,
+            p.peak_alternating_stress_pa,
+            p.hook_load_cycle_swing_n,
+            p.peak_cycle_stress_pa,
+            p.settled,
+            p.settled_no_osc
+        );
+    }
+    s
+}
+
+/// Every design evaluated: tool count and spacing, friction reduction, pressure and fatigue.
+pub fn design_csv(candidates: &[Candidate]) -> String {
+    let mut s = String::from("count,spacing_m,friction_reduction,mean_hook_load_n,pressure_pa,fatigue_utilisation,fatigue_md_m,within_pressure,within_fatigue\n");
+    for c in candidates {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{}",
+            c.count,
+            c.spacing_m,
+            c.friction_reduction,
+            c.mean_hook_load_n,
+            c.pressure_pa,
+            c.fatigue_utilisation,
+            c.fatigue_md_m,
+            c.within_pressure,
+            c.within_fatigue
+        );
+    }
+    s
+}
+
+/// The sliding limit: a row per criterion with and without the tools, then the governing one.
+pub fn limit_csv(r: &LimitResult) -> String {
+    let opt = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
+    let name = |v: &dyn erased::Name| v.name();
+    let mut s = String::from(
+        "criterion,selected,limit_md_m,limit_md_no_osc_m,binds_at_md_m,binds_at_md_no_osc_m,first_fails_md_m,first_fails_md_no_osc_m,bound,bound_no_osc\n",
+    );
+    for (c, l) in &r.criteria {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{}",
+            name(c),
+            l.selected,
+            opt(l.limit_md_m),
+            opt(l.limit_md_no_osc_m),
+            opt(l.binds_at_md_m),
+            opt(l.binds_at_md_no_osc_m),
+            opt(l.first_fails_md_m),
+            opt(l.first_fails_md_no_osc_m),
+            l.bound.as_ref().map_or(String::new(), |b| name(b)),
+            l.bound_no_osc.as_ref().map_or(String::new(), |b| name(b)),
+        );
+    }
+    let _ = writeln!(
+        s,
+        "governing,true,{},{},{},{},,,{},{}",
+        opt(r.limit_md_m),
+        opt(r.limit_md_no_osc_m),
+        opt(r.governing_md_m),
+        opt(r.governing_md_no_osc_m),
+        r.governing.as_ref().map_or("none".into(), |g| name(g)),
+        r.governing_no_osc
+            .as_ref()
+            .map_or("none".into(), |g| name(g)),
+    );
+    s
+}
+
+/// The snake_case name serde gives an enum value.
+mod erased {
+    pub trait Name {
+        fn name(&self) -> String;
+    }
+    impl<T: serde::Serialize> Name for T {
+        fn name(&self) -> String {
+            serde_json::to_value(self)
+                .ok()
+                .and_then(|v| v.as_str().map(String::from))
+                .unwrap_or_default()
+        }
+    }
+}
+
+/// The grid check: every summary number on both grids and its relative change.
+pub fn grid_check_csv(r: &GridCheck) -> String {
+    let mut s = String::from("name,value,refined,relative_change,flagged,extreme\n");
+    for row in &r.rows {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{}",
+            row.name, row.value, row.refined, row.relative_change, row.flagged, row.extreme
+        );
+    }
+    s
+}

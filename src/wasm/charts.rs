@@ -1,0 +1,158 @@
+//! The charts' bindings (main thread only: plotters measures text through `window()`): line
+//! charts and heat maps drawn on a canvas or written as SVG, and the view that maps a canvas
+//! pixel back to data for hover read-outs.
+
+use super::throw;
+use crate::plot::{self, LineChart, Marker};
+use crate::Error;
+use plotters::prelude::IntoDrawingArea;
+use plotters_canvas::CanvasBackend;
+use wasm_bindgen::prelude::*;
+
+/// Draw a chart on a canvas element (main thread only) and keep its pixel/data mapping.
+fn draw_on_canvas(
+    canvas: web_sys::HtmlCanvasElement,
+    draw: impl FnOnce(
+        &plotters::drawing::DrawingArea<CanvasBackend, plotters::coord::Shift>,
+    ) -> Result<plot::ChartView, plot::DrawError>,
+) -> Result<ChartViewJs, JsValue> {
+    let backend = CanvasBackend::with_canvas_object(canvas)
+        .ok_or_else(|| throw(Error::internal("no 2D context on the canvas")))?;
+    let root = backend.into_drawing_area();
+    let view = draw(&root).map_err(throw)?;
+    Ok(ChartViewJs { view })
+}
+
+/// A heat map of a two-parameter sweep.
+#[wasm_bindgen(js_name = HeatMap)]
+pub struct HeatMapJs {
+    map: plot::HeatMap,
+}
+
+#[wasm_bindgen(js_class = HeatMap)]
+impl HeatMapJs {
+    /// `z` is row-major: `z[iy * xs.length + ix]`.
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        title: &str,
+        x_label: &str,
+        y_label: &str,
+        z_label: &str,
+        xs: &[f64],
+        ys: &[f64],
+        z: &[f64],
+    ) -> HeatMapJs {
+        HeatMapJs {
+            map: plot::HeatMap {
+                title: title.into(),
+                x_label: x_label.into(),
+                y_label: y_label.into(),
+                z_label: z_label.into(),
+                xs: xs.to_vec(),
+                ys: ys.to_vec(),
+                z: z.to_vec(),
+            },
+        }
+    }
+
+    pub fn draw(&self, canvas: web_sys::HtmlCanvasElement) -> Result<ChartViewJs, JsValue> {
+        draw_on_canvas(canvas, |root| self.map.draw(root))
+    }
+
+    #[wasm_bindgen(js_name = toSvg)]
+    pub fn to_svg(&self, width: u32, height: u32) -> Result<String, JsValue> {
+        self.map.to_svg(width, height).map_err(throw)
+    }
+}
+
+/// A line chart to draw on a canvas (main thread) or export as SVG.
+#[wasm_bindgen(js_name = LineChart)]
+pub struct LineChartJs {
+    chart: LineChart,
+}
+
+#[wasm_bindgen(js_class = LineChart)]
+impl LineChartJs {
+    #[wasm_bindgen(constructor)]
+    pub fn new(title: &str, x_label: &str, y_label: &str) -> LineChartJs {
+        LineChartJs {
+            chart: LineChart::new(title, x_label, y_label),
+        }
+    }
+
+    /// Add a series; `color` is "#rrggbb" (a palette colour if it does not parse).
+    #[wasm_bindgen(js_name = addSeries)]
+    pub fn add_series(&mut self, name: &str, x: &[f64], y: &[f64], color: &str, dashed: bool) {
+        let c = plot::parse_color(color)
+            .unwrap_or(plot::PALETTE[self.chart.series.len() % plot::PALETTE.len()]);
+        self.chart
+            .add_series(name, x.to_vec(), y.to_vec(), c, dashed);
+    }
+
+    /// A labelled vertical line at x.
+    #[wasm_bindgen(js_name = addMarker)]
+    pub fn add_marker(&mut self, x: f64, label: &str) {
+        self.chart.markers.push(Marker {
+            x,
+            label: label.into(),
+        });
+    }
+
+    #[wasm_bindgen(js_name = setYReversed)]
+    pub fn set_y_reversed(&mut self, reversed: bool) {
+        self.chart.y_reversed = reversed;
+    }
+
+    #[wasm_bindgen(js_name = setEqualAspect)]
+    pub fn set_equal_aspect(&mut self, equal: bool) {
+        self.chart.equal_aspect = equal;
+    }
+
+    /// Draw on a canvas element; returns the view for hover read-outs.
+    pub fn draw(&self, canvas: web_sys::HtmlCanvasElement) -> Result<ChartViewJs, JsValue> {
+        draw_on_canvas(canvas, |root| self.chart.draw(root))
+    }
+
+    /// The chart as an SVG document.
+    #[wasm_bindgen(js_name = toSvg)]
+    pub fn to_svg(&self, width: u32, height: u32) -> Result<String, JsValue> {
+        self.chart.to_svg(width, height).map_err(throw)
+    }
+}
+
+/// Pixel ↔ data mapping of a drawn chart.
+#[wasm_bindgen(js_name = ChartView)]
+pub struct ChartViewJs {
+    view: plot::ChartView,
+}
+
+#[wasm_bindgen(js_class = ChartView)]
+impl ChartViewJs {
+    /// `[x, y]` in data units under the canvas pixel (px, py), or undefined outside the plot.
+    #[wasm_bindgen(js_name = toData)]
+    pub fn to_data(&self, px: f64, py: f64) -> Option<Box<[f64]>> {
+        self.view
+            .to_data(px, py)
+            .map(|(x, y)| vec![x, y].into_boxed_slice())
+    }
+
+    /// `[left, top, width, height]` of the plot area in canvas pixels.
+    #[wasm_bindgen(js_name = plotArea)]
+    pub fn plot_area(&self) -> Box<[f64]> {
+        let v = &self.view;
+        vec![
+            v.plot_left_px,
+            v.plot_top_px,
+            v.plot_width_px,
+            v.plot_height_px,
+        ]
+        .into_boxed_slice()
+    }
+
+    /// `[x_min, x_max, y_min, y_max]` of the axes.
+    #[wasm_bindgen(js_name = dataRange)]
+    pub fn data_range(&self) -> Box<[f64]> {
+        let v = &self.view;
+        vec![v.x_min, v.x_max, v.y_min, v.y_max].into_boxed_slice()
+    }
+}

@@ -1,0 +1,84 @@
+//! The browser binding: the only code that knows about JavaScript. `solver.rs` binds a case's
+//! run (used in the Web Worker), `study.rs` the studies' plans and judgements, `charts.rs` the
+//! charts (main thread only: plotters measures text through `window()`).
+//!
+//! Every export that fails throws one shape, made here from the crate's [`Error`]:
+//! `{kind: "invalid"|"diverged"|"internal", message, fields: [{field, message, value?, limit?,
+//! unit?}], td_m?}`.
+
+mod charts;
+mod solver;
+mod study;
+
+use crate::case::{self, Case};
+use crate::Error;
+use js_sys::{Float64Array, Reflect};
+use serde::de::DeserializeOwned;
+use wasm_bindgen::prelude::*;
+
+/// Report panics to the console, so a page never goes silent (the worker turns the trap that
+/// follows into a "crash" message).
+#[wasm_bindgen(start)]
+pub fn start() {
+    std::panic::set_hook(Box::new(|info| {
+        web_sys::console::error_1(&JsValue::from_str(&format!("SlideLab panicked: {info}")));
+    }));
+}
+
+/// Exists only to test the page's failure path: panics, so the wasm instance traps with a real
+/// `RuntimeError: unreachable` (the worker calls it when a test asks for `?fault=panic`).
+/// Nothing reachable from a valid case calls it.
+#[wasm_bindgen(js_name = debugPanic)]
+pub fn debug_panic() {
+    panic!("debugPanic: a deliberate panic to test the failure path");
+}
+
+/// A serde value as a plain JavaScript object (maps as objects, no `Map`s).
+fn to_js<T: serde::Serialize>(value: &T) -> JsValue {
+    let ser = serde_wasm_bindgen::Serializer::json_compatible();
+    value.serialize(&ser).unwrap_or(JsValue::NULL)
+}
+
+/// The one conversion of an error into what JavaScript receives.
+fn throw(e: impl Into<Error>) -> JsValue {
+    to_js(&e.into().report())
+}
+
+/// Decode a case object coming from JavaScript (older schema versions are migrated); its
+/// problems are field errors, since a case comes from the user (a file, a link, the editor).
+fn case_from_js(value: JsValue) -> Result<Case, JsValue> {
+    let json: serde_json::Value = serde_wasm_bindgen::from_value(value)
+        .map_err(|e| throw(Error::field("", format!("not a case object: {e}"))))?;
+    case::from_value(json).map_err(throw)
+}
+
+/// Decode an object the page built (a digest, a summary, a search result); failing that is a
+/// bug of the page's, not the user's.
+fn decode<T: DeserializeOwned>(value: JsValue, what: &str) -> Result<T, JsValue> {
+    serde_wasm_bindgen::from_value(value)
+        .map_err(|e| throw(Error::internal(format!("not {what}: {e}"))))
+}
+
+/// Decode a settings or study object of the user's: its problems name the field `what`.
+fn decode_input<T: DeserializeOwned>(value: JsValue, what: &str) -> Result<T, JsValue> {
+    serde_wasm_bindgen::from_value(value)
+        .map_err(|e| throw(Error::field(what, format!("not a {what}: {e}"))))
+}
+
+/// A Float64Array (or array of numbers) property of a result object.
+fn f64_field(obj: &JsValue, key: &str) -> Result<Vec<f64>, JsValue> {
+    let v = Reflect::get(obj, &JsValue::from_str(key))?;
+    if v.is_undefined() {
+        return Err(throw(Error::internal(format!(
+            "the run result has no {key}"
+        ))));
+    }
+    Ok(Float64Array::new(&v).to_vec())
+}
+
+/// A number property of an object (NaN when missing).
+fn f64_prop(obj: &JsValue, key: &str) -> Result<f64, JsValue> {
+    Ok(Reflect::get(obj, &JsValue::from_str(key))?
+        .as_f64()
+        .unwrap_or(f64::NAN))
+}

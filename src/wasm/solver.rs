@@ -1,0 +1,297 @@
+//! The solver's bindings (used in the Web Worker and for the editor): presets, validation,
+//! a run in chunks, the summary of a run and its twin, the grid check, the well's profile, and
+//! the CSV text of a run pair.
+
+use super::{case_from_js, decode, f64_field, f64_prop, throw, to_js};
+use crate::case;
+use crate::dynamics::{ProbeSeries, RunDigest, RunOutput, Simulation, Snapshot};
+use crate::study::Summary;
+use crate::Error;
+use js_sys::{Array, Float64Array, Object, Reflect};
+use wasm_bindgen::prelude::*;
+
+/// Survey stations from CSV text as `[{md_m, inclination_deg, azimuth_deg}]`; throws an
+/// "invalid" error whose fields name each bad row and column.
+#[wasm_bindgen(js_name = parseSurveyCsv)]
+pub fn parse_survey_csv(text: &str) -> Result<JsValue, JsValue> {
+    case::parse_survey_csv(text)
+        .map(|s| to_js(&s))
+        .map_err(throw)
+}
+
+/// A preset case by name ("paper", "no_oscillators", "one_tool_near_bit", "long_lateral").
+#[wasm_bindgen(js_name = presetCase)]
+pub fn preset_case(name: &str) -> Result<JsValue, JsValue> {
+    case::preset(name)
+        .map(|c| to_js(&c))
+        .ok_or_else(|| throw(Error::field("preset", format!("no preset named {name}"))))
+}
+
+/// The presets as `[[id, label], …]`.
+#[wasm_bindgen(js_name = presetList)]
+pub fn preset_list() -> JsValue {
+    to_js(&case::preset_names())
+}
+
+/// Every problem of a case as `[{field, message, value?, limit?, unit?}]` (returned, not
+/// thrown); empty when the case will run in the page.
+#[wasm_bindgen(js_name = validateCase)]
+pub fn validate_case(value: JsValue) -> JsValue {
+    let errors = match case_from_js(value) {
+        Ok(c) => crate::validate_with_limits(&c, &crate::PAGE_LIMITS),
+        Err(thrown) => return Reflect::get(&thrown, &"fields".into()).unwrap_or(thrown),
+    };
+    to_js(&errors)
+}
+
+/// The case decoded (older schema versions migrated, defaults filled in) and written back in the
+/// current schema, for the editor to show; throws an "invalid" error when the object is not a
+/// case at all (missing or unknown fields, wrong types).
+#[wasm_bindgen(js_name = normalizeCase)]
+pub fn normalize_case(value: JsValue) -> Result<JsValue, JsValue> {
+    case_from_js(value).map(|c| to_js(&c))
+}
+
+/// The case with every oscillator's amplitude set to zero: the twin each run is compared with.
+#[wasm_bindgen(js_name = twinCase)]
+pub fn twin_case(value: JsValue) -> Result<JsValue, JsValue> {
+    Ok(to_js(&case_from_js(value)?.without_oscillators()))
+}
+
+/// A run of one case. Drive it with `advance` until it returns true, then take `result()`.
+#[wasm_bindgen]
+pub struct Run {
+    sim: Option<Simulation>,
+    output: Option<RunOutput>,
+}
+
+#[wasm_bindgen]
+impl Run {
+    /// Set up a run; throws an "invalid" error naming every problem if the case will not run.
+    #[wasm_bindgen(constructor)]
+    pub fn new(value: JsValue) -> Result<Run, JsValue> {
+        let c = case_from_js(value)?;
+        let errors = crate::validate_with_limits(&c, &crate::PAGE_LIMITS);
+        if !errors.is_empty() {
+            return Err(throw(errors));
+        }
+        Ok(Run {
+            sim: Some(Simulation::new(&c)),
+            output: None,
+        })
+    }
+
+    /// Total number of time steps of the run.
+    #[wasm_bindgen(js_name = totalSteps)]
+    pub fn total_steps(&self) -> f64 {
+        self.sim.as_ref().map_or(0.0, |s| s.total_steps() as f64)
+    }
+
+    /// Steps done so far.
+    #[wasm_bindgen(js_name = stepsDone)]
+    pub fn steps_done(&self) -> f64 {
+        self.sim.as_ref().map_or(0.0, |s| s.steps_done() as f64)
+    }
+
+    /// Run up to `steps` more steps; true when the run is complete. Throws a "diverged" error if
+    /// the solution became non-finite.
+    pub fn advance(&mut self, steps: u32) -> Result<bool, JsValue> {
+        let Some(sim) = self.sim.as_mut() else {
+            return Ok(true);
+        };
+        if !sim.advance(steps as u64) {
+            return Ok(false);
+        }
+        let sim = self.sim.take().expect("present");
+        let out = sim.finish().map_err(throw)?;
+        self.output = Some(out);
+        Ok(true)
+    }
+
+    /// The results of a completed run: `{digest, md_m, time_s, hook_load_n, …}` with every
+    /// series as a fresh Float64Array (transferable), probes and snapshots as arrays of such
+    /// objects. `axial_force_mean_n` is the window mean along the string (for the buckling chart).
+    pub fn result(&self) -> Result<JsValue, JsValue> {
+        let out = self
+            .output
+            .as_ref()
+            .ok_or_else(|| throw(Error::internal("the run has not finished")))?;
+        let o = Object::new();
+        let set = |obj: &Object, k: &str, v: &JsValue| {
+            Reflect::set(obj, &JsValue::from_str(k), v).map(|_| ())
+        };
+        let arr = |v: &[f64]| -> JsValue { Float64Array::from(v).into() };
+        set(&o, "digest", &to_js(&out.digest))?;
+        set(&o, "time_s", &arr(&out.time_s))?;
+        set(&o, "hook_load_n", &arr(&out.hook_load_n))?;
+        set(&o, "wob_n", &arr(&out.wob_n))?;
+        set(&o, "md_m", &arr(&out.md_m))?;
+        set(
+            &o,
+            "mean_friction_n_per_m",
+            &arr(&out.mean_friction_n_per_m),
+        )?;
+        set(&o, "mean_contact_n_per_m", &arr(&out.mean_contact_n_per_m))?;
+        set(
+            &o,
+            "avg_friction_coefficient",
+            &arr(&out.avg_friction_coefficient),
+        )?;
+        set(&o, "axial_force_min_n", &arr(&out.axial_force_min_n))?;
+        set(&o, "axial_force_max_n", &arr(&out.axial_force_max_n))?;
+        set(&o, "axial_force_mean_n", &arr(&out.axial_force_mean_n))?;
+        set(
+            &o,
+            "axial_force_cycle_amplitude_n",
+            &arr(&out.axial_force_cycle_amplitude_n),
+        )?;
+        set(&o, "static_axial_force_n", &arr(&out.static_axial_force_n))?;
+        set(
+            &o,
+            "static_contact_n_per_m",
+            &arr(&out.static_contact_n_per_m),
+        )?;
+        let probes = Array::new();
+        for p in &out.probes {
+            let po = Object::new();
+            set(&po, "md_m", &JsValue::from_f64(p.md_m))?;
+            set(&po, "displacement_m", &arr(&p.displacement_m))?;
+            set(&po, "velocity_m_s", &arr(&p.velocity_m_s))?;
+            set(&po, "friction_coefficient", &arr(&p.friction_coefficient))?;
+            set(&po, "axial_force_n", &arr(&p.axial_force_n))?;
+            probes.push(&po);
+        }
+        set(&o, "probes", &probes)?;
+        let snaps = Array::new();
+        for s in &out.snapshots {
+            let so = Object::new();
+            set(&so, "time_s", &JsValue::from_f64(s.time_s))?;
+            set(&so, "axial_force_n", &arr(&s.axial_force_n))?;
+            set(&so, "contact_force_n_per_m", &arr(&s.contact_force_n_per_m))?;
+            set(&so, "displacement_m", &arr(&s.displacement_m))?;
+            set(&so, "velocity_m_s", &arr(&s.velocity_m_s))?;
+            set(&so, "friction_coefficient", &arr(&s.friction_coefficient))?;
+            snaps.push(&so);
+        }
+        set(&o, "snapshots", &snaps)?;
+        Ok(o.into())
+    }
+}
+
+/// The summary of a case from the digests of its run and its zero-amplitude twin.
+#[wasm_bindgen]
+pub fn summarise(case_value: JsValue, with: JsValue, without: JsValue) -> Result<JsValue, JsValue> {
+    let c = case_from_js(case_value)?;
+    let with: RunDigest = decode(with, "a run digest")?;
+    let without: RunDigest = decode(without, "a run digest")?;
+    Ok(to_js(&crate::study::summarise(&c, &with, &without)))
+}
+
+/// The case on the grid check's refined grid: Δs and Δt halved (`study::grid_check`).
+#[wasm_bindgen(js_name = refinedCase)]
+pub fn refined_case(case_value: JsValue) -> Result<JsValue, JsValue> {
+    let c = case_from_js(case_value)?;
+    Ok(to_js(&crate::study::grid_check::refined(&c)))
+}
+
+/// Two summaries (from `summarise`) of the same case on its grid and on the refined one, every
+/// number side by side with its relative change: `{rows: [{name, value, refined,
+/// relative_change, flagged, extreme}], flagged, converged, ds_m, refined_ds_m, dt_s,
+/// refined_dt_s}`.
+#[wasm_bindgen(js_name = compareGrids)]
+pub fn compare_grids(summary: JsValue, refined_summary: JsValue) -> Result<JsValue, JsValue> {
+    let summary: Summary = decode(summary, "a summary")?;
+    let refined: Summary = decode(refined_summary, "a summary")?;
+    Ok(to_js(&crate::study::grid_check::compare(
+        &summary, &refined,
+    )))
+}
+
+/// Trajectory for the vertical-section chart: `{md_m, departure_m, tvd_m}` every `step_m`.
+#[wasm_bindgen(js_name = wellProfile)]
+pub fn well_profile(case_value: JsValue, step_m: f64) -> Result<JsValue, JsValue> {
+    let c = case_from_js(case_value)?;
+    let path = crate::well::WellPath::from_well(&c.well);
+    let step = if step_m > 0.0 { step_m } else { 10.0 };
+    let n = ((c.well.td_md_m / step).ceil() as usize).clamp(1, 100_000);
+    let (mut md, mut dep, mut tvd) = (Vec::new(), Vec::new(), Vec::new());
+    for k in 0..=n {
+        let s = (k as f64 * step).min(c.well.td_md_m);
+        let (d, z) = path.vertical_section(s);
+        md.push(s);
+        dep.push(d);
+        tvd.push(z);
+    }
+    let o = Object::new();
+    Reflect::set(&o, &"md_m".into(), &Float64Array::from(&md[..]))?;
+    Reflect::set(&o, &"departure_m".into(), &Float64Array::from(&dep[..]))?;
+    Reflect::set(&o, &"tvd_m".into(), &Float64Array::from(&tvd[..]))?;
+    Ok(o.into())
+}
+
+/// A run's result object (as `Run.result()` gives it) back as a run output, for the CSV text.
+fn run_output_from_js(result: &JsValue) -> Result<RunOutput, JsValue> {
+    let list = |key: &str| -> Result<Vec<JsValue>, JsValue> {
+        let v = Reflect::get(result, &JsValue::from_str(key))?;
+        Ok(Array::from(&v).to_vec())
+    };
+    let probes = list("probes")?
+        .iter()
+        .map(|p| {
+            Ok(ProbeSeries {
+                md_m: f64_prop(p, "md_m")?,
+                displacement_m: f64_field(p, "displacement_m")?,
+                velocity_m_s: f64_field(p, "velocity_m_s")?,
+                friction_coefficient: f64_field(p, "friction_coefficient")?,
+                axial_force_n: f64_field(p, "axial_force_n")?,
+            })
+        })
+        .collect::<Result<_, JsValue>>()?;
+    let snapshots = list("snapshots")?
+        .iter()
+        .map(|s| {
+            Ok(Snapshot {
+                time_s: f64_prop(s, "time_s")?,
+                axial_force_n: f64_field(s, "axial_force_n")?,
+                contact_force_n_per_m: f64_field(s, "contact_force_n_per_m")?,
+                displacement_m: f64_field(s, "displacement_m")?,
+                velocity_m_s: f64_field(s, "velocity_m_s")?,
+                friction_coefficient: f64_field(s, "friction_coefficient")?,
+            })
+        })
+        .collect::<Result<_, JsValue>>()?;
+    Ok(RunOutput {
+        digest: RunDigest::default(),
+        time_s: f64_field(result, "time_s")?,
+        hook_load_n: f64_field(result, "hook_load_n")?,
+        wob_n: f64_field(result, "wob_n")?,
+        probes,
+        snapshots,
+        md_m: f64_field(result, "md_m")?,
+        mean_friction_n_per_m: f64_field(result, "mean_friction_n_per_m")?,
+        mean_contact_n_per_m: f64_field(result, "mean_contact_n_per_m")?,
+        avg_friction_coefficient: f64_field(result, "avg_friction_coefficient")?,
+        axial_force_mean_n: f64_field(result, "axial_force_mean_n")?,
+        axial_force_min_n: f64_field(result, "axial_force_min_n")?,
+        axial_force_max_n: f64_field(result, "axial_force_max_n")?,
+        axial_force_cycle_amplitude_n: f64_field(result, "axial_force_cycle_amplitude_n")?,
+        static_axial_force_n: f64_field(result, "static_axial_force_n")?,
+        static_contact_n_per_m: f64_field(result, "static_contact_n_per_m")?,
+    })
+}
+
+/// The time series of a run and its twin as CSV text, in the command line's layout
+/// (`export::time_series_csv`).
+#[wasm_bindgen(js_name = timeSeriesCsv)]
+pub fn time_series_csv(with: JsValue, without: JsValue) -> Result<String, JsValue> {
+    let (a, b) = (run_output_from_js(&with)?, run_output_from_js(&without)?);
+    Ok(crate::export::time_series_csv(&a, &b))
+}
+
+/// The results along the string of a run and its twin as CSV text
+/// (`export::along_string_csv`).
+#[wasm_bindgen(js_name = alongStringCsv)]
+pub fn along_string_csv(with: JsValue, without: JsValue) -> Result<String, JsValue> {
+    let (a, b) = (run_output_from_js(&with)?, run_output_from_js(&without)?);
+    Ok(crate::export::along_string_csv(&a, &b))
+}
