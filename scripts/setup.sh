@@ -9,8 +9,8 @@
 #                                              Debian as root the packages rustc-web cargo-web
 #                                              rust-web-src lld-22
 #   3. wasm-bindgen-cli, exactly the version pinned in Cargo.toml  - `cargo install`
-#   4. wasm-pack                              - `cargo install`
-#   5. the Node packages of package.json     - `npm install` (playwright-core only)
+#   4. rustfmt and clippy (for npm test)     - `rustup component add`
+#   5. the Node packages of package.json     - `npm install` (playwright-core, Biome)
 #   6. a Chromium for the browser tests       - $SLIDELAB_CHROME, /usr/bin/chromium, or apt-get
 #
 # The choices are written to target/slidelab-setup.env for scripts/build.sh and the tests.
@@ -143,13 +143,19 @@ else
             "Make sure ~/.cargo/bin comes first on PATH."
 fi
 
-# ---------------------------------------------------------------- 4. wasm-pack
-if command -v wasm-pack >/dev/null 2>&1; then
-    say "wasm-pack: present ($(wasm-pack --version 2>/dev/null || echo '?'))"
-else
-    say "installing wasm-pack with cargo install (packaging tool for Rust WebAssembly; takes about 4 minutes)"
-    cargo install wasm-pack || fail "cargo install wasm-pack failed (see the messages above)."
-fi
+# ---------------------------------------------------------------- 4. rustfmt and clippy
+# npm test checks the formatting and the lints of the Rust code before it runs the tests.
+for tool in fmt clippy; do
+    if cargo "$tool" --version >/dev/null 2>&1; then
+        say "cargo $tool: present"
+    elif command -v rustup >/dev/null 2>&1; then
+        component=$([ "$tool" = fmt ] && echo rustfmt || echo clippy)
+        say "installing $component with rustup (npm test checks the Rust code's formatting and lints)"
+        rustup component add "$component" || fail "rustup component add $component failed (see the messages above)."
+    else
+        fail "cargo $tool is missing and there is no rustup to install it: install Rust's $tool for your cargo."
+    fi
+done
 
 # ---------------------------------------------------------------- 5. Node packages
 command -v node >/dev/null 2>&1 || fail "Node.js is not installed (version 18 or later is needed)."
@@ -157,7 +163,7 @@ NODE_MAJOR=$(node -p 'process.versions.node.split(".")[0]')
 [ "$NODE_MAJOR" -ge 18 ] || fail "Node.js $(node --version) is too old; version 18 or later is needed."
 if [ ! -d node_modules ] || [ package.json -nt node_modules/.package-lock.json ] ||
     { [ -f package-lock.json ] && [ package-lock.json -nt node_modules/.package-lock.json ]; }; then
-    say "installing the Node packages of package.json with npm (playwright-core, which drives Chromium in the tests)"
+    say "installing the Node packages of package.json with npm (playwright-core, which drives Chromium in the tests; Biome, which checks the JavaScript)"
     npm install --no-audit --no-fund --loglevel=error || fail "npm install failed (see the messages above)."
     touch node_modules/.package-lock.json
 else

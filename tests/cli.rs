@@ -17,7 +17,7 @@ fn preset_then_run_from_stdin_prints_the_summary() {
     let dir = std::env::temp_dir().join(format!("slidelab-cli-{}", std::process::id()));
     let out = run_with_stdin(
         &["run", "-", "--out", dir.to_str().unwrap()],
-        &case.to_string(),
+        case.to_string(),
     );
     assert!(out.status.success());
     let s: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
@@ -57,7 +57,7 @@ fn an_invalid_case_exits_2_with_its_problems_on_stderr() {
     let mut case: serde_json::Value = serde_json::from_slice(&preset.stdout).unwrap();
     case["string"][0]["length_m"] = serde_json::json!(-10.0);
     case["string"][0]["inner_diameter_m"] = serde_json::json!(0.5);
-    let out = run_with_stdin(&["run", "-"], &case.to_string());
+    let out = run_with_stdin(&["run", "-"], case.to_string());
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("string[0].inner_diameter_m"), "{err}");
@@ -98,7 +98,7 @@ fn short_paper_case() -> serde_json::Value {
 #[test]
 fn limit_sweep_and_optimize_print_their_json() {
     let case = short_paper_case();
-    let out = run_with_stdin(&["limit", "-", "--tolerance-m", "50"], &case.to_string());
+    let out = run_with_stdin(&["limit", "-", "--tolerance-m", "50"], case.to_string());
     assert!(
         out.status.success(),
         "{}",
@@ -113,7 +113,7 @@ fn limit_sweep_and_optimize_print_their_json() {
 
     let study = serde_json::json!({"schema_version": 1, "case": case,
         "parameters": [{"kind": "field", "path": "oscillators[*].amplitude_n", "values": [10000.0, 30000.0]}]});
-    let out = run_with_stdin(&["sweep", "-"], &study.to_string());
+    let out = run_with_stdin(&["sweep", "-"], study.to_string());
     assert!(
         out.status.success(),
         "{}",
@@ -125,7 +125,7 @@ fn limit_sweep_and_optimize_print_their_json() {
     let design = serde_json::json!({"schema_version": 1, "case": case, "pressure_budget_pa": 6e6,
         "pressure_drop_per_tool_pa": 3e6, "endurance_limit_pa": 200e6, "ultimate_strength_pa": 931e6,
         "counts": [1, 2, 3], "spacings_m": [630.0]});
-    let out = run_with_stdin(&["optimize", "-"], &design.to_string());
+    let out = run_with_stdin(&["optimize", "-"], design.to_string());
     assert!(
         out.status.success(),
         "{}",
@@ -137,7 +137,7 @@ fn limit_sweep_and_optimize_print_their_json() {
     // A study with a bad path is refused with exit 2 and the field named.
     let bad = serde_json::json!({"schema_version": 1, "preset": "paper",
         "parameters": [{"kind": "field", "path": "nope.x", "values": [1.0]}]});
-    let out = run_with_stdin(&["sweep", "-"], &bad.to_string());
+    let out = run_with_stdin(&["sweep", "-"], bad.to_string());
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("parameters[0]"));
 }

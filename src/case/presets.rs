@@ -1,4 +1,4 @@
-//! Presets. The paper case lives here and only here (see paper-case.md for each value's source).
+//! Presets. The paper case lives here and only here (see docs/paper-case.md for each value's source).
 
 use super::*;
 
@@ -24,7 +24,7 @@ fn sine_tool(name: &str, md_m: f64) -> Oscillator {
     }
 }
 
-/// The paper's case, completed with the stated assumptions of paper-case.md.
+/// The paper's case, completed with the stated assumptions of docs/paper-case.md.
 pub fn paper_case() -> Case {
     Case {
         schema_version: SCHEMA_VERSION,

@@ -8,7 +8,7 @@ pub trait TransitionLaw: Copy {
     fn mu(self, mu_static: f64, mu_dynamic: f64, speed_m_s: f64) -> f64;
 }
 
-/// μ = μ_d + (μ_s − μ_d)(1 − |v|/v_c)² for |v| < v_c, μ_d above (paper-case.md).
+/// μ = μ_d + (μ_s − μ_d)(1 − |v|/v_c)² for |v| < v_c, μ_d above (docs/paper-case.md).
 #[derive(Clone, Copy, Debug)]
 pub struct Parabolic {
     pub inv_critical_velocity: f64,

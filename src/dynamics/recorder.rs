@@ -381,17 +381,31 @@ impl WindowSums {
     }
 }
 
+/// What a recorder is asked to keep: the grid and steps, the analysis window, every how many
+/// steps to sample, at which nodes and steps, and the mean cycle (with tools).
+pub struct RecorderSetup {
+    pub n_nodes: usize,
+    pub dt_s: f64,
+    pub n_steps: u64,
+    pub window_s: (f64, f64),
+    pub record_every: u64,
+    pub probe_nodes: Vec<usize>,
+    pub snapshot_steps: Vec<u64>,
+    pub cycle: Option<Cycle>,
+}
+
 impl Recorder {
-    pub fn new(
-        n_nodes: usize,
-        dt_s: f64,
-        n_steps: u64,
-        window_s: (f64, f64),
-        record_every: u64,
-        probe_nodes: Vec<usize>,
-        mut snapshot_steps: Vec<u64>,
-        cycle: Option<Cycle>,
-    ) -> Recorder {
+    pub fn new(setup: RecorderSetup) -> Recorder {
+        let RecorderSetup {
+            n_nodes,
+            dt_s,
+            n_steps,
+            window_s,
+            record_every,
+            probe_nodes,
+            mut snapshot_steps,
+            cycle,
+        } = setup;
         snapshot_steps.sort_unstable();
         snapshot_steps.dedup();
         let samples = (n_steps / record_every + 1) as usize;

@@ -76,7 +76,7 @@ pub fn solve(model: &StringModel, wob_n: f64, mu: &[f64], motion: Motion) -> Sta
                 break;
             }
         }
-        if !(above.abs() < RUNAWAY_FORCE_N) && locked_up_at_md_m.is_none() {
+        if (above.is_nan() || above.abs() >= RUNAWAY_FORCE_N) && locked_up_at_md_m.is_none() {
             locked_up_at_md_m = Some(model.md_m[i]);
         }
         normal[i] = nf;

@@ -70,7 +70,7 @@ pub fn onset_load_n(c: f64, w_sin_n_per_m: f64, build_rad_per_m: f64, walk_rad_p
         f * f - c * lateral_load_n_per_m(w_sin_n_per_m, build_rad_per_m, walk_rad_per_m, f)
     };
     let kappa = build_rad_per_m.hypot(walk_rad_per_m);
-    if !(c > 0.0) || (w_sin_n_per_m <= 0.0 && kappa == 0.0) {
+    if c.is_nan() || c <= 0.0 || (w_sin_n_per_m <= 0.0 && kappa == 0.0) {
         return 0.0;
     }
     // g(0) ≤ 0 and g grows like F²: step out geometrically to the first F with g > 0, then

@@ -1,5 +1,5 @@
 //! What users ask of a case: the run with oscillators beside its zero-amplitude twin, and the
-//! summary numbers defined in paper-case.md.
+//! summary numbers defined in docs/paper-case.md.
 
 pub mod design;
 pub mod grid_check;
