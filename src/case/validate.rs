@@ -125,7 +125,7 @@ impl Checker {
 
 /// Check a case's inputs against the schema's rules: every problem found, each named by its
 /// field. The checks that need the grid (the time step's stability and the run's size) belong
-/// to the solver's setup (`crate::validate`), which runs these first.
+/// to the solver's setup (`validate` at the crate's root), which runs these first.
 pub fn validate_fields(case: &Case) -> Vec<FieldError> {
     let mut c = Checker { errors: Vec::new() };
     if case.schema_version != SCHEMA_VERSION {
