@@ -191,3 +191,47 @@ fn the_optimiser_never_returns_a_design_outside_its_limits() {
         }
     }
 }
+
+#[test]
+fn a_sweep_plan_runs_each_distinct_case_once() {
+    // Amplitude 0 is its own twin, and every point shares that twin: 3 points, 3 runs.
+    let plan = sweep::plan(&study(vec![Parameter::Field {
+        path: "oscillators[*].amplitude_n".into(),
+        values: vec![0.0, 10e3, 20e3],
+    }]))
+    .unwrap();
+    assert_eq!(plan.points.len(), 3);
+    assert_eq!(
+        plan.runs.len(),
+        3,
+        "{:?}",
+        plan.points
+            .iter()
+            .map(|p| (p.run, p.twin_run))
+            .collect::<Vec<_>>()
+    );
+    let zero = plan.points[0].run;
+    for p in &plan.points {
+        assert_eq!(p.twin_run, zero);
+        assert_eq!(plan.runs[p.run], p.case);
+        assert_eq!(plan.runs[p.twin_run], p.case.without_oscillators());
+    }
+    assert_eq!(
+        plan.parameters,
+        vec!["oscillators[*].amplitude_n".to_string()]
+    );
+}
+
+#[test]
+fn a_design_plan_runs_the_twin_and_each_design() {
+    let plan = slidelab::study::design::plan(&design(3.0, 1e9)).unwrap();
+    let twin = &plan.runs[plan.twin_run];
+    assert!(twin.oscillators.iter().all(|o| o.amplitude_n == 0.0));
+    assert_eq!(*twin, plan.base.without_oscillators());
+    assert_eq!(plan.runs.len(), plan.designs.len() + 1);
+    for d in &plan.designs {
+        assert_ne!(d.run, plan.twin_run);
+        assert_eq!(plan.runs[d.run], d.design.case);
+        assert_eq!(d.design.case.oscillators.len(), d.design.count);
+    }
+}

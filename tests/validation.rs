@@ -250,3 +250,53 @@ fn tables_of_hook_position_and_wob_keep_the_constant_forms_limits() {
     };
     assert_eq!(validate(&c), vec![]);
 }
+
+#[test]
+fn numeric_problems_carry_the_value_the_limit_and_the_unit() {
+    let mut c = paper_case();
+    c.well.td_md_m = -5.0;
+    c.friction.mu_static = 2.0;
+    let errors = validate(&c);
+    let td = find(&errors, "well.td_md_m");
+    assert_eq!(
+        (td.value, td.limit, td.unit.as_deref()),
+        (Some(-5.0), Some(0.0), Some("m"))
+    );
+    let mu = find(&errors, "friction.mu_static");
+    assert_eq!(
+        (mu.value, mu.limit, mu.unit.as_deref()),
+        (Some(2.0), Some(1.5), Some(""))
+    );
+}
+
+#[test]
+fn every_error_crosses_the_boundary_in_one_shape() {
+    let mut c = paper_case();
+    c.well.td_md_m = -5.0;
+    let invalid = slidelab::Error::from(validate(&c));
+    let v = serde_json::to_value(invalid.report()).unwrap();
+    assert_eq!(v["kind"], "invalid");
+    assert_eq!(v["fields"][0]["field"], "well.td_md_m");
+    assert_eq!(v["fields"][0]["value"], -5.0);
+    assert!(
+        v["message"].as_str().unwrap().contains("well.td_md_m"),
+        "{v}"
+    );
+    assert!(v.get("td_m").is_none());
+
+    // A depth of a limit search keeps its TD, a divergence its kind.
+    let at_depth = slidelab::Error::from(slidelab::study::limit::CheckError::Diverged {
+        td_m: 4210.0,
+        message: "the solution became non-finite".into(),
+    });
+    let v = serde_json::to_value(at_depth.report()).unwrap();
+    assert_eq!(
+        (v["kind"].as_str(), v["td_m"].as_f64()),
+        (Some("diverged"), Some(4210.0))
+    );
+    assert_eq!(v["fields"], serde_json::json!([]));
+    assert!(
+        v["message"].as_str().unwrap().starts_with("at TD 4210.0 m"),
+        "{v}"
+    );
+}
