@@ -6,9 +6,8 @@
 # wasm-bindgen (--target web) to make the JavaScript glue. The route (rustup's wasm32 target or
 # Debian's rustc-web with -Zbuild-std) is the one scripts/setup.sh chose and recorded.
 #
-# wasm-pack is installed by the setup but not used here: with Debian's toolchain it needs
-# `--mode force` and extra flags after the crate path, and it tries to download tools it does
-# not find. Driving cargo and the pinned wasm-bindgen directly works the same on both routes.
+# No packaging tool in between: cargo and the pinned wasm-bindgen work the same on both routes
+# (wasm-pack, with Debian's toolchain, needs `--mode force` and tries to download tools).
 set -euo pipefail
 
 cd "$(dirname "$0")/.."
@@ -37,6 +36,7 @@ debian)
 esac
 
 # The name section only serves debuggers; without it the download is about a fifth smaller.
+# The TypeScript declarations (pkg/slidelab.d.ts) type the page's facade over the exports (www/solver.js).
 echo "build: generating the JavaScript bindings (wasm-bindgen $(wasm-bindgen --version | awk '{print $2}'))"
 rm -rf dist.tmp
 mkdir -p dist.tmp
@@ -44,7 +44,7 @@ cp -R www/. dist.tmp/
 rm -rf dist.tmp/pkg
 # The Model panel shows the model description and verification table of docs/model.md.
 if [ -f docs/model.md ]; then cp docs/model.md dist.tmp/model.md; fi
-wasm-bindgen --target web --no-typescript --remove-name-section --remove-producers-section --out-dir dist.tmp/pkg \
+wasm-bindgen --target web --remove-name-section --remove-producers-section --out-dir dist.tmp/pkg \
     "$TARGET_DIR/wasm32-unknown-unknown/release/slidelab.wasm"
 rm -rf dist
 mv dist.tmp dist
