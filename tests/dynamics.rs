@@ -207,6 +207,63 @@ fn runs_are_bit_for_bit_repeatable() {
     assert_eq!(a.digest, b.digest);
 }
 
+/// Every vector path the CPU has (scalar-width baseline, AVX2, AVX-512) gives the same bits, on
+/// a case with a helix, a survey with walk and window sums, where every branch of the sweep runs.
+#[test]
+fn every_vector_path_gives_the_same_bits() {
+    use slidelab::dynamics::VectorPath;
+    let mut paper = paper_case();
+    paper.numerics.duration_s = 6.0;
+    let mut walking = slidelab::case::preset("long_lateral").unwrap();
+    walking.numerics.duration_s = 4.0;
+    // A survey that turns as it builds: the well walks, so the contact force takes its root.
+    let td = walking.well.td_md_m;
+    let station = |md_m: f64, inclination_deg: f64, azimuth_deg: f64| SurveyStation {
+        md_m,
+        inclination_deg,
+        azimuth_deg,
+    };
+    walking.well.trajectory = Trajectory::Survey {
+        stations: vec![
+            station(0.0, 0.0, 0.0),
+            station(0.2 * td, 0.0, 0.0),
+            station(0.45 * td, 70.0, 20.0),
+            station(0.7 * td, 90.0, 45.0),
+            station(td, 90.0, 60.0),
+        ],
+    };
+    for case in [paper, walking] {
+        let mut results = Vec::new();
+        for path in VectorPath::ALL {
+            let mut sim = Simulation::new(&case);
+            if !sim.use_vector_path(path) {
+                eprintln!("{} not on this CPU", path.name());
+                continue;
+            }
+            let out = sim.run().unwrap();
+            results.push((path, out.hook_load_n, out.mean_friction_n_per_m, out.digest));
+        }
+        let (first, rest) = results.split_first().unwrap();
+        for r in rest {
+            assert_eq!(
+                r.1,
+                first.1,
+                "hook load: {} vs {}",
+                r.0.name(),
+                first.0.name()
+            );
+            assert_eq!(
+                r.2,
+                first.2,
+                "friction: {} vs {}",
+                r.0.name(),
+                first.0.name()
+            );
+            assert_eq!(r.3, first.3, "digest: {} vs {}", r.0.name(), first.0.name());
+        }
+    }
+}
+
 #[test]
 fn halving_the_grid_changes_the_mean_hook_load_by_less_than_2_percent() {
     let coarse = run_case(&paper_case()).unwrap();

@@ -25,22 +25,25 @@ impl Simulation {
             self.recorder.split_window(self.displacement_m[bit]);
         }
 
-        // Segment forces from u^j.
-        {
+        // The sweep computes each segment's force from u^j where it needs it; the recorder
+        // wants them all, on the steps it samples.
+        let recording = self.recorder.wants(self.step);
+        let k = &m.segment_stiffness_n_per_m[..n - 1];
+        if recording {
             let u = &self.displacement_m[..n];
-            let k = &m.segment_stiffness_n_per_m[..n - 1];
             let seg = &mut self.segment_force_n[..n - 1];
             for s in 0..n - 1 {
                 seg[s] = k[s] * (u[s + 1] - u[s]);
             }
         }
+        let top_segment_n = k[0] * (self.displacement_m[1] - self.displacement_m[0]);
 
         // Hook boundary (Eq. 12): node 0 follows the hook; its reaction is the hook load.
         let u0_next = self.hook.position_m(t + dt);
         let v0_next = (u0_next - self.displacement_m[0]) / dt;
         let hook_load_n = {
             let v0 = self.velocity_m_s[0];
-            let tn = self.segment_force_n[0];
+            let tn = top_segment_n;
             let normal = m.normal_force_n(0, tn);
             let mu = law.mu(m.mu_static[0], m.mu_dynamic[0], v0.abs());
             let fs = mu * normal;
@@ -58,13 +61,12 @@ impl Simulation {
                 w.friction_work_j[0] += f * v0 * dt;
             }
             let accel = (v0_next - v0) / dt;
-            self.segment_force_n[0] + self.coefficients.steady_force_n[0]
+            top_segment_n + self.coefficients.steady_force_n[0]
                 - f
                 - m.viscous_n_s_per_m[0] * v0_next
                 - m.mass_kg[0] * accel
         };
 
-        let recording = self.recorder.wants(self.step);
         if recording {
             self.recorder.record(
                 self.step,
@@ -86,22 +88,23 @@ impl Simulation {
             a.velocity_before.extend_from_slice(&self.velocity_m_s);
         }
 
-        // Interior nodes, then the bit: Iwan friction (Eq. 7) and the velocity/position update.
+        // Interior nodes, then the bit: Iwan friction (Eq. 7) and the velocity/position update,
+        // from u^j into the second displacement buffer (so every node reads u^j of its
+        // neighbours however the loop is cut into vectors).
         {
             let c = &self.coefficients;
-            let seg = &self.segment_force_n[..n - 1];
-            let below_bit = [-wob];
-            let interior = 1..bit;
-            let sweeps: [(std::ops::Range<usize>, &[f64], &[f64]); 2] = [
-                (interior.clone(), &seg[..bit - 1], &seg[1..bit]),
-                (bit..n, &seg[bit - 1..bit], &below_bit[..]),
-            ];
-            for (range, above, below) in sweeps {
+            let u = &self.displacement_m[..n];
+            let w = &mut self.recorder.window;
+            for (range, below_bit_n) in [(1..bit, None), (bit..n, Some(-wob))] {
                 let r = range.clone();
-                let w = &mut self.recorder.window;
+                let (a, b) = (r.start, r.end);
                 let slices = Sweep {
-                    above,
-                    below,
+                    u_above: &u[a - 1..b - 1],
+                    u_here: &u[r.clone()],
+                    u_below: &u[(a + 1).min(n)..(b + 1).min(n)],
+                    k_above: &k[a - 1..b - 1],
+                    k_below: &k[a.min(n - 1)..b.min(n - 1)],
+                    below_bit_n,
                     lateral_weight_n: &m.lateral_weight_n[r.clone()],
                     build: &m.build_factor[r.clone()],
                     walk: &m.walk_factor[r.clone()],
@@ -115,7 +118,7 @@ impl Simulation {
                     helix_coefficient: &c.helix_coefficient[r.clone()],
                     spring_normal_cap_n: &c.spring_normal_cap_n[r.clone()],
                     dt,
-                    u: &mut self.displacement_m[r.clone()],
+                    u_next: &mut self.displacement_next_m[r.clone()],
                     v: &mut self.velocity_m_s[r.clone()],
                     friction: &mut self.friction_n[r.clone()],
                     friction_sum: &mut w.friction_sum_n[r.clone()],
@@ -125,15 +128,10 @@ impl Simulation {
                     axial_max: &mut w.axial_max_n[r.clone()],
                     friction_work: &mut w.friction_work_j[r],
                 };
-                sweep_dispatch::<L, ACCUMULATE>(
-                    law,
-                    self.planar,
-                    self.helix,
-                    self.wide_simd,
-                    slices,
-                );
+                sweep_dispatch::<L, ACCUMULATE>(law, self.planar, self.helix, self.simd, slices);
             }
         }
+        std::mem::swap(&mut self.displacement_m, &mut self.displacement_next_m);
 
         // Oscillators (Eq. 13): a point force at the tool's node. The update is linear in the
         // force, so adding its share after the sweep equals including it in the sweep.
@@ -228,10 +226,17 @@ impl NodeCoefficients {
     }
 }
 
-/// The slices one sweep over a run of nodes works on, all of the same length.
+/// The slices one sweep over a run of nodes works on, all of the same length: the node's own
+/// u^j and its neighbours' (above, below), the stiffness of the segments above and below it,
+/// and the per-node constants. For the bit's sweep `below_bit_n` is the force below it (−WOB)
+/// and the slices below are empty.
 struct Sweep<'a> {
-    above: &'a [f64],
-    below: &'a [f64],
+    u_above: &'a [f64],
+    u_here: &'a [f64],
+    u_below: &'a [f64],
+    k_above: &'a [f64],
+    k_below: &'a [f64],
+    below_bit_n: Option<f64>,
     lateral_weight_n: &'a [f64],
     build: &'a [f64],
     walk: &'a [f64],
@@ -245,7 +250,7 @@ struct Sweep<'a> {
     helix_coefficient: &'a [f64],
     spring_normal_cap_n: &'a [f64],
     dt: f64,
-    u: &'a mut [f64],
+    u_next: &'a mut [f64],
     v: &'a mut [f64],
     friction: &'a mut [f64],
     friction_sum: &'a mut [f64],
@@ -256,14 +261,93 @@ struct Sweep<'a> {
     friction_work: &'a mut [f64],
 }
 
-pub(super) fn wide_simd_available() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx2")
+impl<'a> Sweep<'a> {
+    /// Every per-node slice cut to `len`, so that the loop's index checks fold away.
+    #[inline(always)]
+    fn trimmed(self, len: usize) -> Sweep<'a> {
+        Sweep {
+            u_above: &self.u_above[..len],
+            u_here: &self.u_here[..len],
+            u_below: &self.u_below[..len],
+            k_above: &self.k_above[..len],
+            k_below: &self.k_below[..len],
+            below_bit_n: self.below_bit_n,
+            lateral_weight_n: &self.lateral_weight_n[..len],
+            build: &self.build[..len],
+            walk: &self.walk[..len],
+            mu_static: &self.mu_static[..len],
+            mu_dynamic: &self.mu_dynamic[..len],
+            spring_per_normal: &self.spring_per_normal[..len],
+            keep: &self.keep[..len],
+            gain: &self.gain[..len],
+            steady_force_n: &self.steady_force_n[..len],
+            helical_n: &self.helical_n[..len],
+            helix_coefficient: &self.helix_coefficient[..len],
+            spring_normal_cap_n: &self.spring_normal_cap_n[..len],
+            dt: self.dt,
+            u_next: &mut self.u_next[..len],
+            v: &mut self.v[..len],
+            friction: &mut self.friction[..len],
+            friction_sum: &mut self.friction_sum[..len],
+            normal_sum: &mut self.normal_sum[..len],
+            axial_sum: &mut self.axial_sum[..len],
+            axial_min: &mut self.axial_min[..len],
+            axial_max: &mut self.axial_max[..len],
+            friction_work: &mut self.friction_work[..len],
+        }
     }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
+}
+
+/// The widest vectors the CPU running the solver has, chosen once per run. Every path does the
+/// same operations in the same order on each node, so all give the same bits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VectorPath {
+    /// Whatever the compile target has (SSE2's two lanes on x86-64, SIMD128 in the page).
+    Baseline,
+    /// AVX2: four f64 lanes.
+    Avx2,
+    /// AVX-512: eight f64 lanes.
+    Avx512,
+}
+
+impl VectorPath {
+    /// The widest path this CPU runs.
+    pub fn detect() -> VectorPath {
+        let mut widest = VectorPath::Baseline;
+        for path in VectorPath::ALL {
+            if path.available() {
+                widest = path;
+            }
+        }
+        widest
+    }
+
+    /// Every path, narrowest first.
+    pub const ALL: [VectorPath; 3] = [VectorPath::Baseline, VectorPath::Avx2, VectorPath::Avx512];
+
+    /// Whether this CPU can run the path.
+    pub fn available(self) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        {
+            match self {
+                VectorPath::Baseline => true,
+                VectorPath::Avx2 => std::arch::is_x86_feature_detected!("avx2"),
+                VectorPath::Avx512 => std::arch::is_x86_feature_detected!("avx512f"),
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            self == VectorPath::Baseline
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            VectorPath::Baseline if cfg!(target_arch = "wasm32") => "simd128 (f64x2)",
+            VectorPath::Baseline => "baseline (SSE2, f64x2)",
+            VectorPath::Avx2 => "AVX2 (f64x4)",
+            VectorPath::Avx512 => "AVX-512 (f64x8)",
+        }
     }
 }
 
@@ -272,34 +356,47 @@ fn sweep_dispatch<L: TransitionLaw, const ACCUMULATE: bool>(
     law: L,
     planar: bool,
     helix: bool,
-    wide: bool,
+    path: VectorPath,
     s: Sweep,
 ) {
-    #[cfg(target_arch = "x86_64")]
-    if wide {
-        // SAFETY: AVX2 support was checked at run time (`wide_simd_available`).
-        unsafe {
+    macro_rules! by_shape {
+        ($f:ident) => {
             match (planar, helix) {
-                (true, false) => sweep_avx2::<L, ACCUMULATE, true, false>(law, s),
-                (false, false) => sweep_avx2::<L, ACCUMULATE, false, false>(law, s),
-                (true, true) => sweep_avx2::<L, ACCUMULATE, true, true>(law, s),
-                (false, true) => sweep_avx2::<L, ACCUMULATE, false, true>(law, s),
+                (true, false) => $f::<L, ACCUMULATE, true, false>(law, s),
+                (false, false) => $f::<L, ACCUMULATE, false, false>(law, s),
+                (true, true) => $f::<L, ACCUMULATE, true, true>(law, s),
+                (false, true) => $f::<L, ACCUMULATE, false, true>(law, s),
             }
-        }
-        return;
+        };
     }
-    let _ = wide;
-    match (planar, helix) {
-        (true, false) => sweep::<L, ACCUMULATE, true, false>(law, s),
-        (false, false) => sweep::<L, ACCUMULATE, false, false>(law, s),
-        (true, true) => sweep::<L, ACCUMULATE, true, true>(law, s),
-        (false, true) => sweep::<L, ACCUMULATE, false, true>(law, s),
+    #[cfg(target_arch = "x86_64")]
+    match path {
+        // SAFETY: the CPU's support was checked at run time (`VectorPath::detect`).
+        VectorPath::Avx512 => return unsafe { by_shape!(sweep_avx512) },
+        VectorPath::Avx2 => return unsafe { by_shape!(sweep_avx2) },
+        VectorPath::Baseline => {}
     }
+    let _ = path;
+    by_shape!(sweep)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 unsafe fn sweep_avx2<
+    L: TransitionLaw,
+    const ACCUMULATE: bool,
+    const PLANAR: bool,
+    const HELIX: bool,
+>(
+    law: L,
+    s: Sweep,
+) {
+    sweep::<L, ACCUMULATE, PLANAR, HELIX>(law, s)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn sweep_avx512<
     L: TransitionLaw,
     const ACCUMULATE: bool,
     const PLANAR: bool,
@@ -348,68 +445,98 @@ fn contact_force<const PLANAR: bool, const HELIX: bool>(
     }
 }
 
-/// The inner loop: contact force from the node's axial force, μ(v), the Iwan element clipped
-/// to ±μN, then the leapfrog update. Branch-free so that it vectorises; no floating-point
-/// contraction, so every instruction set gives the same bits.
+/// The nodes of one sweep: the interior nodes in a loop that vectorises, or the bit alone.
 #[inline(always)]
 fn sweep<L: TransitionLaw, const ACCUMULATE: bool, const PLANAR: bool, const HELIX: bool>(
     law: L,
     s: Sweep,
 ) {
-    let len = s.u.len();
-    let (above, below) = (&s.above[..len], &s.below[..len]);
-    let (lat, build, walk) = (&s.lateral_weight_n[..len], &s.build[..len], &s.walk[..len]);
-    let (mu_s, mu_d) = (&s.mu_static[..len], &s.mu_dynamic[..len]);
-    let (kpn, keep, gain) = (&s.spring_per_normal[..len], &s.keep[..len], &s.gain[..len]);
-    let steady = &s.steady_force_n[..len];
-    let (helical, helix_c, cap) = (
-        &s.helical_n[..len],
-        &s.helix_coefficient[..len],
-        &s.spring_normal_cap_n[..len],
-    );
-    let (v, fr) = (&mut s.v[..len], &mut s.friction[..len]);
-    let (fsum, nsum) = (&mut s.friction_sum[..len], &mut s.normal_sum[..len]);
-    let asum = &mut s.axial_sum[..len];
-    let (amin, amax, work) = (
-        &mut s.axial_min[..len],
-        &mut s.axial_max[..len],
-        &mut s.friction_work[..len],
-    );
-    let u = s.u;
-    let dt = s.dt;
-    for i in 0..len {
-        let tn = 0.5 * (above[i] + below[i]);
-        let normal =
-            contact_force::<PLANAR, HELIX>(lat[i], build[i], walk[i], helical[i], helix_c[i], tn);
-        let vi = v[i];
-        let fs = law.mu(mu_s[i], mu_d[i], vi.abs()) * normal;
-        let spring_normal = if HELIX && normal > cap[i] {
-            cap[i]
-        } else {
-            normal
-        };
-        let f = clip(fr[i] + kpn[i] * spring_normal * vi, fs);
-        fr[i] = f;
-        let force = below[i] - above[i] + steady[i] - f;
-        let v_new = keep[i] * vi + gain[i] * force;
-        v[i] = v_new;
-        u[i] += dt * v_new;
-    }
-    // The window sums in a second, simpler pass over the same nodes: folded into the loop
-    // above they keep it from vectorising, which made window steps about three times dearer.
-    if ACCUMULATE {
-        for i in 0..len {
-            let tn = 0.5 * (above[i] + below[i]);
-            let normal = contact_force::<PLANAR, HELIX>(
-                lat[i], build[i], walk[i], helical[i], helix_c[i], tn,
-            );
-            let f = fr[i];
-            fsum[i] += f;
-            nsum[i] += normal;
-            asum[i] += tn;
-            amin[i] = if tn < amin[i] { tn } else { amin[i] };
-            amax[i] = if tn > amax[i] { tn } else { amax[i] };
-            work[i] += f * v[i] * dt;
+    let len = s.u_here.len();
+    match s.below_bit_n {
+        None => {
+            let mut s = s.trimmed(len);
+            for i in 0..len {
+                // Segment forces from u^j (tension positive).
+                let above = s.k_above[i] * (s.u_here[i] - s.u_above[i]);
+                let below = s.k_below[i] * (s.u_below[i] - s.u_here[i]);
+                node::<L, false, PLANAR, HELIX>(law, &mut s, i, above, below);
+            }
+            // The window sums in a second, simpler pass over the same nodes (u^j is still
+            // intact in its buffer): folded into the loop above they keep it from
+            // vectorising, which made window steps about three times dearer.
+            if ACCUMULATE {
+                for i in 0..len {
+                    let above = s.k_above[i] * (s.u_here[i] - s.u_above[i]);
+                    let below = s.k_below[i] * (s.u_below[i] - s.u_here[i]);
+                    let tn = 0.5 * (above + below);
+                    let normal = contact_force::<PLANAR, HELIX>(
+                        s.lateral_weight_n[i],
+                        s.build[i],
+                        s.walk[i],
+                        s.helical_n[i],
+                        s.helix_coefficient[i],
+                        tn,
+                    );
+                    let (f, v) = (s.friction[i], s.v[i]);
+                    accumulate(&mut s, i, tn, normal, f, v);
+                }
+            }
+        }
+        Some(below) => {
+            let above = s.k_above[0] * (s.u_here[0] - s.u_above[0]);
+            let mut s = s;
+            node::<L, ACCUMULATE, PLANAR, HELIX>(law, &mut s, 0, above, below);
         }
     }
+}
+
+/// One node: contact force from its axial force, μ(v), the Iwan element clipped to ±μN, then
+/// the leapfrog update, and (on window steps) the window sums. Branch-free so that the loop
+/// vectorises; no floating-point contraction, so every instruction set gives the same bits.
+#[inline(always)]
+fn node<L: TransitionLaw, const ACCUMULATE: bool, const PLANAR: bool, const HELIX: bool>(
+    law: L,
+    s: &mut Sweep,
+    i: usize,
+    above: f64,
+    below: f64,
+) {
+    let tn = 0.5 * (above + below);
+    let normal = contact_force::<PLANAR, HELIX>(
+        s.lateral_weight_n[i],
+        s.build[i],
+        s.walk[i],
+        s.helical_n[i],
+        s.helix_coefficient[i],
+        tn,
+    );
+    let vi = s.v[i];
+    let fs = law.mu(s.mu_static[i], s.mu_dynamic[i], vi.abs()) * normal;
+    let cap = s.spring_normal_cap_n[i];
+    let spring_normal = if HELIX && normal > cap { cap } else { normal };
+    let f = clip(
+        s.friction[i] + s.spring_per_normal[i] * spring_normal * vi,
+        fs,
+    );
+    s.friction[i] = f;
+    let force = below - above + s.steady_force_n[i] - f;
+    let v_new = s.keep[i] * vi + s.gain[i] * force;
+    s.v[i] = v_new;
+    s.u_next[i] = s.u_here[i] + s.dt * v_new;
+    if ACCUMULATE {
+        accumulate(s, i, tn, normal, f, v_new);
+    }
+}
+
+/// A node's share of the window sums: friction, contact and axial force, the axial force's
+/// extremes, and the friction's work over the step at the new velocity.
+#[inline(always)]
+fn accumulate(s: &mut Sweep, i: usize, tn: f64, normal: f64, f: f64, v_new: f64) {
+    s.friction_sum[i] += f;
+    s.normal_sum[i] += normal;
+    s.axial_sum[i] += tn;
+    let (lo, hi) = (s.axial_min[i], s.axial_max[i]);
+    s.axial_min[i] = if tn < lo { tn } else { lo };
+    s.axial_max[i] = if tn > hi { tn } else { hi };
+    s.friction_work[i] += f * v_new * s.dt;
 }

@@ -31,7 +31,8 @@ use crate::case::{Case, FrictionTransition, HookMotion, Waveform, WobSchedule};
 use crate::statics::StaticState;
 use crate::string::StringModel;
 use friction::{Exponential, Parabolic, TransitionLaw};
-use kernel::{wide_simd_available, NodeCoefficients};
+use kernel::NodeCoefficients;
+pub use kernel::VectorPath;
 use recorder::{Recorder, RecorderSetup};
 
 /// One oscillator as the solver drives it.
@@ -74,6 +75,8 @@ pub struct Simulation {
     hook: HookMotion,
     // State: displacement at step j, velocity at j − 1/2, friction at j − 1.
     displacement_m: Vec<f64>,
+    /// The second displacement buffer: a step writes u^{j+1} here from u^j, then swaps.
+    displacement_next_m: Vec<f64>,
     velocity_m_s: Vec<f64>,
     friction_n: Vec<f64>,
     segment_force_n: Vec<f64>,
@@ -82,8 +85,8 @@ pub struct Simulation {
     planar: bool,
     /// The contact force includes the helix's wall contact (`friction.buckling_contact`).
     helix: bool,
-    /// The CPU runs AVX2: the sweep is compiled for it as well (same results, wider vectors).
-    wide_simd: bool,
+    /// The widest vectors of the CPU: the sweep is compiled for each (same results).
+    simd: VectorPath,
     recorder: Recorder,
     audit: Option<Box<EnergyAudit>>,
     initial: StaticState,
@@ -203,13 +206,14 @@ impl Simulation {
             settle,
             settled_at_s: None,
             displacement_m: initial.displacement_m.clone(),
+            displacement_next_m: initial.displacement_m.clone(),
             velocity_m_s: vec![0.0; n],
             friction_n: initial.friction_n.clone(),
             segment_force_n: initial.segment_force_n.clone(),
             coefficients,
             planar,
             helix,
-            wide_simd: wide_simd_available(),
+            simd: VectorPath::detect(),
             recorder,
             audit: None,
             diverged_at_s: None,
@@ -242,6 +246,20 @@ impl Simulation {
     }
 
     /// Friction force of every node (positive up) after the last step.
+    /// The vector instructions the time step runs on.
+    pub fn vector_path(&self) -> VectorPath {
+        self.simd
+    }
+
+    /// Run the time step on narrower vectors than the CPU's widest (to compare the paths, in
+    /// tests and the benchmark). A path the CPU lacks is refused: it returns false.
+    pub fn use_vector_path(&mut self, path: VectorPath) -> bool {
+        if path.available() {
+            self.simd = path;
+        }
+        self.simd == path
+    }
+
     pub fn friction_n(&self) -> &[f64] {
         &self.friction_n
     }

@@ -2,7 +2,7 @@
 //! well, one run at a time on one core.
 
 use slidelab::case::paper_case;
-use slidelab::dynamics::Simulation;
+use slidelab::dynamics::{Simulation, VectorPath};
 use std::time::Instant;
 
 fn peak_rss_mb() -> Option<f64> {
@@ -20,30 +20,41 @@ pub fn run(repeat: usize) {
     deep.hole[0].bottom_md_m = 6000.0;
     deep.string[0].length_m = 6000.0;
     cases.push(("6000 m well", deep));
+    let widest = VectorPath::detect();
     println!(
-        "{:<22} {:>7} {:>9} {:>11} {:>10} {:>14}",
-        "case", "nodes", "steps", "median s", "min s", "ns/node-step"
+        "vector path: {} (the widest this CPU has, used by every run; each path gives the same bits)",
+        widest.name()
+    );
+    println!(
+        "{:<22} {:<24} {:>7} {:>9} {:>11} {:>10} {:>14}",
+        "case", "path", "nodes", "steps", "median s", "min s", "ns/node-step"
     );
     for (label, case) in cases {
-        let mut times = Vec::with_capacity(repeat);
-        let mut nodes = 0;
-        let mut steps = 0;
-        for _ in 0..repeat.max(1) {
-            let start = Instant::now();
-            let sim = Simulation::new(&case);
-            nodes = sim.model().n_nodes();
-            steps = sim.total_steps();
-            let out = sim.run().expect("benchmark case runs");
-            std::hint::black_box(&out);
-            times.push(start.elapsed().as_secs_f64());
+        // The widest path first (the figure that counts), then the narrower ones.
+        let paths = VectorPath::ALL.iter().rev().filter(|p| p.available());
+        for &path in paths {
+            let mut times = Vec::with_capacity(repeat);
+            let mut nodes = 0;
+            let mut steps = 0;
+            for _ in 0..repeat.max(1) {
+                let start = Instant::now();
+                let mut sim = Simulation::new(&case);
+                sim.use_vector_path(path);
+                nodes = sim.model().n_nodes();
+                steps = sim.total_steps();
+                let out = sim.run().expect("benchmark case runs");
+                std::hint::black_box(&out);
+                times.push(start.elapsed().as_secs_f64());
+            }
+            times.sort_by(|a, b| a.partial_cmp(b).unwrap());
+            let median = times[times.len() / 2];
+            let ns = median * 1e9 / (nodes as f64 * steps as f64);
+            println!(
+                "{label:<22} {:<24} {nodes:>7} {steps:>9} {median:>11.4} {:>10.4} {ns:>14.2}",
+                path.name(),
+                times[0]
+            );
         }
-        times.sort_by(|a, b| a.partial_cmp(b).unwrap());
-        let median = times[times.len() / 2];
-        let ns = median * 1e9 / (nodes as f64 * steps as f64);
-        println!(
-            "{label:<22} {nodes:>7} {steps:>9} {median:>11.4} {:>10.4} {ns:>14.2}",
-            times[0]
-        );
     }
     // Studies on the paper case, on every core.
     let study = slidelab::study::sweep::Study {
