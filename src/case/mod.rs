@@ -11,60 +11,81 @@ pub use presets::{paper_case, preset, preset_names};
 pub use survey::{parse_survey_csv, MAX_SURVEY_BYTES, MAX_SURVEY_ROWS};
 pub use validate::{validate_fields, FieldError, MAX_OSCILLATORS};
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// The schema version written into every case. Bump it with a migration in `migrate`.
 pub const SCHEMA_VERSION: u32 = 1;
 
-#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Case {
+    /// The case file's format version; this SlideLab reads 1.
     pub schema_version: u32,
+    /// A short name for the case.
     #[serde(default)]
     pub name: String,
+    /// Free text about the case (Markdown on the page).
     #[serde(default)]
     pub notes: String,
+    /// The well's depth and trajectory.
     pub well: Well,
     /// Hole sections from the surface down; the last one extends to TD.
     pub hole: Vec<HoleSection>,
     /// String sections from the bit up; the last (top) one fills to surface, its length is ignored.
     pub string: Vec<StringSection>,
+    /// The drilling fluid.
     pub fluid: Fluid,
+    /// Friction between string and wall.
     pub friction: Friction,
+    /// How the hook moves and the weight on bit.
     pub operation: Operation,
+    /// The axial oscillators (drag reduction tools) on the string.
     #[serde(default)]
     pub oscillators: Vec<Oscillator>,
+    /// Grid, time step, duration and what to record.
     pub numerics: Numerics,
 }
 
-#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Well {
-    /// Total depth: the bit's measured depth.
+    /// Total depth: the bit's measured depth, m.
     pub td_md_m: f64,
+    /// The well's path: build-and-hold or survey stations.
     pub trajectory: Trajectory,
 }
 
-#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Trajectory {
     /// Vertical to the kick-off point, a constant build, then a tangent at the final inclination.
     BuildAndHold {
+        /// Measured depth of the kick-off point, m.
         kop_md_m: f64,
+        /// Build rate, degrees per metre.
         build_rate_deg_per_m: f64,
+        /// Inclination of the tangent, degrees from vertical.
         final_inclination_deg: f64,
+        /// Azimuth of the well, degrees.
         #[serde(default)]
         azimuth_deg: f64,
     },
     /// Survey stations, interpolated by minimum curvature; straight beyond the last one.
-    Survey { stations: Vec<SurveyStation> },
+    Survey {
+        /// The stations from the surface down.
+        stations: Vec<SurveyStation>,
+    },
 }
 
-#[derive(Serialize, Deserialize, Clone, Copy, Debug, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Clone, Copy, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SurveyStation {
+    /// Measured depth of the station, m.
     pub md_m: f64,
+    /// Inclination, degrees from vertical.
     pub inclination_deg: f64,
+    /// Azimuth, degrees.
     pub azimuth_deg: f64,
 }
 
@@ -82,57 +103,73 @@ impl SurveyStation {
     }
 }
 
-#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct HoleSection {
+    /// A label for the section.
     #[serde(default)]
     pub name: String,
-    /// Measured depth of the section's bottom (the last section's bottom is TD whatever is set).
+    /// Measured depth of the section's bottom, m (the last section's bottom is TD whatever is
+    /// set).
     pub bottom_md_m: f64,
+    /// Hole (or casing inner) diameter, m.
     pub diameter_m: f64,
+    /// Whether the section is cased.
     #[serde(default)]
     pub cased: bool,
-    /// Friction coefficients of this section; `None` takes the case's `friction` values.
+    /// Static friction coefficient of this section; absent takes the case's `friction` value.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mu_static: Option<f64>,
+    /// Dynamic friction coefficient of this section; absent takes the case's `friction` value.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mu_dynamic: Option<f64>,
 }
 
-#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct StringSection {
+    /// A label for the section.
     #[serde(default)]
     pub name: String,
+    /// Outer diameter, m.
     pub outer_diameter_m: f64,
+    /// Inner diameter, m.
     pub inner_diameter_m: f64,
-    /// Mass per metre in air; with the steel density it gives the steel cross-section.
+    /// Mass per metre in air, kg/m; with the steel density it gives the steel cross-section.
     pub linear_mass_kg_per_m: f64,
+    /// Young's modulus of the steel, Pa.
     pub youngs_modulus_pa: f64,
+    /// Density of the steel, kg/m³.
     pub density_kg_m3: f64,
+    /// Length of the section, m (ignored for the top section, which fills to surface).
     pub length_m: f64,
 }
 
-#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Fluid {
+    /// Density of the drilling fluid, kg/m³.
     pub density_kg_m3: f64,
-    /// Dynamic (plastic) viscosity ζ of Eq. 6.
+    /// Dynamic (plastic) viscosity ζ of Eq. 6, Pa·s.
     pub viscosity_pa_s: f64,
-    /// Drag increase coefficient λ of Eq. 6 (eccentricity).
+    /// Drag increase coefficient λ of Eq. 6 (eccentricity), dimensionless.
     pub eccentricity_coefficient: f64,
-    /// Circulation rate; the annular return flow drags the string upward.
+    /// Circulation rate, m³/s; the annular return flow drags the string upward.
     pub flow_rate_m3_per_s: f64,
 }
 
-#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Friction {
+    /// Static friction coefficient, dimensionless.
     pub mu_static: f64,
+    /// Dynamic (sliding) friction coefficient, dimensionless.
     pub mu_dynamic: f64,
+    /// How friction goes from static to dynamic with the sliding speed.
     pub transition: FrictionTransition,
-    /// Iwan slip displacement x_s: the elastic travel before the contact slides.
+    /// Iwan slip displacement x_s, m: the elastic travel before the contact slides.
     pub slip_displacement_m: f64,
+    /// The model of the wall's contact force.
     #[serde(default)]
     pub normal_force: NormalForceModel,
     /// Where compression exceeds the helical buckling load, add the helix's wall contact
@@ -143,13 +180,19 @@ pub struct Friction {
     pub buckling_contact: bool,
 }
 
-#[derive(Serialize, Deserialize, Clone, Copy, Debug, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Clone, Copy, Debug, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum FrictionTransition {
     /// μ = μ_d + (μ_s − μ_d)(1 − |v|/v_c)² below v_c, μ_d above.
-    Parabolic { critical_velocity_m_s: f64 },
+    Parabolic {
+        /// Critical sliding speed v_c, m/s.
+        critical_velocity_m_s: f64,
+    },
     /// Stribeck: μ = μ_d + (μ_s − μ_d)·exp(−|v|/v_c).
-    Exponential { critical_velocity_m_s: f64 },
+    Exponential {
+        /// Critical sliding speed v_c, m/s.
+        critical_velocity_m_s: f64,
+    },
 }
 
 impl FrictionTransition {
@@ -165,7 +208,7 @@ impl FrictionTransition {
     }
 }
 
-#[derive(Serialize, Deserialize, Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Serialize, Deserialize, JsonSchema, Clone, Copy, Debug, PartialEq, Eq, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum NormalForceModel {
     /// Soft-string (Johancsik) contact force with buoyed weight and the tension × curvature term.
@@ -175,79 +218,114 @@ pub enum NormalForceModel {
     Paper,
 }
 
-#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Operation {
+    /// How the hook moves.
     pub hook: HookMotion,
+    /// Weight on bit against time.
     pub wob: WobSchedule,
 }
 
-#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum HookMotion {
     /// The hook moves down at a constant speed (the rate of penetration while sliding).
-    ConstantSpeed { speed_m_per_s: f64 },
+    ConstantSpeed {
+        /// Hook speed, m/s, positive down.
+        speed_m_per_s: f64,
+    },
     /// Hook position (positive down, from its start) against time, linear between points.
     Table {
+        /// Times, s, increasing.
         time_s: Vec<f64>,
+        /// Hook positions at those times, m, positive down.
         position_m: Vec<f64>,
     },
 }
 
-#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum WobSchedule {
-    Constant { force_n: f64 },
-    Table { time_s: Vec<f64>, force_n: Vec<f64> },
+    /// A constant weight on bit.
+    Constant {
+        /// Weight on bit, N.
+        force_n: f64,
+    },
+    /// Weight on bit against time, linear between points.
+    Table {
+        /// Times, s, increasing.
+        time_s: Vec<f64>,
+        /// Weight on bit at those times, N.
+        force_n: Vec<f64>,
+    },
 }
 
-#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Oscillator {
+    /// A label for the tool.
     #[serde(default)]
     pub name: String,
+    /// Measured depth of the tool, m.
     pub md_m: f64,
+    /// Force amplitude, N.
     pub amplitude_n: f64,
+    /// Frequency, Hz.
     pub frequency_hz: f64,
+    /// When the tool starts, s.
     #[serde(default)]
     pub start_time_s: f64,
+    /// The shape of the force over one period.
     pub waveform: Waveform,
 }
 
-#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Waveform {
+    /// A sine.
     Sine,
     /// A train of positive half-sine pulses, each lasting `duty` of the period.
     HalfSinePulse {
+        /// Fraction of the period that a pulse lasts, dimensionless.
         duty: f64,
     },
+    /// Plus the amplitude for the first half of the period, minus it for the second.
     Square,
     /// Force as a fraction of the amplitude against the phase in [0, 1), linear and periodic.
     Table {
+        /// Phases in [0, 1), increasing.
         phase: Vec<f64>,
+        /// Force at those phases as a fraction of the amplitude.
         force_fraction: Vec<f64>,
     },
 }
 
-#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Numerics {
+    /// Element length of the string's grid, m.
     pub ds_m: f64,
+    /// Time step: seconds, or "auto" for the stability limit times `dt_safety`.
     pub dt: TimeStep,
-    /// Fraction of the stability limit used when `dt` is "auto".
+    /// Fraction of the stability limit used when `dt` is "auto", dimensionless.
     #[serde(default = "default_dt_safety")]
     pub dt_safety: f64,
+    /// Simulated time, s.
     pub duration_s: f64,
-    /// Analysis window; by default the second half of the run.
+    /// Start of the analysis window, s; by default half the duration.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub analysis_start_s: Option<f64>,
+    /// End of the analysis window, s; by default the duration.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub analysis_end_s: Option<f64>,
+    /// Measured depths where time series are recorded, m.
     #[serde(default)]
     pub probe_md_m: Vec<f64>,
+    /// Times of the along-string snapshots, s.
     #[serde(default)]
     pub snapshot_times_s: Vec<f64>,
+    /// Interval between recorded samples, s.
     pub record_interval_s: f64,
     /// Run on past `duration_s` until the analysis window has settled (see `Settle`); without
     /// it the run lasts exactly `duration_s`.
@@ -260,11 +338,13 @@ pub struct Numerics {
 /// over the window the bit moves at the hook's speed (least-squares speeds, within 10 % of the
 /// hook's, or 0.1 mm/s when the hook is still). Until then the run goes on by half a window at
 /// a time, the window moving with it, up to `max_duration_s`.
-#[derive(Serialize, Deserialize, Clone, Copy, Debug, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Clone, Copy, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Settle {
+    /// Agreement of the two halves' mean hook loads, as a fraction, dimensionless.
     #[serde(default = "default_settle_tolerance")]
     pub tolerance: f64,
+    /// The longest the run may go on, s.
     pub max_duration_s: f64,
 }
 
@@ -288,16 +368,23 @@ impl Settle {
     }
 }
 
+/// The one keyword a time step may be.
+fn auto_keyword(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+    schemars::json_schema!({ "type": "string", "const": "auto" })
+}
+
 fn default_dt_safety() -> f64 {
     0.8
 }
 
 /// A time step in seconds, or the word "auto" for the stability limit times `dt_safety`.
-#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(untagged)]
 pub enum TimeStep {
+    /// A time step, s.
     Seconds(f64),
-    Keyword(String),
+    /// The word "auto".
+    Keyword(#[schemars(schema_with = "auto_keyword")] String),
 }
 
 impl Case {
@@ -452,8 +539,36 @@ pub fn from_json(text: &str) -> Result<Case, Vec<FieldError>> {
     from_value(value)
 }
 
+/// The name under which a case file points at its JSON Schema with a `"$schema"` key.
+pub const SCHEMA_FILE: &str = "slidelab-case.schema.json";
+
+/// The JSON Schema (draft 2020-12) of a case file, made from the types above: their fields,
+/// types, defaults and descriptions. Ranges and the checks between fields are `validate`'s.
+pub fn json_schema() -> serde_json::Value {
+    let mut schema = schemars::schema_for!(Case);
+    schema.insert("title".into(), "SlideLab case".into());
+    if let Some(props) = schema.get_mut("properties").and_then(|p| p.as_object_mut()) {
+        props.insert(
+            "$schema".into(),
+            serde_json::json!({
+                "description": "The JSON Schema of this file, for editors; ignored by SlideLab.",
+                "type": "string"
+            }),
+        );
+    }
+    schema.to_value()
+}
+
 /// Decode a case from a JSON value, migrating older schema versions first.
 pub fn from_value(mut value: serde_json::Value) -> Result<Case, Vec<FieldError>> {
+    // An editor's pointer at the schema: checked for its type and dropped.
+    if let Some(obj) = value.as_object_mut() {
+        if let Some(s) = obj.remove("$schema") {
+            if !s.is_string() {
+                return Err(vec![FieldError::new("$schema", "must be a string")]);
+            }
+        }
+    }
     migrate(&mut value)?;
     serde_path_to_error::deserialize(value).map_err(|e| vec![FieldError::from_serde(e)])
 }

@@ -1,10 +1,12 @@
 //! `slidelab`: run cases from the command line.
 //!
-//!   slidelab preset [NAME]          print a preset case as JSON (default: paper)
+//!   slidelab preset [NAME]          print a preset case as JSON (default: paper), naming its
+//!                                   schema with "$schema"
 //!   slidelab run CASE.json|- [--out DIR]
 //!                                   run the case and its zero-amplitude twin; summary JSON on
 //!                                   stdout, every series as CSV in DIR
 //!   slidelab validate CASE.json|-   list the case's problems (exit 2 if any)
+//!   slidelab schema                 print the JSON Schema of a case file
 //!   slidelab sweep STUDY.json [--out DIR]
 //!                                   a one- or two-parameter sweep (JSON on stdout, CSV in DIR)
 //!   slidelab limit CASE.json [--min-hook-load-n N] [--tolerance-m M] [--envelope] [--out DIR]
@@ -32,12 +34,22 @@ const USAGE: &str = "usage:
   slidelab preset [paper|no_oscillators|one_tool_near_bit|long_lateral]
   slidelab run CASE.json|- [--out DIR]
   slidelab validate CASE.json|-
+  slidelab schema
   slidelab sweep STUDY.json|- [--out DIR]
   slidelab limit CASE.json|- [--min-hook-load-n N] [--tolerance-m M] [--max-md-m M] [--envelope]
                  [--min-bit-speed-fraction F] [--criteria hook_load,sliding_to_bottom,lockup,vertical_buckling] [--out DIR]
   slidelab check-grid CASE.json|- [--out DIR]
   slidelab optimize DESIGN.json|- [--out DIR]
   slidelab bench [--repeat N]";
+
+/// A case as a file: `"$schema"` first, so that an editor checks and completes it.
+#[derive(Serialize)]
+struct NamedCase<'a> {
+    #[serde(rename = "$schema")]
+    schema: &'a str,
+    #[serde(flatten)]
+    case: &'a case::Case,
+}
 
 fn usage() -> ExitCode {
     eprintln!("{USAGE}");
@@ -131,9 +143,20 @@ fn run(args: &[String]) -> Result<ExitCode, ExitCode> {
                 eprintln!("no preset named {name}");
                 usage()
             })?;
+            let named = NamedCase {
+                schema: case::SCHEMA_FILE,
+                case: &c,
+            };
             println!(
                 "{}",
-                serde_json::to_string_pretty(&c).expect("case serialises")
+                serde_json::to_string_pretty(&named).expect("case serialises")
+            );
+            ExitCode::SUCCESS
+        }
+        "schema" => {
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&case::json_schema()).expect("schema serialises")
             );
             ExitCode::SUCCESS
         }
