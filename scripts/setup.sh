@@ -12,10 +12,13 @@
 #   4. rustfmt and clippy (for npm test)     - `rustup component add`
 #   5. the Node packages of package.json     - `npm install` (playwright-core, Biome)
 #   6. a Chromium for the browser tests       - $SLIDELAB_CHROME, /usr/bin/chromium, or apt-get
+#   7. a Firefox for the Firefox smoke set    - $SLIDELAB_FIREFOX, /usr/bin/firefox-esr, or apt-get
 #
 # The choices are written to target/slidelab-setup.env for scripts/build.sh and the tests.
 # Environment:
 #   SLIDELAB_CHROME=/path/to/chrome     use this Chrome/Chromium for the browser tests
+#   SLIDELAB_FIREFOX=/path/to/firefox   use this Firefox for the Firefox smoke set
+#   SLIDELAB_SKIP_FIREFOX=1             leave the Firefox smoke set out
 #   SLIDELAB_WASM_ROUTE=rustup|debian   force one way of building WebAssembly
 #   SLIDELAB_RUSTUP_TIMEOUT=60          seconds to let `rustup target add` try (it can hang offline)
 set -euo pipefail
@@ -194,10 +197,38 @@ else
 fi
 say "browser: $CHROME"
 
+# ---------------------------------------------------------------- 7. Firefox
+# The browser tests run a smoke set in Firefox too, driven over WebDriver BiDi. Without one the
+# Firefox test fails and says why, unless SLIDELAB_SKIP_FIREFOX=1.
+FIREFOX=
+if [ "${SLIDELAB_SKIP_FIREFOX:-}" = 1 ]; then
+    say "Firefox: skipped (SLIDELAB_SKIP_FIREFOX=1)"
+elif [ -n "${SLIDELAB_FIREFOX:-}" ]; then
+    [ -x "$SLIDELAB_FIREFOX" ] || fail "SLIDELAB_FIREFOX=$SLIDELAB_FIREFOX is not an executable file."
+    FIREFOX=$SLIDELAB_FIREFOX
+else
+    for c in /usr/bin/firefox-esr /usr/bin/firefox; do
+        if [ -x "$c" ]; then
+            FIREFOX=$c
+            break
+        fi
+    done
+    if [ -z "$FIREFOX" ]; then
+        if apt_install "Firefox, for the browser tests' Firefox smoke set" firefox-esr && [ -x /usr/bin/firefox-esr ]; then
+            FIREFOX=/usr/bin/firefox-esr
+        else
+            say "no Firefox was found or could be installed: the Firefox browser test will fail."
+            say "  install one and point SLIDELAB_FIREFOX at it, or set SLIDELAB_SKIP_FIREFOX=1 to leave it out."
+        fi
+    fi
+fi
+[ -n "$FIREFOX" ] && say "Firefox: $FIREFOX"
+
 mkdir -p target
 cat >"$STATE" <<EOF
 SLIDELAB_WASM_ROUTE=$ROUTE
 SLIDELAB_CHROME=$CHROME
+SLIDELAB_FIREFOX=$FIREFOX
 SLIDELAB_WASM_BINDGEN=$WB_VERSION
 EOF
 say "ready in $(($(date +%s) - START)) s (choices saved in target/slidelab-setup.env)"
