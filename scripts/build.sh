@@ -46,6 +46,8 @@ rm -rf dist.tmp/pkg
 if [ -f docs/model.md ]; then cp docs/model.md dist.tmp/model.md; fi
 wasm-bindgen --target web --remove-name-section --remove-producers-section --out-dir dist.tmp/pkg \
     "$TARGET_DIR/wasm32-unknown-unknown/release/slidelab.wasm"
+# The service worker caches this build's files under this build's version (offline use).
+node scripts/stamp-sw.mjs dist.tmp
 rm -rf dist
 mv dist.tmp dist
 

@@ -16,6 +16,7 @@ import { withUnit, formatReadout, toDisplay, unitLabel } from './units.js';
 import { renderMarkdown } from './markdown.js';
 import { Studies, CRITERIA, ALL_CRITERIA } from './studies.js';
 import { el } from './dom.js';
+import './offline.js';
 
 const $ = (id) => document.getElementById(id);
 const params = new URLSearchParams(location.search);
