@@ -16,7 +16,6 @@ impl Simulation {
         let t = self.step as f64 * dt;
         let n = self.model.n_nodes();
         let bit = n - 1;
-        let m = &self.model;
         let wob = self.wob.force_n(t);
         if self.step == self.window_steps.0 {
             self.recorder.note_window_start(self.displacement_m[bit]);
@@ -28,7 +27,7 @@ impl Simulation {
         // The sweep computes each segment's force from u^j where it needs it; the recorder
         // wants them all, on the steps it samples.
         let recording = self.recorder.wants(self.step);
-        let k = &m.segment_stiffness_n_per_m[..n - 1];
+        let k = &self.model.segment_stiffness_n_per_m[..n - 1];
         if recording {
             let u = &self.displacement_m[..n];
             let seg = &mut self.segment_force_n[..n - 1];
@@ -39,40 +38,15 @@ impl Simulation {
         let top_segment_n = k[0] * (self.displacement_m[1] - self.displacement_m[0]);
 
         // Hook boundary (Eq. 12): node 0 follows the hook; its reaction is the hook load.
-        let u0_next = self.hook.position_m(t + dt);
-        let v0_next = (u0_next - self.displacement_m[0]) / dt;
-        let hook_load_n = {
-            let v0 = self.velocity_m_s[0];
-            let tn = top_segment_n;
-            let normal = m.normal_force_n(0, tn);
-            let mu = law.mu(m.mu_static[0], m.mu_dynamic[0], v0.abs());
-            let fs = mu * normal;
-            let ks = m.mu_static[0] * normal * self.inv_slip_m;
-            let f = (self.friction_n[0] + ks * dt * v0).max(-fs).min(fs);
-            self.friction_n[0] = f;
-            if ACCUMULATE {
-                // The hook node is outside the sweep; its window sums are kept here.
-                let w = &mut self.recorder.window;
-                w.friction_sum_n[0] += f;
-                w.normal_sum_n[0] += normal;
-                w.axial_sum_n[0] += tn;
-                w.axial_min_n[0] = w.axial_min_n[0].min(tn);
-                w.axial_max_n[0] = w.axial_max_n[0].max(tn);
-                w.friction_work_j[0] += f * v0 * dt;
-            }
-            let accel = (v0_next - v0) / dt;
-            top_segment_n + self.coefficients.steady_force_n[0]
-                - f
-                - m.viscous_n_s_per_m[0] * v0_next
-                - m.mass_kg[0] * accel
-        };
+        let (hook_load_n, u0_next, v0_next) =
+            self.hook_node::<L, ACCUMULATE>(law, t, top_segment_n, self.displacement_m[0]);
 
         if recording {
             self.recorder.record(
                 self.step,
                 hook_load_n,
                 wob,
-                m,
+                &self.model,
                 &self.displacement_m,
                 &self.velocity_m_s,
                 &self.segment_force_n,
@@ -91,59 +65,15 @@ impl Simulation {
         // Interior nodes, then the bit: Iwan friction (Eq. 7) and the velocity/position update,
         // from u^j into the second displacement buffer (so every node reads u^j of its
         // neighbours however the loop is cut into vectors).
-        {
-            let c = &self.coefficients;
-            let u = &self.displacement_m[..n];
-            let w = &mut self.recorder.window;
-            for (range, below_bit_n) in [(1..bit, None), (bit..n, Some(-wob))] {
-                let r = range.clone();
-                let (a, b) = (r.start, r.end);
-                let slices = Sweep {
-                    u_above: &u[a - 1..b - 1],
-                    u_here: &u[r.clone()],
-                    u_below: &u[(a + 1).min(n)..(b + 1).min(n)],
-                    k_above: &k[a - 1..b - 1],
-                    k_below: &k[a.min(n - 1)..b.min(n - 1)],
-                    below_bit_n,
-                    lateral_weight_n: &m.lateral_weight_n[r.clone()],
-                    build: &m.build_factor[r.clone()],
-                    walk: &m.walk_factor[r.clone()],
-                    mu_static: &m.mu_static[r.clone()],
-                    mu_dynamic: &m.mu_dynamic[r.clone()],
-                    spring_per_normal: &c.spring_per_normal[r.clone()],
-                    keep: &c.keep[r.clone()],
-                    gain: &c.gain[r.clone()],
-                    steady_force_n: &c.steady_force_n[r.clone()],
-                    helical_n: &m.helical_n[r.clone()],
-                    helix_coefficient: &c.helix_coefficient[r.clone()],
-                    spring_normal_cap_n: &c.spring_normal_cap_n[r.clone()],
-                    dt,
-                    u_next: &mut self.displacement_next_m[r.clone()],
-                    v: &mut self.velocity_m_s[r.clone()],
-                    friction: &mut self.friction_n[r.clone()],
-                    friction_sum: &mut w.friction_sum_n[r.clone()],
-                    normal_sum: &mut w.normal_sum_n[r.clone()],
-                    axial_sum: &mut w.axial_sum_n[r.clone()],
-                    axial_min: &mut w.axial_min_n[r.clone()],
-                    axial_max: &mut w.axial_max_n[r.clone()],
-                    friction_work: &mut w.friction_work_j[r],
-                };
-                sweep_dispatch::<L, ACCUMULATE>(law, self.planar, self.helix, self.simd, slices);
-            }
-        }
+        self.sweep_nodes::<L, ACCUMULATE>(law, 1..n, wob, false);
         std::mem::swap(&mut self.displacement_m, &mut self.displacement_next_m);
 
         // Oscillators (Eq. 13): a point force at the tool's node. The update is linear in the
         // force, so adding its share after the sweep equals including it in the sweep.
-        for d in &self.drives {
-            let ff = d.force_n(t);
-            if ff != 0.0 {
-                let dv = ff * self.coefficients.gain[d.node];
-                self.velocity_m_s[d.node] += dv;
-                self.displacement_m[d.node] += dt * dv;
-                if ACCUMULATE {
-                    self.recorder.window.oscillator_work_j += ff * self.velocity_m_s[d.node] * dt;
-                }
+        for k in 0..self.drives.len() {
+            let work_j = self.drive(k, t, 0..n, false);
+            if ACCUMULATE {
+                self.recorder.window.oscillator_work_j += work_j;
             }
         }
 
@@ -176,6 +106,141 @@ impl Simulation {
             self.recorder.final_state(&self.displacement_m);
             self.settle_or_extend();
         }
+    }
+
+    /// The hook node (Eq. 12) at time `t`: node 0 follows the hook, its friction element is
+    /// updated and its reaction is the hook load. Returns the hook load and node 0's next
+    /// displacement and velocity (set once the step's other updates are done).
+    #[inline(always)]
+    fn hook_node<L: TransitionLaw, const ACCUMULATE: bool>(
+        &mut self,
+        law: L,
+        t: f64,
+        top_segment_n: f64,
+        u0: f64,
+    ) -> (f64, f64, f64) {
+        let dt = self.dt_s;
+        let m = &self.model;
+        let u0_next = self.hook.position_m(t + dt);
+        let v0_next = (u0_next - u0) / dt;
+        let v0 = self.velocity_m_s[0];
+        let tn = top_segment_n;
+        let normal = m.normal_force_n(0, tn);
+        let mu = law.mu(m.mu_static[0], m.mu_dynamic[0], v0.abs());
+        let fs = mu * normal;
+        let ks = m.mu_static[0] * normal * self.inv_slip_m;
+        let f = (self.friction_n[0] + ks * dt * v0).max(-fs).min(fs);
+        self.friction_n[0] = f;
+        if ACCUMULATE {
+            // The hook node is outside the sweep; its window sums are kept here.
+            let w = &mut self.recorder.window;
+            w.friction_sum_n[0] += f;
+            w.normal_sum_n[0] += normal;
+            w.axial_sum_n[0] += tn;
+            w.axial_min_n[0] = w.axial_min_n[0].min(tn);
+            w.axial_max_n[0] = w.axial_max_n[0].max(tn);
+            w.friction_work_j[0] += f * v0 * dt;
+        }
+        let accel = (v0_next - v0) / dt;
+        let hook_load_n = top_segment_n + self.coefficients.steady_force_n[0]
+            - f
+            - m.viscous_n_s_per_m[0] * v0_next
+            - m.mass_kg[0] * accel;
+        (hook_load_n, u0_next, v0_next)
+    }
+
+    /// Sweep the nodes of `range` (within 1..n; the bit when it reaches n − 1) one step: read
+    /// u^j from one displacement buffer, write u^{j+1} into the other (`from_next`: read the
+    /// second buffer and write the first).
+    #[inline(always)]
+    fn sweep_nodes<L: TransitionLaw, const ACCUMULATE: bool>(
+        &mut self,
+        law: L,
+        range: std::ops::Range<usize>,
+        wob: f64,
+        from_next: bool,
+    ) {
+        let m = &self.model;
+        let n = m.n_nodes();
+        let bit = n - 1;
+        let dt = self.dt_s;
+        let k = &m.segment_stiffness_n_per_m[..n - 1];
+        let c = &self.coefficients;
+        let (u, u_out) = if from_next {
+            (
+                &self.displacement_next_m[..n],
+                &mut self.displacement_m[..n],
+            )
+        } else {
+            (
+                &self.displacement_m[..n],
+                &mut self.displacement_next_m[..n],
+            )
+        };
+        let w = &mut self.recorder.window;
+        let interior = range.start.max(1)..range.end.min(bit);
+        let bit_part = range.start.max(bit)..range.end.min(n);
+        for (range, below_bit_n) in [(interior, None), (bit_part, Some(-wob))] {
+            if range.is_empty() {
+                continue;
+            }
+            let r = range.clone();
+            let (a, b) = (r.start, r.end);
+            let slices = Sweep {
+                u_above: &u[a - 1..b - 1],
+                u_here: &u[r.clone()],
+                u_below: &u[(a + 1).min(n)..(b + 1).min(n)],
+                k_above: &k[a - 1..b - 1],
+                k_below: &k[a.min(n - 1)..b.min(n - 1)],
+                below_bit_n,
+                lateral_weight_n: &m.lateral_weight_n[r.clone()],
+                build: &m.build_factor[r.clone()],
+                walk: &m.walk_factor[r.clone()],
+                mu_static: &m.mu_static[r.clone()],
+                mu_dynamic: &m.mu_dynamic[r.clone()],
+                spring_per_normal: &c.spring_per_normal[r.clone()],
+                keep: &c.keep[r.clone()],
+                gain: &c.gain[r.clone()],
+                steady_force_n: &c.steady_force_n[r.clone()],
+                helical_n: &m.helical_n[r.clone()],
+                helix_coefficient: &c.helix_coefficient[r.clone()],
+                spring_normal_cap_n: &c.spring_normal_cap_n[r.clone()],
+                dt,
+                u_next: &mut u_out[r.clone()],
+                v: &mut self.velocity_m_s[r.clone()],
+                friction: &mut self.friction_n[r.clone()],
+                friction_sum: &mut w.friction_sum_n[r.clone()],
+                normal_sum: &mut w.normal_sum_n[r.clone()],
+                axial_sum: &mut w.axial_sum_n[r.clone()],
+                axial_min: &mut w.axial_min_n[r.clone()],
+                axial_max: &mut w.axial_max_n[r.clone()],
+                friction_work: &mut w.friction_work_j[r],
+            };
+            sweep_dispatch::<L, ACCUMULATE>(law, self.planar, self.helix, self.simd, slices);
+        }
+    }
+
+    /// Oscillator `k` (Eq. 13) at time `t`, if its node is in `nodes`: a point force at the
+    /// tool's node. The update is linear in the force, so adding its share after the node's
+    /// sweep equals including it there. `in_next`: the step's new displacements are in the
+    /// second buffer. Returns the tool's work over the step.
+    #[inline(always)]
+    fn drive(&mut self, k: usize, t: f64, nodes: std::ops::Range<usize>, in_next: bool) -> f64 {
+        let d = &self.drives[k];
+        let ff = d.force_n(t);
+        if ff == 0.0 || !nodes.contains(&d.node) {
+            return 0.0;
+        }
+        let dt = self.dt_s;
+        let dv = ff * self.coefficients.gain[d.node];
+        self.velocity_m_s[d.node] += dv;
+        let u = if in_next {
+            &mut self.displacement_next_m
+        } else {
+            &mut self.displacement_m
+        };
+        u[d.node] += dt * dv;
+        ff * self.velocity_m_s[d.node] * dt
     }
 }
 

@@ -5,6 +5,15 @@ use slidelab::case::paper_case;
 use slidelab::dynamics::{Simulation, VectorPath};
 use std::time::Instant;
 
+/// CPU time of this thread so far, in seconds (Linux's schedstat: nanoseconds on a CPU). Unlike
+/// the wall clock it leaves out the time the thread waited for a core, so a busy machine
+/// moves it less.
+fn thread_cpu_s() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = stat.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
 fn peak_rss_mb() -> Option<f64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;
     let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
@@ -26,18 +35,20 @@ pub fn run(repeat: usize) {
         widest.name()
     );
     println!(
-        "{:<22} {:<24} {:>7} {:>9} {:>11} {:>10} {:>14}",
-        "case", "path", "nodes", "steps", "median s", "min s", "ns/node-step"
+        "{:<22} {:<38} {:>7} {:>9} {:>11} {:>10} {:>14} {:>10}",
+        "case", "path", "nodes", "steps", "median s", "min s", "ns/node-step", "cpu ns"
     );
     for (label, case) in cases {
         // The widest path first (the figure that counts), then the narrower ones.
         let paths = VectorPath::ALL.iter().rev().filter(|p| p.available());
         for &path in paths {
             let mut times = Vec::with_capacity(repeat);
+            let mut cpu_times = Vec::with_capacity(repeat);
             let mut nodes = 0;
             let mut steps = 0;
             for _ in 0..repeat.max(1) {
                 let start = Instant::now();
+                let cpu_start = thread_cpu_s();
                 let mut sim = Simulation::new(&case);
                 sim.use_vector_path(path);
                 nodes = sim.model().n_nodes();
@@ -45,12 +56,19 @@ pub fn run(repeat: usize) {
                 let out = sim.run().expect("benchmark case runs");
                 std::hint::black_box(&out);
                 times.push(start.elapsed().as_secs_f64());
+                if let (Some(a), Some(b)) = (cpu_start, thread_cpu_s()) {
+                    cpu_times.push(b - a);
+                }
             }
             times.sort_by(|a, b| a.partial_cmp(b).unwrap());
+            cpu_times.sort_by(|a, b| a.partial_cmp(b).unwrap());
             let median = times[times.len() / 2];
+            let cpu_ns = cpu_times
+                .get(cpu_times.len() / 2)
+                .map_or(f64::NAN, |c| c * 1e9 / (nodes as f64 * steps as f64));
             let ns = median * 1e9 / (nodes as f64 * steps as f64);
             println!(
-                "{label:<22} {:<24} {nodes:>7} {steps:>9} {median:>11.4} {:>10.4} {ns:>14.2}",
+                "{label:<22} {:<38} {nodes:>7} {steps:>9} {median:>11.4} {:>10.4} {ns:>14.2} {cpu_ns:>10.2}",
                 path.name(),
                 times[0]
             );
