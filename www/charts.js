@@ -1,12 +1,35 @@
-// The chart set, drawn on the main thread (plotters measures text through window()). Each chart
-// is described once (CHART_SPECS): what it plots from the results, in which units. The same
-// description gives the canvas drawing, the SVG export and the hover read-out.
-import { LineChart } from './pkg/slidelab.js';
-import { seriesToDisplay, unitLabel, toDisplay, formatReadout } from './units.js';
+// The chart set and the charts' look: titles, palette, and every chart of the Calculator tab,
+// drawn on the main thread (plotters measures text through window()). Each chart is described
+// once (CHART_SPECS): what it plots from the results, in which units. The same description gives
+// the canvas drawing, the SVG export and the hover read-out.
+import { drawPlot, Plot, plotAt, plotSvg, releasePlot } from './solver.js';
+import { formatReadout, seriesToDisplay, toDisplay, unitLabel } from './units.js';
 
-export const COLOR_WITH = '#0072b2';
-export const COLOR_WITHOUT = '#d55e00';
-const TOOL_COLORS = ['#009e73', '#cc79a7', '#e69f00', '#56b4e9', '#000000', '#999999'];
+/** The palette of every chart (colour-blind safe, Okabe–Ito). */
+export const PALETTE = Object.freeze({
+  with: '#0072b2',
+  without: '#d55e00',
+  green: '#009e73',
+  pink: '#cc79a7',
+  black: '#000000',
+  grey: '#999999',
+  well: '#1d2430',
+});
+export const COLOR_WITH = PALETTE.with;
+export const COLOR_WITHOUT = PALETTE.without;
+const TOOL_COLORS = [PALETTE.green, PALETTE.pink, '#e69f00', '#56b4e9', PALETTE.black, PALETTE.grey];
+
+/** The name of each chart of the Calculator tab (labels, embed choices, aria). */
+export const CHART_TITLES = Object.freeze({
+  hook: 'Hook load',
+  friction: 'Average friction coefficient along MD',
+  displacement: 'Displacement at the probe',
+  velocity: 'Velocity at the probe',
+  probefriction: 'Friction coefficient at the probe',
+  axial: 'Axial force along MD',
+  contact: 'Contact force along MD',
+  section: 'Vertical section',
+});
 
 const label = (name, kind, system) => {
   const u = unitLabel(kind, system);
@@ -108,7 +131,7 @@ export const CHART_SPECS = {
       const y = seriesToDisplay('depth', ctx.system, p.tvd_m);
       c.setYReversed(true);
       c.setEqualAspect(true);
-      c.addSeries('well', x, y, '#1d2430', false);
+      c.addSeries('well', x, y, PALETTE.well, false);
       const series = [{ name: 'well', x, y, md: p.md_m }];
       const span = Math.max(x[x.length - 1] - x[0], y[y.length - 1] - y[0], 1) * 0.012;
       ctx.case.oscillators.forEach((o, i) => {
@@ -151,12 +174,12 @@ export function interp(xs, ys, x) {
   return ys[lo] + t * (ys[hi] - ys[lo]);
 }
 
-/** Build the LineChart of a spec; returns {chart, series, spec}. The caller frees chart. */
+/** The plot of a spec; returns {plot, series, spec}. */
 export function buildChart(id, ctx) {
   const spec = CHART_SPECS[id];
-  const chart = new LineChart(spec.title(ctx), label(spec.x[0], spec.x[1], ctx.system), label(spec.y[0], spec.y[1], ctx.system));
-  const series = spec.build(chart, ctx);
-  return { chart, series, spec };
+  const plot = new Plot(spec.title(ctx), label(spec.x[0], spec.x[1], ctx.system), label(spec.y[0], spec.y[1], ctx.system));
+  const series = spec.build(plot, ctx);
+  return { plot, series, spec };
 }
 
 export function available(id, ctx) {
@@ -173,31 +196,25 @@ export function fitCanvas(canvas) {
   if (canvas.height !== h) canvas.height = h;
 }
 
-/** Draw chart `id` on a canvas; returns the hover state {view, series, spec, ctx}. */
+/** Draw chart `id` on a canvas; returns the hover state {canvas, series, spec, ctx}. */
 export function drawChart(id, canvas, ctx) {
   fitCanvas(canvas);
-  const { chart, series, spec } = buildChart(id, ctx);
-  try {
-    const view = chart.draw(canvas);
-    return { view, series, spec, ctx };
-  } finally {
-    chart.free();
-  }
+  const { plot, series, spec } = buildChart(id, ctx);
+  drawPlot(plot, canvas);
+  return { canvas, series, spec, ctx };
 }
+
+/** Forget what was drawn on a canvas (its hover read-out). */
+export const clearChart = (canvas) => releasePlot(canvas);
 
 /** The chart as an SVG document. */
 export function chartSvg(id, ctx, width, height) {
-  const { chart } = buildChart(id, ctx);
-  try {
-    return chart.toSvg(width, height);
-  } finally {
-    chart.free();
-  }
+  return plotSvg(buildChart(id, ctx).plot, width, height);
 }
 
 /** Text for the hover read-out at canvas pixel (px, py), or '' outside the plot. */
 export function readout(hover, px, py) {
-  const xy = hover.view.toData(px, py);
+  const xy = plotAt(hover.canvas, px, py);
   if (!xy) return '';
   const [x, y] = xy;
   const { spec, ctx, series } = hover;

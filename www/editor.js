@@ -6,14 +6,11 @@
 import { getPath, setPath, ancestors } from './casepath.js';
 import { toDisplay, fromDisplay, unitLabel, formatNumber } from './units.js';
 import { el } from './dom.js';
+import { MAX_PHYSICAL_SI, parseList, readNumber, shownText } from './numbers.js';
 
 // ------------------------------------------------------------------ descriptions
 
-/**
- * No input of a case is larger than this in SI (the largest, Young's modulus, is about 2e11 Pa):
- * a bigger number is a typing slip (1e300), refused here before it reaches the solver.
- */
-export const MAX_PHYSICAL_SI = 1e13;
+export { MAX_PHYSICAL_SI };
 
 /** The largest survey file read (the solver's parseSurveyCsv refuses more than 2 MiB). */
 export const MAX_SURVEY_FILE_BYTES = 2 * 1024 * 1024;
@@ -363,7 +360,7 @@ export class Editor {
       autocomplete: 'off',
       spellcheck: 'false',
       class: 'num',
-      value: typeof v === 'number' ? formatNumber(toDisplay(kind, this.system, v)) : '',
+      value: shownText(kind, this.system, v),
       placeholder: optional ? 'default' : '',
       'aria-label': ariaLabel,
       title: tip,
@@ -371,23 +368,10 @@ export class Editor {
     input.dataset.path = path;
     input.dataset.kind = kind;
     input.addEventListener('input', () => {
-      const text = input.value.trim().replace(',', '.');
-      if (text === '' && optional) {
-        this.localErrors.delete(path);
-        setPath(this.case, path, undefined);
+      const { si, error } = readNumber(input.value, { kind, system: this.system, optional });
+      if (error) {
+        this.localErrors.set(path, error);
       } else {
-        const x = Number(text);
-        if (text === '' || !Number.isFinite(x)) {
-          this.localErrors.set(path, text === '' ? 'a value is needed' : `"${input.value}" is not a number`);
-          this.app.onEdit(false, path);
-          return;
-        }
-        const si = fromDisplay(kind, this.system, x);
-        if (Math.abs(si) > MAX_PHYSICAL_SI) {
-          this.localErrors.set(path, `${input.value} is too large to be a value of this input`);
-          this.app.onEdit(false, path);
-          return;
-        }
         this.localErrors.delete(path);
         setPath(this.case, path, si);
       }
@@ -418,14 +402,12 @@ export class Editor {
       value: values.map((v) => formatNumber(toDisplay(f.kind, this.system, v), 8)).join(', '),
     });
     input.addEventListener('input', () => {
-      const parts = input.value.split(/[,;\s]+/).filter(Boolean);
-      const nums = parts.map((p) => Number(p));
-      const bad = parts.find((p, i) => !Number.isFinite(nums[i]));
-      if (bad !== undefined) {
-        this.localErrors.set(f.path, `"${bad}" is not a number`);
-      } else {
+      try {
+        const nums = parseList(input.value);
         this.localErrors.delete(f.path);
         setPath(this.case, f.path, nums.map((x) => fromDisplay(f.kind, this.system, x)));
+      } catch (e) {
+        this.localErrors.set(f.path, e.message);
       }
       this.app.onEdit(false, f.path);
     });
@@ -662,7 +644,8 @@ export class Editor {
       try {
         stations = this.app.parseSurvey(text);
       } catch (problems) {
-        const list = Array.isArray(problems) ? problems.map((p) => p.message) : [String(problems?.message || problems)];
+        // A SolverError: its field errors name the row and column of each bad cell.
+        const list = problems?.fields?.length ? problems.fields.map((p) => p.message) : [String(problems?.message || problems)];
         const more = list.length > 3 ? ` (and ${list.length - 3} more)` : '';
         this.localErrors.set(f.path, `${picked.name}: ${list.slice(0, 3).join('; ')}${more}`);
         this.app.onEdit(false, f.path);

@@ -1,25 +1,30 @@
-// Worker client: one solver worker, one job at a time. Every job takes an AbortSignal; abort
-// terminates the worker at once, and the next job starts a fresh worker. So does any error,
-// since a worker whose wasm trapped cannot be trusted.
+// @ts-check
+// Worker client: one solver worker, one job at a time, and a pool of them for studies. Every
+// job takes an AbortSignal; abort terminates the worker at once, and the next job starts a fresh
+// one. So does any error, since a worker whose wasm trapped cannot be trusted. A job sent to a
+// busy worker pre-empts the one running there, which rejects with an AbortError.
+import { ERROR_KINDS, SolverError } from './errors.js';
+import { limitMessage, MSG, runMessage } from './protocol.js';
 
-export class SolverError extends Error {
-  constructor(info) {
-    super(info.message);
-    this.name = 'SolverError';
-    this.kind = info.kind || 'crash';
-    this.fields = info.fields || [];
-    // The TD of a sliding-limit search's depth that could not be judged (else undefined).
-    if (Number.isFinite(info.td_m)) this.td_m = info.td_m;
-  }
-}
+/** @typedef {import('./protocol.js').ProgressMessage} ProgressMessage */
+
+export { SolverError };
 
 let nextId = 1;
+
+const abortError = (message) => new DOMException(message, 'AbortError');
 
 export class SolverWorker {
   constructor(url = new URL('./worker.js', import.meta.url)) {
     this.url = url;
+    /** @type {Worker | null} */
     this.worker = null;
-    this.busy = false;
+    /** The job in the worker ({id, worker, settle}), or null when it is idle. */
+    this.job = null;
+  }
+
+  get busy() {
+    return this.job !== null;
   }
 
   /** The live worker, created when first needed. */
@@ -28,77 +33,107 @@ export class SolverWorker {
     return this.worker;
   }
 
+  /** End the worker (and reject its job with an AbortError, if one is running). */
   terminate() {
+    this.job?.settle(null, abortError('The run was cancelled'));
+    this.stop();
+  }
+
+  /** Terminate the worker without touching its job. */
+  stop() {
     if (this.worker) {
       this.worker.terminate();
       this.worker = null;
     }
-    this.busy = false;
   }
 
   /**
    * Run a case. Resolves with the result object; rejects with a SolverError, or with an
-   * AbortError DOMException when the signal aborts (the worker is terminated then).
+   * AbortError DOMException when the signal aborts (the worker is terminated then) or a newer
+   * job pre-empts this one.
+   * @param {object} caseObj
+   * @param {{signal?: AbortSignal, onProgress?: (p: ProgressMessage) => void, fault?: string | null}} [options]
    */
   run(caseObj, { signal, onProgress, fault } = {}) {
-    return this.request({ type: 'run', case: caseObj, fault }, { signal, onProgress });
+    return this.request((id) => runMessage(id, caseObj, fault), { signal, onProgress });
   }
 
-  /** One sliding-limit search of a case (`searchSlidingLimit`); no progress, abort terminates. */
+  /**
+   * One sliding-limit search of a case; no progress, abort terminates.
+   * @param {object} caseObj
+   * @param {object} settings
+   * @param {{signal?: AbortSignal}} [options]
+   */
   limit(caseObj, settings, { signal } = {}) {
-    return this.request({ type: 'limit', case: caseObj, settings }, { signal });
+    return this.request((id) => limitMessage(id, caseObj, settings), { signal });
   }
 
-  /** Send one job message and settle with its result (see run for the rules). */
-  request(message, { signal, onProgress } = {}) {
+  /**
+   * Send one job message (made by `make(id)`) and settle with its result (see run for the rules).
+   * @param {(id: number) => import('./protocol.js').Request} make
+   * @param {{signal?: AbortSignal, onProgress?: (p: ProgressMessage) => void}} [options]
+   */
+  request(make, { signal, onProgress } = {}) {
     return new Promise((resolve, reject) => {
       if (signal?.aborted) {
-        reject(new DOMException('The run was cancelled', 'AbortError'));
+        reject(abortError('The run was cancelled'));
         return;
       }
-      if (this.busy) this.terminate();
+      if (this.job) {
+        // Pre-empted: the older job ends here, its worker with it.
+        this.job.settle(null, abortError('The run was pre-empted by a newer one'));
+        this.stop();
+      }
       const worker = this.ensure();
       const id = nextId++;
-      this.busy = true;
-      const cleanup = () => {
-        worker.removeEventListener('message', onMessage);
-        worker.removeEventListener('error', onError);
-        worker.removeEventListener('messageerror', onError);
-        signal?.removeEventListener('abort', onAbort);
-        this.busy = false;
+      const job = {
+        id,
+        worker,
+        /** Settle once: detach every listener, free the slot, resolve or reject. */
+        settle: (value, error) => {
+          worker.removeEventListener('message', onMessage);
+          worker.removeEventListener('error', onError);
+          worker.removeEventListener('messageerror', onError);
+          signal?.removeEventListener('abort', onAbort);
+          if (this.job === job) this.job = null;
+          if (error) reject(error);
+          else resolve(value);
+        },
+      };
+      // Whatever happens to this job touches only its own worker: a stale abort after a newer
+      // job took the slot does nothing to the newer one.
+      const stopOwnWorker = () => {
+        if (this.worker === worker) this.stop();
       };
       const onMessage = (event) => {
         const msg = event.data;
         if (!msg || msg.id !== id) return;
-        if (msg.type === 'progress') {
+        if (msg.type === MSG.PROGRESS) {
           onProgress?.(msg);
-        } else if (msg.type === 'result') {
-          cleanup();
-          msg.result.elapsed_ms = msg.elapsedMs;
-          resolve(msg.result);
-        } else if (msg.type === 'error') {
-          cleanup();
-          this.terminate();
-          reject(new SolverError(msg));
+        } else if (msg.type === MSG.RESULT) {
+          job.settle(msg.result, null);
+        } else if (msg.type === MSG.ERROR) {
+          job.settle(null, new SolverError(msg));
+          stopOwnWorker();
         }
       };
       const onError = (event) => {
         event.preventDefault?.();
-        cleanup();
-        this.terminate();
         const where = event.filename ? ` (${event.filename.split('/').pop()}:${event.lineno})` : '';
-        reject(new SolverError({ kind: 'crash', message: `The solver worker failed to start or crashed${where}: ${event.message || 'unknown error'}` }));
+        job.settle(null, new SolverError({ kind: ERROR_KINDS.CRASH, message: `The solver worker failed to start or crashed${where}: ${event.message || 'unknown error'}` }));
+        stopOwnWorker();
       };
       const onAbort = () => {
-        cleanup();
-        this.terminate();
-        reject(new DOMException('The run was cancelled', 'AbortError'));
+        if (this.job !== job) return;
+        job.settle(null, abortError('The run was cancelled'));
+        stopOwnWorker();
       };
+      this.job = job;
       worker.addEventListener('message', onMessage);
       worker.addEventListener('error', onError);
       worker.addEventListener('messageerror', onError);
       signal?.addEventListener('abort', onAbort, { once: true });
-      worker.postMessage({ ...message, id });
+      worker.postMessage(make(id));
     });
   }
 }
@@ -112,9 +147,9 @@ export function poolSize() {
 /**
  * Several solver workers for a study. `map` runs `job(worker, item, index)` for every item with
  * at most one job per worker, calls onResult / onError as each settles (results appear as they
- * finish; one failed item does not stop the others), and resolves when all have settled. Abort
- * terminates every worker at once and rejects with an AbortError; the workers are re-created
- * lazily for the next study.
+ * finish; one failed item does not stop the others), and resolves when all have settled; the
+ * workers, idle then, are retired. Abort terminates every worker at once and rejects with an
+ * AbortError. Workers are re-created lazily for the next study.
  */
 export class WorkerPool {
   constructor(size = poolSize()) {
@@ -129,10 +164,22 @@ export class WorkerPool {
     for (const w of this.workers) w.terminate();
   }
 
+  /** Terminate the workers that have no job (after a study, they all are idle). */
+  retireIdle() {
+    for (const w of this.workers) if (!w.busy) w.stop();
+  }
+
+  /**
+   * @template T, R
+   * @param {T[]} items
+   * @param {(worker: SolverWorker, item: T, index: number) => Promise<R>} job
+   * @param {{signal?: AbortSignal, onResult?: (i: number, r: R) => void, onError?: (i: number, e: any) => void}} [options]
+   * @returns {Promise<void>}
+   */
   map(items, job, { signal, onResult, onError } = {}) {
     return new Promise((resolve, reject) => {
       if (signal?.aborted) {
-        reject(new DOMException('The study was cancelled', 'AbortError'));
+        reject(abortError('The study was cancelled'));
         return;
       }
       let next = 0;
@@ -141,12 +188,13 @@ export class WorkerPool {
       const finish = () => {
         stopped = true;
         signal?.removeEventListener('abort', onAbort);
+        this.retireIdle();
         resolve();
       };
       const onAbort = () => {
         stopped = true;
         this.terminate();
-        reject(new DOMException('The study was cancelled', 'AbortError'));
+        reject(abortError('The study was cancelled'));
       };
       signal?.addEventListener('abort', onAbort, { once: true });
       const safely = (fn, ...args) => {
@@ -161,7 +209,10 @@ export class WorkerPool {
         const i = next++;
         Promise.resolve()
           .then(() => job(worker, items[i], i))
-          .then((v) => !stopped && safely(onResult, i, v), (e) => !stopped && e?.name !== 'AbortError' && safely(onError, i, e))
+          .then(
+            (v) => !stopped && safely(onResult, i, v),
+            (e) => !stopped && e?.name !== 'AbortError' && safely(onError, i, e),
+          )
           .finally(() => {
             if (stopped) return;
             settled++;
@@ -173,11 +224,4 @@ export class WorkerPool {
       for (const w of this.workers) take(w);
     });
   }
-}
-
-/** The case with every oscillator's amplitude set to zero: the "without oscillators" twin. */
-export function twinWithoutOscillators(caseObj) {
-  const twin = structuredClone(caseObj);
-  for (const tool of twin.oscillators || []) tool.amplitude_n = 0;
-  return twin;
 }

@@ -1,0 +1,117 @@
+// @ts-check
+// The solver's errors as the page sees them: one SolverError class, the one conversion of
+// whatever a wasm export or the worker threw into it, and the one way to put its problems in words.
+
+/**
+ * One problem with one input. `field` is the schema path (`well.td_md_m`); `value` and `limit`
+ * are SI numbers and `unit` the SI unit when the check is numeric.
+ * @typedef {{field: string, message: string, value?: number, limit?: number, unit?: string}} FieldError
+ */
+
+/**
+ * What failed: 'invalid' (the input is wrong, `fields` says where), 'diverged' (a run became
+ * non-finite; `td_m` when it happened in a sliding-limit search at that TD), 'internal' (a bug in
+ * the solver, or data it could not decode), 'crash' (a JS exception or a wasm trap), 'fault' (a
+ * test fault the page asked for).
+ * @typedef {'invalid' | 'diverged' | 'internal' | 'crash' | 'fault'} ErrorKind
+ */
+
+/**
+ * The plain shape of an error: what a wasm export throws and what the worker posts.
+ * @typedef {{kind: ErrorKind, message: string, fields?: FieldError[], td_m?: number}} ErrorInfo
+ */
+
+export const ERROR_KINDS = Object.freeze({
+  INVALID: 'invalid',
+  DIVERGED: 'diverged',
+  INTERNAL: 'internal',
+  CRASH: 'crash',
+  FAULT: 'fault',
+});
+
+const KNOWN = new Set(Object.values(ERROR_KINDS));
+
+export class SolverError extends Error {
+  /** @param {ErrorInfo} info */
+  constructor(info) {
+    super(info.message);
+    this.name = 'SolverError';
+    /** @type {ErrorKind} */
+    this.kind = KNOWN.has(info.kind) ? info.kind : ERROR_KINDS.CRASH;
+    /** @type {FieldError[]} */
+    this.fields = info.fields || [];
+    /** The TD of a sliding-limit search's depth that could not be judged (else undefined). @type {number | undefined} */
+    this.td_m = Number.isFinite(info.td_m) ? info.td_m : undefined;
+  }
+
+  /** The plain object that crosses the worker boundary. @returns {ErrorInfo} */
+  toJSON() {
+    /** @type {ErrorInfo} */
+    const out = { kind: this.kind, message: this.message, fields: this.fields };
+    if (this.td_m !== undefined) out.td_m = this.td_m;
+    return out;
+  }
+}
+
+/** @param {unknown} list @returns {FieldError[]} */
+function fieldList(list) {
+  if (!Array.isArray(list)) return [];
+  return list.map((e) => {
+    /** @type {FieldError} */
+    const f = { field: String(e?.field ?? ''), message: String(e?.message ?? e) };
+    for (const k of /** @type {const} */ (['value', 'limit'])) if (Number.isFinite(e?.[k])) f[k] = e[k];
+    if (typeof e?.unit === 'string') f.unit = e.unit;
+    return f;
+  });
+}
+
+/** "field: message" of one problem. @param {FieldError} f */
+export const fieldText = (f) => (f.field ? `${f.field}: ${f.message}` : f.message);
+
+/**
+ * "field: message; …" of an error's problems, or its message when it names none (or of a list
+ * of field errors, as validateCase returns them).
+ * @param {unknown} problems
+ */
+export function problemsText(problems) {
+  if (Array.isArray(problems)) return fieldList(problems).map(fieldText).join('; ');
+  const p = /** @type {any} */ (problems);
+  if (p?.fields?.length) return fieldList(p.fields).map(fieldText).join('; ');
+  return String(p?.message || p);
+}
+
+/**
+ * The one conversion of a thrown value into a SolverError. The solver throws plain objects
+ * {kind, message, fields, td_m?}; a JS exception or a wasm trap is a 'crash', a test fault a
+ * 'fault'. `strings`: the kind of a bare string, which only the solver of this version still
+ * throws (a run that became non-finite throws one from Run.advance: 'diverged').
+ * @param {unknown} thrown
+ * @param {{strings?: ErrorKind}} [options]
+ * @returns {SolverError}
+ */
+export function toSolverError(thrown, { strings = ERROR_KINDS.INTERNAL } = {}) {
+  const err = /** @type {any} */ (thrown);
+  if (err instanceof SolverError) return err;
+  if (Array.isArray(err)) {
+    const fields = fieldList(err);
+    return new SolverError({ kind: ERROR_KINDS.INVALID, fields, message: `The case is not valid${fields[0] ? `: ${fieldText(fields[0])}` : ''}` });
+  }
+  if (err && typeof err === 'object' && !(err instanceof Error) && KNOWN.has(err.kind)) {
+    const fields = fieldList(err.fields);
+    const td = Number.isFinite(err.td_m) ? `at TD ${err.td_m.toFixed(1)} m ` : '';
+    let message = String(err.message ?? '');
+    if (err.kind === ERROR_KINDS.INVALID && fields.length) message = `${td ? `${td}the` : 'The'} case is not valid: ${fields.map(fieldText).join('; ')}`;
+    else if (!message) message = err.kind === ERROR_KINDS.DIVERGED ? `${td}the run became non-finite` : 'The solver failed';
+    return new SolverError({ kind: err.kind, message, fields, td_m: err.td_m });
+  }
+  if (typeof err === 'string') {
+    return strings === ERROR_KINDS.DIVERGED
+      ? new SolverError({ kind: ERROR_KINDS.DIVERGED, message: err })
+      : new SolverError({ kind: strings, message: `The solver failed: ${err}` });
+  }
+  if (typeof WebAssembly !== 'undefined' && err instanceof WebAssembly.RuntimeError) {
+    return new SolverError({ kind: ERROR_KINDS.CRASH, message: `The solver stopped with an internal error (${err.message})` });
+  }
+  if (err?.slidelabFault) return new SolverError({ kind: ERROR_KINDS.FAULT, message: err.message });
+  return new SolverError({ kind: ERROR_KINDS.CRASH, message: `The solver failed: ${err?.message ? err.message : String(err)}` });
+}

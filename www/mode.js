@@ -1,0 +1,47 @@
+// @ts-check
+// What the page is asked to be by its address: the full page or the embed (?embed=1&charts=…),
+// as one table of what each shows and does, and the test hooks (?fault=…).
+import { CHART_ORDER, CHART_SPECS } from './charts.js';
+
+const params = new URLSearchParams(globalThis.location?.search ?? '');
+const embed = params.get('embed') === '1';
+
+/**
+ * @typedef {{
+ *   embed: boolean,       // the embed: body.embed, the "open in SlideLab" link
+ *   charts: string[],     // the charts drawn, in order
+ *   chartTools: boolean,  // PNG / SVG buttons under each chart
+ *   details: boolean,     // summary, margins, grid check and the probe / snapshot controls
+ *   writesLink: boolean,  // the case's link is kept in the address bar, with the embed code
+ *   shortcuts: boolean,   // Ctrl+Enter runs
+ *   tabs: boolean,        // the Studies and Model tabs, the Export panel
+ * }} PageMode
+ */
+
+/** @type {{full: PageMode, embed: PageMode}} */
+const MODES = {
+  full: { embed: false, charts: CHART_ORDER, chartTools: true, details: true, writesLink: true, shortcuts: true, tabs: true },
+  embed: {
+    embed: true,
+    charts: (params.get('charts') || 'hook,friction')
+      .split(',')
+      .map((s) => s.trim())
+      .filter((id) => CHART_SPECS[id]),
+    chartTools: false,
+    details: false,
+    writesLink: false,
+    shortcuts: false,
+    tabs: false,
+  },
+};
+
+/** This page's mode. */
+export const MODE = Object.freeze(embed ? MODES.embed : MODES.full);
+
+/**
+ * Test hooks: ?fault=throw makes the solver worker throw part-way through the first run;
+ * ?fault=panic makes the wasm inside it panic (a real trap, through the debugPanic export);
+ * ?fault=validate makes the page's own wasm panic in the first check after an edit.
+ */
+const fault = params.get('fault');
+export const FAULT = Object.freeze({ run: fault === 'validate' ? null : fault, validate: fault === 'validate' });

@@ -1,0 +1,70 @@
+// @ts-check
+// The solver worker's protocol: the message kinds, one constructor for every message in either
+// direction, and the fields a result gains on its way back. worker.js and jobs.js build and read
+// messages only through this module.
+//
+// Page → worker:  run     {type, id, case, fault?}   fault: FAULTS.THROW (a JS error) or
+//                                                     FAULTS.PANIC (a real wasm trap), for tests
+//                 limit   {type, id, case, settings}  one sliding-limit search (blocks until done)
+// Worker → page:  progress {type, id, fraction, stepsDone, totalSteps, elapsedMs}
+//                 result   {type, id, result}         result.total_steps, result.elapsed_ms added
+//                 error    {type, id, kind, message, fields, td_m?}   (ErrorInfo of errors.js)
+// Cancel is not a message: the page terminates the worker and starts a fresh one.
+
+/** @typedef {import('./errors.js').ErrorInfo} ErrorInfo */
+
+export const MSG = Object.freeze({
+  RUN: 'run',
+  LIMIT: 'limit',
+  PROGRESS: 'progress',
+  RESULT: 'result',
+  ERROR: 'error',
+});
+
+/** Test faults a run can be asked for. */
+export const FAULTS = Object.freeze({ THROW: 'throw', PANIC: 'panic' });
+
+/**
+ * @typedef {{type: 'run', id: number, case: object, fault?: string | null}} RunMessage
+ * @typedef {{type: 'limit', id: number, case: object, settings: object}} LimitMessage
+ * @typedef {{type: 'progress', id: number, fraction: number, stepsDone: number, totalSteps: number, elapsedMs: number}} ProgressMessage
+ * @typedef {{type: 'result', id: number, result: any}} ResultMessage
+ * @typedef {{type: 'error', id: number} & ErrorInfo} ErrorMessage
+ * @typedef {RunMessage | LimitMessage} Request
+ * @typedef {ProgressMessage | ResultMessage | ErrorMessage} Reply
+ */
+
+/** @returns {RunMessage} */
+export const runMessage = (id, caseObj, fault = null) => ({ type: MSG.RUN, id, case: caseObj, fault });
+
+/** @returns {LimitMessage} */
+export const limitMessage = (id, caseObj, settings) => ({ type: MSG.LIMIT, id, case: caseObj, settings });
+
+/** @returns {ProgressMessage} */
+export const progressMessage = (id, { fraction, stepsDone, totalSteps, elapsedMs }) => ({ type: MSG.PROGRESS, id, fraction, stepsDone, totalSteps, elapsedMs });
+
+/**
+ * The result of a job, with the fields the page reads beside the solver's own: `elapsed_ms`
+ * (the time the job took in the worker) and, for a run, `total_steps`. Added here and nowhere else.
+ * @param {number} id
+ * @param {any} result
+ * @param {{elapsedMs: number, totalSteps?: number}} extra
+ * @returns {ResultMessage}
+ */
+export function resultMessage(id, result, { elapsedMs, totalSteps }) {
+  if (totalSteps !== undefined) result.total_steps = totalSteps;
+  result.elapsed_ms = elapsedMs;
+  return { type: MSG.RESULT, id, result };
+}
+
+/**
+ * @param {number} id
+ * @param {ErrorInfo} info
+ * @returns {ErrorMessage}
+ */
+export function errorMessage(id, { kind, message, fields = [], td_m }) {
+  /** @type {ErrorMessage} */
+  const msg = { type: MSG.ERROR, id, kind, message, fields };
+  if (Number.isFinite(td_m)) msg.td_m = td_m;
+  return msg;
+}

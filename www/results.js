@@ -1,0 +1,395 @@
+// The Calculator tab's results: the chart frames and their drawing, the summary and margins, and
+// the grid check's sentence and table. It draws from the page state handed to initResults.
+import { ALL_CRITERIA, CRITERIA } from './studies.js';
+import { CHART_TITLES, available, chartSvg, clearChart, drawChart, readout } from './charts.js';
+import { el } from './dom.js';
+import { download, fileStem } from './exporter.js';
+import { MODE } from './mode.js';
+import { formatReadout, toDisplay, unitLabel, withUnit } from './units.js';
+
+const $ = (id) => document.getElementById(id);
+
+/** The page state (main.js): results, grid check, unit system, probe, snapshot, hover. */
+let state;
+
+/** Hand over the page state the results are drawn from. */
+export function initResults(pageState) {
+  state = pageState;
+}
+
+/** Forget the grid check of the results shown (a new run). */
+export function clearGrid() {
+  state.grid = null;
+  gridMessage = '';
+  delete document.body.dataset.gridState;
+}
+
+export function chartContext() {
+  const r = state.results;
+  return { ...r, system: state.system, probe: state.probe, snapshot: state.snapshot, case: r.case };
+}
+
+export function buildChartFrames() {
+  const box = $('charts');
+  for (const id of MODE.charts) {
+    const fig = document.createElement('figure');
+    fig.className = 'chart';
+    fig.dataset.chart = id;
+    const canvas = document.createElement('canvas');
+    canvas.id = `chart-${id}`;
+    canvas.width = 640;
+    canvas.height = 360;
+    canvas.setAttribute('role', 'img');
+    canvas.setAttribute('aria-label', CHART_TITLES[id]);
+    const cap = document.createElement('figcaption');
+    const read = document.createElement('span');
+    read.className = 'readout';
+    read.id = `readout-${id}`;
+    read.setAttribute('aria-live', 'off');
+    cap.append(read);
+    if (MODE.chartTools) {
+      const tools = document.createElement('span');
+      tools.className = 'chart-tools';
+      for (const [fmt, label] of [['png', 'PNG'], ['svg', 'SVG']]) {
+        const b = document.createElement('button');
+        b.type = 'button';
+        b.className = 'mini';
+        b.textContent = label;
+        b.dataset.export = fmt;
+        b.dataset.chartId = id;
+        b.setAttribute('aria-label', `Download the ${CHART_TITLES[id].toLowerCase()} chart as ${label}`);
+        tools.append(b);
+      }
+      cap.append(tools);
+    }
+    fig.append(canvas, cap);
+    box.append(fig);
+    canvas.addEventListener('mousemove', (ev) => {
+      const h = state.hover[id];
+      if (!h) return;
+      const px = (ev.offsetX * canvas.width) / canvas.clientWidth;
+      const py = (ev.offsetY * canvas.height) / canvas.clientHeight;
+      read.textContent = readout(h, px, py);
+    });
+    canvas.addEventListener('mouseleave', () => {
+      read.textContent = '';
+    });
+  }
+  box.addEventListener('click', (ev) => {
+    const b = ev.target.closest('button[data-export]');
+    if (b) exportChart(b.dataset.chartId, b.dataset.export);
+  });
+}
+
+export function drawCharts() {
+  if (!state.results) return;
+  const ctx = chartContext();
+  for (const fig of $('charts').querySelectorAll('figure.chart')) {
+    const id = fig.dataset.chart;
+    clearChart(fig.querySelector('canvas'));
+    delete state.hover[id];
+    const ok = available(id, ctx);
+    fig.hidden = !ok;
+    if (!ok) continue;
+    try {
+      state.hover[id] = drawChart(id, fig.querySelector('canvas'), ctx);
+      fig.dataset.drawn = 'true';
+    } catch (e) {
+      console.error(`chart ${id} failed:`, e);
+    }
+  }
+}
+
+/** When a run settled: "settled by 30 s", "settled at 42 s", "not settled by 30 s: …". */
+function settledWords(settled, at, duration) {
+  if (!settled) return `not settled by ${formatReadout(duration, 4)} s: its means may still be drifting`;
+  return Number.isFinite(at) ? `settled at ${formatReadout(at, 4)} s` : `settled by ${formatReadout(duration, 4)} s`;
+}
+
+// The bit's share of the hook's pace that the sliding-to-bottom criterion asks for
+// (min_bit_speed_fraction of LimitSettings::default in src/study/limit.rs, which the summary's
+// margins use).
+const BIT_PACE_NEEDED = 0.9;
+
+/** A criterion's margin at this TD in words, and whether it fails. */
+function marginWords(name, m, settled, sys) {
+  if (!m || !Number.isFinite(m.margin)) return { text: 'does not apply here', fails: false };
+  const at = m.md_m > 0 ? ` at ${withUnit('depth', sys, m.md_m, 5)} MD` : '';
+  const fails = m.margin < 0;
+  switch (name) {
+    case 'hook_load':
+      return { text: `${withUnit('force', sys, Math.abs(m.margin))} ${fails ? 'below' : 'above'} the minimum (${withUnit('force', sys, 0)})`, fails };
+    case 'sliding_to_bottom': {
+      const pace = `the bit keeps ${formatReadout((m.margin + BIT_PACE_NEEDED) * 100, 3)} % of the hook's pace (needs ${formatReadout(BIT_PACE_NEEDED * 100, 3)} %)`;
+      // Judged on settled runs only: while the string still relaxes the bit may lag or lead.
+      if (!settled) return { text: `${pace}; not judged, the run has not settled`, fails: false, judged: false };
+      return { text: pace, fails };
+    }
+    default:
+      return { text: `compression ${withUnit('force', sys, Math.abs(m.margin))} ${fails ? 'past' : 'below'} the helical buckling load${at}`, fails };
+  }
+}
+
+/** The "Margins at this TD" block: every criterion with and without the tools. */
+function renderMargins(s, sys) {
+  const box = $('margins');
+  if (!s.margins || !s.margins_no_osc) {
+    box.hidden = true;
+    box.replaceChildren();
+    return;
+  }
+  const body = el('tbody');
+  for (const name of ALL_CRITERIA) {
+    const cells = [[s.margins, s.settled], [s.margins_no_osc, s.settled_no_osc]].map(([m, settled]) => {
+      const w = marginWords(name, m[name], settled, sys);
+      return el('td', { text: w.text, 'data-fails': String(w.fails), 'data-judged': w.judged === false ? 'false' : null });
+    });
+    const label = `${CRITERIA[name]?.short ?? name}${name === 'vertical_buckling' ? ' (advice)' : ''}`;
+    body.append(el('tr', { 'data-criterion': name }, el('th', { scope: 'row', text: label, title: `Fails when: ${CRITERIA[name]?.label ?? name} no longer holds.` }), ...cells));
+  }
+  const head = el('thead', {}, el('tr', {}, el('th', { scope: 'col', text: 'Criterion' }), el('th', { scope: 'col', text: 'With oscillators' }), el('th', { scope: 'col', text: 'Without' })));
+  box.replaceChildren(
+    el('h3', { id: 'margins-title', text: 'Margins at this TD', title: 'How far each sliding-limit criterion is from failing at this TD, on the window means (the Sliding limit study searches the depth where one fails).' }),
+    el('div', { class: 'table-scroll' }, el('table', { class: 'margin-table', 'aria-labelledby': 'margins-title' }, head, body)),
+  );
+  box.hidden = false;
+}
+
+function renderSummary() {
+  const r = state.results;
+  const s = r.summary;
+  const sys = state.system;
+  const extremes = 'grow with a finer grid';
+  const reduction = `${formatReadout(s.friction_reduction * 100, 3)} %`;
+  // [label, value, tooltip, secondary text, class]
+  const rows = [
+    s.ratchet
+      ? ['Friction reduction', 'net friction pushes the string down (ratchet): not a reduction', 'Net friction acts down the hole: the tools ratchet the string along, so 1 − friction with / friction without is not a reduction.', `1 − friction with / without = ${reduction}; avg. friction coefficient ${formatReadout(s.string_avg_friction_coefficient, 3)}`, 'ratchet']
+      : ['Friction reduction', reduction, 'How much the oscillators cut the string friction: 1 − friction with / friction without.'],
+    ['Mean hook load with oscillators', withUnit('force', sys, s.mean_hook_load_n), 'Time-average over the analysis window.'],
+    ['Mean hook load without', withUnit('force', sys, s.mean_hook_load_no_osc_n), 'The same case with every amplitude set to zero.'],
+    ['Hook-load swing (mean cycle)', withUnit('force', sys, s.hook_load_cycle_swing_n), "Peak-to-peak of the mean cycle of the hook load at the tools' frequency, with oscillators: it converges with the grid. The window extremes (largest minus smallest hook load) catch sharper shocks on a finer grid.", `window extremes: ${withUnit('force', sys, s.hook_load_swing_n)}, ${extremes}`],
+    ['Peak alternating force (mean cycle)', `${withUnit('force', sys, s.peak_cycle_force_n)} (${withUnit('stress', sys, s.peak_cycle_stress_pa)}) at ${withUnit('depth', sys, s.peak_cycle_md_m, 5)} MD`, "The largest amplitude of the mean cycle of the axial force at the tools' frequency, its stress and where it is: it converges with the grid, and the fatigue check uses it.", `window extremes: ${withUnit('force', sys, s.peak_alternating_force_n)} at ${withUnit('depth', sys, s.peak_alternating_md_m, 5)} MD, ${extremes}`],
+    ['String avg. friction coefficient', `${formatReadout(s.string_avg_friction_coefficient, 3)} with · ${formatReadout(s.string_avg_friction_coefficient_no_osc, 3)} without`, '∫F̄f ds / ∫N̄ ds over the window.'],
+    ['WOB', withUnit('force', sys, s.wob_n), 'Weight on bit held at the bit.'],
+    ['Bit advance', `${withUnit('displacement', sys, s.bit_advance_m)} with · ${withUnit('displacement', sys, s.bit_advance_no_osc_m)} without`, 'How far the bit moved over the run.'],
+    ['Settled', [['with', s.settled, s.settled_at_s, s.duration_s], ['without', s.settled_no_osc, s.settled_at_no_osc_s, s.duration_no_osc_s]], "Whether each run's analysis window settled: its two halves agree within 2 % and the bit keeps the hook's pace.", '', 'wide'],
+    ['Run', `${s.n_nodes} nodes × ${s.n_steps.toLocaleString('en-US')} steps, Δs ${withUnit('depth', sys, s.ds_m, 4)}, Δt ${formatReadout(s.dt_s, 3)} s, ${(r.runMs / 1000).toFixed(2)} s`, 'Size of the computation and the time it took here.', '', 'wide'],
+  ];
+  const dl = $('summary');
+  dl.replaceChildren();
+  for (const [k, v, tip, sub, cls] of rows) {
+    const dt = el('dt', { text: k, title: tip });
+    const dd = el('dd');
+    if (Array.isArray(v)) {
+      // Settled: one part per run, an unsettled one in the warning colour.
+      v.forEach(([who, settled, at, duration], i) => {
+        if (i) dd.append(' · ');
+        dd.append(el('span', { class: settled ? 'settled' : 'unsettled', 'data-run': who, text: `${who}: ${settledWords(settled, at, duration)}` }));
+      });
+    } else {
+      dd.append(v);
+    }
+    if (sub) dd.append(el('span', { class: 'sub', text: sub }));
+    dl.append(el('div', { 'data-key': k, class: cls || null }, dt, dd));
+  }
+  renderMargins(s, sys);
+  const ul = $('warnings');
+  ul.replaceChildren(...(s.warnings || []).map((w) => el('li', { text: w })));
+  $('stale').hidden = r.editVersion === state.editVersion;
+}
+
+// ------------------------------------------------------------------ grid check table
+
+// Readable names of the summary's numbers, where the page has one; others show their field name.
+const GRID_LABELS = {
+  friction_reduction: 'Friction reduction',
+  mean_hook_load_n: 'Mean hook load with oscillators',
+  mean_hook_load_no_osc_n: 'Mean hook load without',
+  hook_load_cycle_swing_n: 'Hook-load swing (mean cycle)',
+  peak_cycle_force_n: 'Peak alternating force (mean cycle)',
+  peak_cycle_md_m: 'Peak alternating force (mean cycle): MD',
+  peak_cycle_stress_pa: 'Peak alternating axial stress (mean cycle)',
+  string_friction_n: 'String friction with oscillators',
+  string_friction_no_osc_n: 'String friction without',
+  string_avg_friction_coefficient: 'String avg. friction coefficient with oscillators',
+  string_avg_friction_coefficient_no_osc: 'String avg. friction coefficient without',
+  wob_n: 'WOB',
+  bit_advance_m: 'Bit advance with oscillators',
+  bit_advance_no_osc_m: 'Bit advance without',
+  hook_load_swing_n: 'Hook-load swing (window extremes)',
+  peak_alternating_force_n: 'Peak alternating force (window extremes)',
+  peak_alternating_md_m: 'Peak alternating force (window extremes): MD',
+};
+// The table's order: the summary's figures first, the margins, then what has no label; the
+// window extremes last.
+const GRID_ORDER = [
+  'friction_reduction', 'mean_hook_load_n', 'mean_hook_load_no_osc_n', 'hook_load_cycle_swing_n',
+  'peak_cycle_force_n', 'peak_cycle_md_m', 'peak_cycle_stress_pa', 'string_friction_n', 'string_friction_no_osc_n',
+  'string_avg_friction_coefficient', 'string_avg_friction_coefficient_no_osc', 'wob_n', 'bit_advance_m', 'bit_advance_no_osc_m',
+  ...['margins', 'margins_no_osc'].flatMap((m) => ALL_CRITERIA.flatMap((c) => [`${m}.${c}.margin`, `${m}.${c}.md_m`])),
+];
+
+/** The readable name of a grid-check row ("Margin without oscillators: Lock-up"). */
+function gridLabel(name) {
+  if (GRID_LABELS[name]) return GRID_LABELS[name];
+  const m = /^(margins|margins_no_osc)\.(\w+)\.(margin|md_m)$/.exec(name);
+  if (m && CRITERIA[m[2]]) {
+    const who = m[1] === 'margins' ? 'with oscillators' : 'without oscillators';
+    const what = m[3] === 'md_m' ? ': MD' : m[2] === 'sliding_to_bottom' ? ' (bit/hook pace − 0.9)' : '';
+    return `Margin ${who}: ${CRITERIA[m[2]].short}${what}`;
+  }
+  return name;
+}
+
+/** The quantity kind of a summary number, from its field name (null: shown as it is). */
+function gridKind(name) {
+  if (/^bit_advance/.test(name)) return 'displacement';
+  if (/\.(hook_load|lockup|vertical_buckling)\.margin$/.test(name)) return 'force';
+  if (name.endsWith('_n')) return 'force';
+  if (name.endsWith('_m')) return 'depth';
+  if (name.endsWith('_pa')) return 'stress';
+  return null;
+}
+
+function gridValue(name, x, sys) {
+  const kind = gridKind(name);
+  if (kind) return withUnit(kind, sys, x, kind === 'depth' ? 5 : 4);
+  if (name.endsWith('_j')) return `${formatReadout(x, 4)} J`;
+  return formatReadout(x, 4);
+}
+
+// compareGrids flags a figure that moved more than this (FLAG_FRACTION of src/study/grid_check.rs).
+const FLAG_PERCENT = 2;
+
+/** "+0.680 %", "−12.0 %", "<0.01 %": signed (refined against this grid), three digits. */
+function changeText(r) {
+  const pct = r.relative_change * 100;
+  if (!Number.isFinite(pct)) return '–';
+  if (pct === 0) return '0 %';
+  const sign = r.refined < r.value ? '−' : '+';
+  if (pct < 0.01) return '<0.01 %';
+  // Enough digits that a flagged change does not read as exactly 2 %.
+  let digits = 3;
+  while (r.flagged && digits < 8 && Number(pct.toPrecision(digits)) <= FLAG_PERCENT) digits++;
+  return `${sign}${pct.toPrecision(digits)} %`;
+}
+
+/** The hook and the bit-follow criterion bind at MD 0 on every grid: those rows say nothing. */
+const gridRowShown = (name) => !/\.(hook_load|sliding_to_bottom)\.md_m$/.test(name);
+
+export function updateGridButton() {
+  const b = $('grid-check');
+  if (b) b.disabled = !state.results || !!state.run;
+}
+
+// What the grid check says while there is no check to show (running, cancelled, refused).
+let gridMessage = '';
+
+/** The grid check's sentence and table; `message` replaces the words shown without a check. */
+export function renderGrid(message) {
+  if (message !== undefined) gridMessage = message;
+  updateGridButton();
+  const words = $('grid-words');
+  const details = $('grid-details');
+  const table = $('grid-table');
+  const g = state.grid;
+  delete words.dataset.converged;
+  if (!g) {
+    words.textContent = gridMessage;
+    details.hidden = true;
+    table.replaceChildren();
+    return;
+  }
+  const sys = state.system;
+  const c = g.check;
+  const rank = (name) => {
+    const i = GRID_ORDER.indexOf(name);
+    return i >= 0 ? i : GRID_ORDER.length;
+  };
+  const ds = (x) => withUnit('depth', sys, x, 4);
+  const steps = `Δs ${formatReadout(toDisplay('depth', sys, c.ds_m), 4)} → ${ds(c.refined_ds_m)}`;
+  const dts = `Δt ${formatReadout(c.dt_s, 3)} → ${formatReadout(c.refined_dt_s, 3)} s`;
+  const head = c.converged
+    ? `Converged: every figure within 2 % with ${steps} (${dts}).`
+    : `Moved more than 2 % with ${steps} (${dts}): ${[...c.flagged].sort((x, y) => rank(x) - rank(y)).map(gridLabel).join('; ')}.`;
+  const more = [];
+  const extremes = c.rows.filter((r) => r.extreme && r.flagged);
+  more.push(`Window extremes are not counted${extremes.length ? `; ${extremes.length} of them moved more than 2 %, as they do on a finer grid` : ''}.`);
+  // An unsettled run's means drift with time, which alone can move them between the grids.
+  const a = g.results.summary;
+  const b = g.refinedSummary;
+  const where = (here, there) => (here && there ? '' : !here && !there ? 'on either grid' : !here ? 'on this grid' : 'on the refined grid');
+  const unsettled = [['with', where(a.settled, b.settled)], ['without', where(a.settled_no_osc, b.settled_no_osc)]].filter(([, w]) => w);
+  if (unsettled.length) {
+    const runs = unsettled.map(([who, w]) => `the run ${who} oscillators did not settle ${w}`).join(' and ');
+    more.push(`${runs[0].toUpperCase()}${runs.slice(1)}: ${unsettled.length > 1 ? 'their' : 'its'} means may still be drifting, which alone can move them between the grids (simulate longer, or let the runs go on until they settle: numerics.settle).`);
+  }
+  more.push(`The refined runs took ${(g.ms / 1000).toFixed(2)} s, ${formatReadout(g.ms / Math.max(1, g.results.runMs), 2)}× the ${(g.results.runMs / 1000).toFixed(2)} s of the run.`);
+  words.replaceChildren(head, ' ', el('span', { class: 'more', text: more.join(' ') }));
+  words.dataset.converged = String(c.converged);
+
+  const rows = c.rows
+    .filter((r) => gridRowShown(r.name))
+    .map((r, i) => ({ ...r, i }))
+    .sort((x, y) => Number(x.extreme) - Number(y.extreme) || rank(x.name) - rank(y.name) || x.i - y.i);
+  const body = el('tbody');
+  for (const r of rows) {
+    const change = changeText(r);
+    const mark = r.extreme ? 'window extreme — not expected to converge' : r.flagged ? '⚑ moved more than 2 %' : '';
+    const label = r.name === 'friction_reduction' && (a.ratchet || b.ratchet) ? `${gridLabel(r.name)} (ratchet: not a reduction)` : gridLabel(r.name);
+    body.append(el('tr', { 'data-name': r.name, 'data-flagged': String(r.flagged), 'data-extreme': String(r.extreme) },
+      el('th', { scope: 'row', text: label, title: r.name }),
+      el('td', { class: 'num', text: gridValue(r.name, r.value, sys) }),
+      el('td', { class: 'num', text: gridValue(r.name, r.refined, sys) }),
+      el('td', { class: 'num change', text: change, 'data-change': String(r.relative_change) }),
+      el('td', { class: 'mark', text: mark })));
+  }
+  const th = (text, title, second) => el('th', { scope: 'col', title }, text, second && el('br'), second && el('span', { class: 'step', text: second }));
+  table.replaceChildren(
+    el('caption', { text: `Every summary figure on this grid and on the refined one; flagged when it moved more than 2 % (change relative to the larger of the two)` }),
+    el('thead', {}, el('tr', {}, th('Figure'), th('This grid', '', `Δs ${ds(c.ds_m)}`), th('Refined', '', `Δs ${ds(c.refined_ds_m)}`), th('Change'), th('', 'Flagged figures and window extremes'))),
+    body,
+  );
+  details.hidden = false;
+}
+
+export function renderChartControls() {
+  const r = state.results;
+  const sel = $('probe');
+  sel.replaceChildren(...r.withRun.probes.map((p, i) => {
+    const o = document.createElement('option');
+    o.value = String(i);
+    o.textContent = `${formatReadout(toDisplay('depth', state.system, p.md_m), 5)} ${unitLabel('depth', state.system)} MD`;
+    return o;
+  }));
+  sel.value = String(state.probe);
+  sel.disabled = r.withRun.probes.length < 2;
+  const slider = $('snapshot');
+  slider.max = String(Math.max(0, r.withRun.snapshots.length - 1));
+  slider.value = String(state.snapshot);
+  slider.disabled = r.withRun.snapshots.length < 2;
+  const snap = r.withRun.snapshots[state.snapshot];
+  $('snapshot-time').textContent = snap ? `${formatReadout(snap.time_s, 4)} s` : '–';
+}
+
+export function renderResults() {
+  if (!state.results) return;
+  if (MODE.details) {
+    renderSummary();
+    renderGrid();
+    renderChartControls();
+  }
+  drawCharts();
+}
+
+function exportChart(id, fmt) {
+  if (!state.results) return;
+  const stem = `${fileStem(state.results.case.name)}-${id}`;
+  if (fmt === 'png') {
+    $(`chart-${id}`).toBlob((blob) => blob && download(blob, `${stem}.png`), 'image/png');
+  } else {
+    const svg = chartSvg(id, chartContext(), 960, 540);
+    download(new Blob([svg], { type: 'image/svg+xml' }), `${stem}.svg`);
+  }
+}

@@ -1,0 +1,138 @@
+// Sharing the case: its link in the address bar (written as the case changes, read when the
+// page opens or the link changes), the embed code, the copy buttons, and the files of the Export
+// panel (the case as JSON, in and out, and the CSV of the results).
+import { CHART_ORDER, CHART_TITLES } from './charts.js';
+import { embedSnippet } from './embed.js';
+import { alongStringCsv, download, fileStem, timeSeriesCsv } from './exporter.js';
+import { MODE } from './mode.js';
+import { decodeFragment, encodeFragment, fingerprint, LinkError, patch, throttle } from './share.js';
+import { normalizeCase, presetCase, problemsText, validateCase } from './solver.js';
+
+const $ = (id) => document.getElementById(id);
+
+/** The page (main.js): its state and what loads a case and shows messages. */
+let app;
+let state;
+
+/** @param page {state, loadCase(presetId, presetCase, case), showMessage(text, kind), clearMessage(kind), setStatus(text)} */
+export function initSharing(page) {
+  app = page;
+  state = page.state;
+}
+
+/** Whether the address's fragment is the one this page wrote last (no need to read it back). */
+export const isOwnHash = (hash) => hash === lastWrittenHash;
+
+let urlSeq = 0;
+let lastWrittenHash = '';
+export const writeUrlSoon = throttle(async () => {
+  if (!MODE.writesLink) return;
+  const seq = ++urlSeq;
+  try {
+    const frag = await encodeFragment(state.presetId, state.presetCase, state.case);
+    if (seq !== urlSeq) return;
+    lastWrittenHash = frag;
+    history.replaceState(null, '', `${location.pathname}${location.search}${frag}`);
+    updateEmbedCode();
+  } catch (e) {
+    console.warn('could not update the link', e);
+  }
+}, 400);
+
+export async function caseFromHash(hash) {
+  const decoded = await decodeFragment(hash);
+  if (!decoded) return null;
+  let preset;
+  try {
+    preset = presetCase(decoded.presetId);
+  } catch {
+    throw new LinkError(`the link names a preset "${decoded.presetId}" that this SlideLab does not have`);
+  }
+  let caseObj;
+  try {
+    caseObj = normalizeCase(patch(preset, decoded.delta));
+  } catch (problems) {
+    throw new LinkError(`the case in it cannot be read (${problemsText(problems)})`);
+  }
+  const presetChanged = !!decoded.presetFingerprint && decoded.presetFingerprint !== fingerprint(preset);
+  return { presetId: decoded.presetId, presetCase: preset, case: caseObj, presetChanged };
+}
+
+function currentEmbedCode() {
+  return embedSnippet({ pageUrl: location.href, fragment: location.hash, charts: [...state.embedCharts], title: `SlideLab: ${state.case?.name || 'case'}` });
+}
+
+export function updateEmbedCode() {
+  if (MODE.writesLink) $('embed-code').value = currentEmbedCode();
+}
+
+async function copyText(text, what) {
+  try {
+    await navigator.clipboard.writeText(text);
+    $('copy-note').textContent = `${what} copied.`;
+  } catch {
+    $('copy-note').textContent = `Could not reach the clipboard: select and copy the ${what.toLowerCase()} below.`;
+  }
+}
+
+export function setupExport() {
+  $('csv-time').addEventListener('click', () => {
+    const r = state.results;
+    if (r) download(new Blob([timeSeriesCsv(r.withRun, r.withoutRun)], { type: 'text/csv' }), `${fileStem(r.case.name)}-time-series.csv`);
+  });
+  $('csv-md').addEventListener('click', () => {
+    const r = state.results;
+    if (r) download(new Blob([alongStringCsv(r.withRun, r.withoutRun)], { type: 'text/csv' }), `${fileStem(r.case.name)}-along-string.csv`);
+  });
+  $('case-save').addEventListener('click', () => {
+    download(new Blob([`${JSON.stringify(state.case, null, 2)}\n`], { type: 'application/json' }), `${fileStem(state.case.name)}.json`);
+  });
+  $('case-load').addEventListener('change', async (ev) => {
+    const file = ev.target.files[0];
+    ev.target.value = '';
+    if (!file) return;
+    try {
+      if (file.size > 5e6) throw new Error('the file is larger than 5 MB');
+      let obj;
+      try {
+        obj = JSON.parse(await file.text());
+      } catch {
+        throw new Error('it is not JSON');
+      }
+      if (!obj || typeof obj !== 'object' || Array.isArray(obj)) throw new Error('it is not a case object');
+      try {
+        obj = normalizeCase(obj);
+      } catch (problems) {
+        throw new Error(`it is not a SlideLab case: ${problemsText(problems)}`);
+      }
+      const problems = validateCase(obj);
+      app.loadCase('paper', presetCase('paper'), obj);
+      writeUrlSoon();
+      app.clearMessage();
+      app.setStatus(`Loaded ${file.name}${problems.length ? ' (fix the marked inputs before running)' : ''}.`);
+    } catch (e) {
+      app.showMessage(`Could not load ${file.name}: ${e.message}`, 'file');
+    }
+  });
+  $('copy-link').addEventListener('click', () => copyText(location.href, 'Link'));
+  $('copy-embed').addEventListener('click', () => {
+    updateEmbedCode();
+    copyText($('embed-code').value, 'Embed code');
+  });
+  const box = $('embed-charts');
+  for (const id of CHART_ORDER) {
+    const label = document.createElement('label');
+    const cb = document.createElement('input');
+    cb.type = 'checkbox';
+    cb.value = id;
+    cb.checked = state.embedCharts.has(id);
+    cb.addEventListener('change', () => {
+      if (cb.checked) state.embedCharts.add(id);
+      else state.embedCharts.delete(id);
+      updateEmbedCode();
+    });
+    label.append(cb, ` ${CHART_TITLES[id]}`);
+    box.append(label);
+  }
+}
+

@@ -1,0 +1,241 @@
+// @ts-check
+// The one door to the wasm solver, for the page and its workers: every call of an export and
+// every .free() is here, and every thrown value leaves as a SolverError (errors.js).
+import init, * as wasm from './pkg/slidelab.js';
+import { ERROR_KINDS, toSolverError } from './errors.js';
+
+export { ERROR_KINDS, SolverError, problemsText } from './errors.js';
+
+/**
+ * A case as the Rust schema has it (SI units); see src/case.rs for every field.
+ * @typedef {{
+ *   schema_version: number, name?: string,
+ *   well: {td_md_m: number, trajectory: object},
+ *   string: object[], hole: object[], fluid: object, friction: object,
+ *   oscillators: {name?: string, md_m: number, amplitude_n: number, frequency_hz: number, start_time_s?: number, waveform: object}[],
+ *   operation: object, numerics: object,
+ * }} Case
+ */
+
+/**
+ * The summary of a run and its twin without oscillators (`summarise`).
+ * @typedef {{
+ *   friction_reduction: number, ratchet: boolean, mean_hook_load_n: number, mean_hook_load_no_osc_n: number,
+ *   settled: boolean, settled_no_osc: boolean, ds_m: number, dt_s: number, n_nodes: number, n_steps: number,
+ *   margins?: object, margins_no_osc?: object, warnings?: string[], [figure: string]: any,
+ * }} Summary
+ */
+
+/**
+ * One run's result (`Run.result()`), with the fields the worker protocol adds.
+ * @typedef {{
+ *   time_s: Float64Array, hook_load_n: Float64Array, wob_n: Float64Array, md_m: Float64Array,
+ *   probes: {md_m: number, displacement_m: Float64Array, velocity_m_s: Float64Array, friction_coefficient: Float64Array, axial_force_n: Float64Array}[],
+ *   snapshots: {time_s: number, axial_force_n: Float64Array, contact_force_n_per_m: Float64Array}[],
+ *   digest: object, total_steps: number, elapsed_ms: number, [series: string]: any,
+ * }} RunResult
+ */
+
+/** @typedef {import('./errors.js').FieldError} FieldError */
+/** @typedef {import('./errors.js').ErrorKind} ErrorKind */
+
+let loading = null;
+/** Load the wasm module (once). */
+export function ready() {
+  if (!loading) loading = init();
+  return loading;
+}
+
+/**
+ * Call an export, turning whatever it throws into a SolverError.
+ * @template T
+ * @param {() => T} fn
+ * @param {{strings?: ErrorKind}} [options]
+ * @returns {T}
+ */
+function call(fn, options) {
+  try {
+    return fn();
+  } catch (e) {
+    throw toSolverError(e, options);
+  }
+}
+
+// ------------------------------------------------------------------ cases
+
+/** @returns {[string, string][]} [id, label] of every preset */
+export const presetList = () => call(() => wasm.presetList());
+/** @returns {Case} */
+export const presetCase = (id) => call(() => wasm.presetCase(id));
+/** The case with every default filled in; throws an 'invalid' SolverError. @returns {Case} */
+export const normalizeCase = (obj) => call(() => wasm.normalizeCase(obj));
+/** The case's problems (an empty list when it can run). @returns {FieldError[]} */
+export const validateCase = (c) => call(() => wasm.validateCase(c) || []);
+/** Survey stations from CSV text; throws an 'invalid' SolverError naming the bad cells. */
+export const parseSurveyCsv = (text) => call(() => wasm.parseSurveyCsv(text));
+/** The case on the refined grid (Δs and Δt halved). @returns {Case} */
+export const refinedCase = (c) => call(() => wasm.refinedCase(c));
+/** The well's path sampled every `stepM` (MD, TVD, departure). */
+export const wellProfile = (c, stepM) => call(() => wasm.wellProfile(c, stepM));
+/** Sinusoidal and helical buckling loads along the string. */
+export const bucklingLimits = (c) => call(() => wasm.bucklingLimits(c));
+/** The case with every oscillator's amplitude zero: its twin without oscillators. @param {Case} c @returns {Case} */
+export function twinCase(c) {
+  const twin = structuredClone(c);
+  for (const tool of twin.oscillators || []) tool.amplitude_n = 0;
+  return twin;
+}
+/** Panics inside the wasm (a real trap), for tests. */
+export const debugPanic = () => call(() => wasm.debugPanic());
+
+// ------------------------------------------------------------------ results
+
+/** @returns {Summary} */
+export const summarise = (c, withDigest, withoutDigest) => call(() => wasm.summarise(c, withDigest, withoutDigest));
+/** Every summary figure of two grids side by side. */
+export const compareGrids = (summary, refined) => call(() => wasm.compareGrids(summary, refined));
+
+// ------------------------------------------------------------------ studies
+
+/** A sweep's points ({coordinates, label, case}). */
+export const expandStudy = (study) => call(() => wasm.expandStudy(study));
+/** One sweep row from a point and the digests of its two runs. */
+export const studyPoint = (coordinates, label, c, withDigest, withoutDigest) => call(() => wasm.studyPoint(coordinates, label, c, withDigest, withoutDigest));
+/** A design search's base case and candidate designs. */
+export const expandDesign = (design) => call(() => wasm.expandDesign(design));
+export const evaluateDesign = (design, candidate, run, twinDigest) => call(() => wasm.evaluateDesign(design, candidate, run, twinDigest));
+export const selectDesign = (design, candidates) => call(() => wasm.selectDesign(design, candidates));
+/** One sliding-limit search (blocks until done: run it in a worker). */
+export const searchSlidingLimit = (c, settings) => call(() => wasm.searchSlidingLimit(c, settings));
+export const combineSlidingLimit = (withSearch, withoutSearch, settings) => call(() => wasm.combineSlidingLimit(withSearch, withoutSearch, settings));
+
+// ------------------------------------------------------------------ runs
+
+const CHUNK_TARGET_MS = 40;
+
+/**
+ * Run a case to its end in chunks of about 40 ms. `onChunk(stepsDone, totalSteps)` is called
+ * after every chunk but the last (it may throw, which stops the run). Blocks: run it in a worker.
+ * @param {Case} c
+ * @param {(stepsDone: number, totalSteps: number) => void} [onChunk]
+ * @returns {{result: RunResult, totalSteps: number}}
+ */
+export function simulate(c, onChunk) {
+  let run;
+  try {
+    run = new wasm.Run(c);
+    const total = run.totalSteps();
+    let chunk = 200;
+    let done = false;
+    while (!done) {
+      const c0 = performance.now();
+      // A run that became non-finite throws a bare string from advance.
+      done = call(() => run.advance(chunk), { strings: ERROR_KINDS.DIVERGED });
+      const dt = performance.now() - c0;
+      if (dt > 0) chunk = Math.max(50, Math.min(200000, Math.round((chunk * CHUNK_TARGET_MS) / dt)));
+      if (!done) onChunk?.(run.stepsDone(), total);
+    }
+    return { result: run.result(), totalSteps: total };
+  } catch (e) {
+    throw toSolverError(e, { strings: ERROR_KINDS.DIVERGED });
+  } finally {
+    try {
+      run?.free();
+    } catch {
+      // after a trap the instance may refuse even this; the page replaces the worker anyway
+    }
+  }
+}
+
+// ------------------------------------------------------------------ charts
+
+/**
+ * A line chart described in JS, drawn by the solver's plotters code (drawPlot, plotSvg).
+ */
+export class Plot {
+  constructor(title, xName, yName) {
+    this.title = title;
+    this.xName = xName;
+    this.yName = yName;
+    /** @type {{name: string, x: ArrayLike<number>, y: ArrayLike<number>, color: string, dashed: boolean}[]} */
+    this.series = [];
+    /** @type {{x: number, label: string}[]} */
+    this.markers = [];
+    this.yReversed = false;
+    this.equalAspect = false;
+  }
+
+  addSeries(name, x, y, color, dashed = false) {
+    this.series.push({ name, x, y, color, dashed });
+  }
+
+  addMarker(x, label) {
+    this.markers.push({ x, label });
+  }
+
+  setYReversed(on) {
+    this.yReversed = !!on;
+  }
+
+  setEqualAspect(on) {
+    this.equalAspect = !!on;
+  }
+}
+
+const f64 = (a) => (a instanceof Float64Array ? a : Float64Array.from(a));
+
+/** Build the wasm chart of a plot, hand it to `use`, free it. */
+function withLineChart(plot, use) {
+  const chart = new wasm.LineChart(plot.title, plot.xName, plot.yName);
+  try {
+    for (const s of plot.series) chart.addSeries(s.name, f64(s.x), f64(s.y), s.color, s.dashed);
+    for (const m of plot.markers) chart.addMarker(m.x, m.label);
+    if (plot.yReversed) chart.setYReversed(true);
+    if (plot.equalAspect) chart.setEqualAspect(true);
+    return use(chart);
+  } finally {
+    chart.free();
+  }
+}
+
+// The view (pixel ↔ data mapping) of the chart last drawn on each canvas.
+const views = new WeakMap();
+
+/** Forget the view of a canvas's last chart. @param {HTMLCanvasElement} canvas */
+export function releasePlot(canvas) {
+  views.get(canvas)?.free();
+  views.delete(canvas);
+}
+
+/** Draw a plot on a canvas; its view is kept for plotAt. @param {Plot} plot @param {HTMLCanvasElement} canvas */
+export function drawPlot(plot, canvas) {
+  releasePlot(canvas);
+  const view = call(() => withLineChart(plot, (chart) => chart.draw(canvas)));
+  views.set(canvas, view);
+}
+
+/** The data point at canvas pixel (px, py) of the last chart drawn there, or null outside it. */
+export function plotAt(canvas, px, py) {
+  const view = views.get(canvas);
+  return view ? (view.toData(px, py) ?? null) : null;
+}
+
+/** The plot as an SVG document. @param {Plot} plot */
+export const plotSvg = (plot, width, height) => call(() => withLineChart(plot, (chart) => chart.toSvg(width, height)));
+
+/**
+ * Draw a heat map on a canvas.
+ * @param {HTMLCanvasElement} canvas
+ * @param {{title: string, xName: string, yName: string, zName: string, xs: ArrayLike<number>, ys: ArrayLike<number>, z: ArrayLike<number>}} m
+ */
+export function drawHeatMap(canvas, m) {
+  releasePlot(canvas);
+  call(() => {
+    const map = new wasm.HeatMap(m.title, m.xName, m.yName, m.zName, f64(m.xs), f64(m.ys), f64(m.z));
+    try {
+      map.draw(canvas).free();
+    } finally {
+      map.free();
+    }
+  });
+}

@@ -1,0 +1,412 @@
+// The parameter sweep of the Studies tab: what can be swept, its setup, its runs on the pool,
+// and its table, line charts, heat map and CSV.
+import { fitCanvas, PALETTE } from '../charts.js';
+import { el } from '../dom.js';
+import { download, fileStem } from '../exporter.js';
+import { show, withUnits } from '../numbers.js';
+import { drawHeatMap, drawPlot, expandStudy, Plot, problemsText, studyPoint, twinCase } from '../solver.js';
+import { formatReadout } from '../units.js';
+
+/** Sweep parameters: each gives the study file's parameter object from the setup values. */
+export const SWEEP_PARAMS = {
+  amplitude: { label: 'Oscillator amplitude (all tools)', kind: 'force', path: 'oscillators[*].amplitude_n', range: [10e3, 50e3, 5] },
+  frequency: { label: 'Oscillator frequency (all tools)', kind: 'frequency', path: 'oscillators[*].frequency_hz', range: [3, 20, 5] },
+  count: { label: 'Number of oscillators (spread over an MD range)', kind: 'count', type: 'count', list: [1, 2, 3, 4, 5, 6] },
+  tool_md: { label: "One tool's MD", kind: 'depth', type: 'tool', range: [1500, 2800, 5] },
+  mu_static: { label: 'Static friction μs', kind: 'ratio', path: 'friction.mu_static', range: [0.2, 0.35, 4] },
+  mu_dynamic: { label: 'Dynamic friction μd', kind: 'ratio', path: 'friction.mu_dynamic', range: [0.15, 0.25, 3] },
+  wob: { label: 'WOB (constant)', kind: 'force', path: 'operation.wob.force_n', range: [20e3, 60e3, 5] },
+  slip: { label: 'Iwan slip displacement x_s', kind: 'small_length', path: 'friction.slip_displacement_m', range: [0.05e-3, 0.5e-3, 4] },
+  ds: { label: 'Space step Δs (convergence)', kind: 'depth', path: 'numerics.ds_m', list: [6, 4, 3, 2] },
+  equal_impulse: { label: 'Waveforms of equal impulse per cycle (Fig. 15)', kind: 'count', type: 'forms' },
+};
+
+export const FORMS = {
+  sine: { label: 'sine', waveform: { kind: 'sine' } },
+  square: { label: 'square', waveform: { kind: 'square' } },
+  half_sine_50: { label: 'half-sine pulses, duty 0.5', waveform: { kind: 'half_sine_pulse', duty: 0.5 } },
+  half_sine_25: { label: 'half-sine pulses, duty 0.25', waveform: { kind: 'half_sine_pulse', duty: 0.25 } },
+};
+
+/** Outputs of a sweep point (Figs. 16-21). */
+export const OUTPUTS = [
+  { key: 'mean_hook_load_n', label: 'Mean hook load', kind: 'force' },
+  { key: 'hook_load_swing_n', label: 'Hook-load swing', kind: 'force' },
+  { key: 'string_friction_n', label: 'String friction', kind: 'force' },
+  { key: 'friction_reduction', label: 'Friction reduction', kind: 'percent' },
+  { key: 'string_avg_friction_coefficient', label: 'String avg. friction coefficient', kind: 'ratio' },
+  { key: 'peak_alternating_stress_pa', label: 'Peak alternating axial stress', kind: 'stress' },
+];
+
+/** Values start..stop in `count` steps (count 1 gives start). */
+export function linspace(start, stop, count) {
+  const n = Math.max(1, Math.round(count));
+  if (n === 1) return [start];
+  return Array.from({ length: n }, (_, i) => start + ((stop - start) * i) / (n - 1));
+}
+
+export class SweepStudy {
+  /** @param tab the Studies tab (studies.js): inputs, pool, progress and status */
+  constructor(tab) {
+    this.tab = tab;
+    this.params = [this.defaultParam('amplitude'), { id: 'none' }];
+    this.heatOutput = 'friction_reduction';
+    /** The last sweep: {study, dims, plan, runs, caseName, done, ms}, or null. */
+    this.current = null;
+    const $ = tab.$;
+    $('sweep-run').addEventListener('click', () => this.run());
+    $('sweep-csv').addEventListener('click', () => this.exportCsv());
+    $('sweep-heat-output').addEventListener('change', (ev) => {
+      this.heatOutput = ev.target.value;
+      this.render();
+    });
+    for (const o of OUTPUTS) $('sweep-heat-output').append(el('option', { value: o.key, text: o.label }));
+    $('sweep-heat-output').value = this.heatOutput;
+  }
+
+  get system() {
+    return this.tab.system;
+  }
+
+  defaultParam(id) {
+    const spec = SWEEP_PARAMS[id];
+    const p = { id, mode: spec.range ? 'range' : 'list', tool: 1 };
+    if (spec.range) [p.start, p.stop, p.count] = spec.range;
+    p.list = spec.list ? [...spec.list] : spec.range ? linspace(...spec.range) : [];
+    const td = this.tab.app.getCase()?.well?.td_md_m ?? 3000;
+    if (spec.type === 'count') {
+      p.fromMd = Math.round(td * 0.25);
+      p.toMd = Math.round(td * 0.9);
+    }
+    if (spec.type === 'tool') {
+      [p.start, p.stop] = [Math.round(td * 0.5), Math.round(td * 0.95)];
+      p.list = linspace(p.start, p.stop, p.count);
+    }
+    if (spec.type === 'forms') {
+      p.forms = new Set(Object.keys(FORMS));
+      p.frequency = this.tab.app.getCase()?.oscillators?.[0]?.frequency_hz ?? 5;
+    }
+    return p;
+  }
+
+  // -------------------------------------------------------------- setup
+
+  paramBlock(k) {
+    const inputs = this.tab.inputs;
+    const p = this.params[k];
+    const options = Object.entries(SWEEP_PARAMS).map(([id, s]) => [id, s.label]);
+    if (k === 1) options.unshift(['none', 'none (one-parameter sweep)']);
+    const box = el('fieldset', { class: 'sweep-param', 'data-param': String(k) }, el('legend', { text: k === 0 ? 'Parameter' : 'Second parameter (heat map)' }));
+    box.append(
+      inputs.select(`p${k}`, 'Swept input', options, p.id, (id) => {
+        this.params[k] = id === 'none' ? { id: 'none' } : this.defaultParam(id);
+        this.renderSetup();
+        this.tab.updateButtons();
+      }),
+    );
+    if (p.id === 'none') return box;
+    const spec = SWEEP_PARAMS[p.id];
+    if (spec.type === 'forms') {
+      const forms = el('div', { class: 'forms', role: 'group', 'aria-label': 'Waveforms' });
+      for (const [id, f] of Object.entries(FORMS)) {
+        const cb = el('input', { type: 'checkbox', value: id });
+        cb.checked = p.forms.has(id);
+        cb.addEventListener('change', () => {
+          if (cb.checked) p.forms.add(id);
+          else p.forms.delete(id);
+          this.tab.updateButtons();
+        });
+        forms.append(el('label', { class: 'inline' }, cb, ` ${f.label}`));
+      }
+      box.append(
+        forms,
+        inputs.num(
+          `p${k}-freq`,
+          'Frequency',
+          'frequency',
+          () => p.frequency,
+          (v) => {
+            p.frequency = v;
+          },
+          { min: 0 },
+        ),
+      );
+      return box;
+    }
+    const bind = (key) => [() => p[key], (v) => {
+      p[key] = v;
+    }];
+    if (spec.type === 'tool') box.append(inputs.num(`p${k}-tool`, 'Tool number', 'count', ...bind('tool'), { integer: true, min: 1 }));
+    if (spec.type === 'count') {
+      box.append(inputs.list(`p${k}-list`, 'Numbers of tools', 'count', ...bind('list'), { integer: true }));
+      box.append(inputs.num(`p${k}-from`, 'Spread from MD', 'depth', ...bind('fromMd')));
+      box.append(inputs.num(`p${k}-to`, 'to MD', 'depth', ...bind('toMd')));
+      return box;
+    }
+    box.append(
+      inputs.select(
+        `p${k}-mode`,
+        'Values',
+        [
+          ['range', 'start, stop, count'],
+          ['list', 'a list'],
+        ],
+        p.mode,
+        (m) => {
+          p.mode = m;
+          this.renderSetup();
+        },
+      ),
+    );
+    if (p.mode === 'range') {
+      box.append(inputs.num(`p${k}-start`, 'Start', spec.kind, ...bind('start')));
+      box.append(inputs.num(`p${k}-stop`, 'Stop', spec.kind, ...bind('stop')));
+      box.append(inputs.num(`p${k}-count`, 'Count', 'count', ...bind('count'), { integer: true, min: 1 }));
+    } else {
+      box.append(inputs.list(`p${k}-list`, 'Values', spec.kind, ...bind('list')));
+    }
+    return box;
+  }
+
+  renderSetup() {
+    this.tab.inputs.clear((key) => /^p\d/.test(key));
+    this.tab.$('sweep-setup').replaceChildren(this.paramBlock(0), this.paramBlock(1));
+  }
+
+  parameterOf(p) {
+    const spec = SWEEP_PARAMS[p.id];
+    const values = p.mode === 'range' && spec.range ? linspace(p.start, p.stop, p.count) : p.list;
+    if (spec.type === 'forms') {
+      return { kind: 'equal_impulse', forms: [...p.forms].map((id) => ({ waveform: FORMS[id].waveform, frequency_hz: p.frequency })) };
+    }
+    if (spec.type === 'count') return { kind: 'oscillator_count', values: p.list.map((x) => Math.round(x)), from_md_m: p.fromMd, to_md_m: p.toMd };
+    if (spec.type === 'tool') return { kind: 'field', path: `oscillators[${Math.round(p.tool) - 1}].md_m`, values };
+    return { kind: 'field', path: spec.path, values };
+  }
+
+  /** The study file of the current setup (the current case inline). */
+  studyFile() {
+    const ps = this.params.filter((p) => p.id !== 'none');
+    return { schema_version: 1, case: structuredClone(this.tab.app.getCase()), parameters: ps.map((p) => this.parameterOf(p)) };
+  }
+
+  // -------------------------------------------------------------- running
+
+  async run() {
+    const tab = this.tab;
+    if (tab.blockReason()) return;
+    const study = this.studyFile();
+    let points;
+    try {
+      points = expandStudy(study);
+    } catch (problems) {
+      tab.setStatus(`The sweep cannot start: ${problemsText(problems)}`);
+      document.body.dataset.studyState = 'invalid';
+      return;
+    }
+    // Form names as the page offers them (the study's own labels do not tell duties apart).
+    const dims = this.params
+      .filter((p) => p.id !== 'none')
+      .map((p) => ({
+        ...SWEEP_PARAMS[p.id],
+        id: p.id,
+        formLabels: p.forms ? [...p.forms].map((f) => `${FORMS[f].label}, ${formatReadout(p.frequency)} Hz`) : null,
+      }));
+    // Each point needs its twin without oscillators; equal cases (the twins of an amplitude
+    // sweep, or a point that has no oscillators) run once.
+    const runs = [];
+    const index = new Map();
+    const addRun = (c) => {
+      const key = JSON.stringify(c);
+      if (!index.has(key)) {
+        index.set(key, runs.length);
+        runs.push({ case: c, digest: null, error: null });
+      }
+      return index.get(key);
+    };
+    const plan = points.map((p) => ({ ...p, w: addRun(p.case), wo: addRun(twinCase(p.case)), row: null, error: null }));
+    const controller = tab.begin('sweep', `Sweep: ${points.length} points, ${runs.length} runs on ${tab.pool.size} workers`);
+    this.current = { study, dims, plan, runs, caseName: study.case.name, done: false };
+    this.render();
+    const settle = () => {
+      for (const p of plan) {
+        if (p.row || p.error) continue;
+        const [a, b] = [runs[p.w], runs[p.wo]];
+        if (a.error || b.error) p.error = a.error || b.error;
+        else if (a.digest && b.digest) {
+          try {
+            p.row = studyPoint(p.coordinates, p.label, p.case, a.digest, b.digest);
+          } catch (e) {
+            p.error = problemsText(e);
+          }
+        }
+      }
+      this.renderSoon();
+    };
+    try {
+      const ms = await tab.runCases(
+        runs.map((r) => r.case),
+        controller,
+        {
+          label: 'Sweep',
+          onResult: (i, r) => {
+            runs[i].digest = r.digest;
+            settle();
+          },
+          onError: (i, e) => {
+            runs[i].error = e.message;
+            settle();
+          },
+        },
+      );
+      this.current.done = true;
+      this.current.ms = ms;
+      this.render();
+      const bad = plan.filter((p) => p.error).length;
+      // Every point runs until it settles; say how many reached their maximum duration first.
+      const unsettled = plan.filter((p) => p.row && (!p.row.settled || !p.row.settled_no_osc)).length;
+      const drift = unsettled
+        ? ` ${unsettled} of ${plan.length} points did not settle within their maximum duration (with or without the tools): their means may still be drifting.`
+        : '';
+      const failed = bad ? ` (${bad} failed: ${plan.find((p) => p.error).error})` : '';
+      tab.end('done', `Sweep done: ${plan.length - bad} of ${plan.length} points in ${(ms / 1000).toFixed(2)} s on ${tab.pool.size} workers${failed}.${drift}`);
+    } catch (e) {
+      tab.failed(e, 'sweep');
+    }
+  }
+
+  renderSoon() {
+    if (this.frame) return;
+    this.frame = requestAnimationFrame(() => {
+      this.frame = null;
+      this.render();
+    });
+  }
+
+  // -------------------------------------------------------------- results
+
+  /** The x value shown for a point's coordinate k. */
+  coordShown(dim, x) {
+    return dim.type === 'forms' ? x : show(dim.kind, this.system, x);
+  }
+
+  render() {
+    const $ = this.tab.$;
+    const s = this.current;
+    const box = $('sweep-charts');
+    const table = $('sweep-table');
+    $('sweep-csv').disabled = !s || !s.plan.some((p) => p.row);
+    $('sweep-heat-label').hidden = !s || s.dims.length < 2;
+    if (!s) {
+      box.replaceChildren();
+      table.replaceChildren();
+      return;
+    }
+    const sys = this.system;
+    // Table: one row per point, outputs as they come in.
+    const head = el('tr');
+    for (const d of s.dims) head.append(el('th', { scope: 'col', text: withUnits(d.label, d.kind, sys) }));
+    for (const o of OUTPUTS) head.append(el('th', { scope: 'col', text: withUnits(o.label, o.kind, sys) }));
+    const body = el('tbody');
+    for (const p of s.plan) {
+      const tr = el('tr', { 'data-done': p.row ? 'true' : p.error ? 'error' : 'false' });
+      const labels = String(p.label).split(/\s*[×,;]\s*/);
+      s.dims.forEach((d, k) => {
+        const text =
+          d.type === 'forms' ? (d.formLabels?.[p.coordinates[k]] ?? labels[k] ?? String(p.coordinates[k])) : formatReadout(this.coordShown(d, p.coordinates[k]), 5);
+        tr.append(el('td', { text }));
+      });
+      for (const o of OUTPUTS) {
+        tr.append(el('td', { text: p.row ? formatReadout(show(o.kind, sys, p.row[o.key]), 4) : p.error ? 'failed' : '…' }));
+      }
+      if (p.error) tr.title = p.error;
+      body.append(tr);
+    }
+    table.replaceChildren(
+      el('caption', { text: `Sweep of ${s.caseName || 'the case'}: ${s.plan.filter((p) => p.row).length} of ${s.plan.length} points` }),
+      el('thead', {}, head),
+      body,
+    );
+    const done = s.plan.filter((p) => p.row);
+    if (s.dims.length === 1) this.drawLines(box, s, done);
+    else this.drawHeatMap(box, s, done);
+  }
+
+  canvasIn(box, id, label) {
+    let fig = box.querySelector(`figure[data-chart="${id}"]`);
+    if (!fig) {
+      const canvas = el('canvas', { id: `chart-${id}`, width: '560', height: '320', role: 'img', 'aria-label': label });
+      fig = el('figure', { class: 'chart', 'data-chart': id }, canvas);
+      box.append(fig);
+    }
+    return fig.querySelector('canvas');
+  }
+
+  drawLines(box, s, done) {
+    for (const f of box.querySelectorAll('figure[data-chart="sweep-heat"]')) f.remove();
+    const d = s.dims[0];
+    const sys = this.system;
+    const pts = done.map((p) => ({ x: this.coordShown(d, p.coordinates[0]), row: p.row })).sort((a, b) => a.x - b.x);
+    const xs = new Float64Array(pts.map((p) => p.x));
+    const xName = d.type === 'forms' ? `waveform (${d.formLabels.map((l, i) => `${i} = ${l}`).join('; ')})` : withUnits(d.label, d.kind, sys);
+    for (const o of OUTPUTS) {
+      const canvas = this.canvasIn(box, `sweep-${o.key}`, `${o.label} against ${d.label}`);
+      fitCanvas(canvas);
+      const plot = new Plot(`${o.label} against ${d.label.toLowerCase()}`, xName, withUnits(o.label, o.kind, sys));
+      try {
+        const ys = new Float64Array(pts.map((p) => show(o.kind, sys, p.row[o.key])));
+        if (xs.length) plot.addSeries('with oscillators', xs, ys, PALETTE.with, false);
+        drawPlot(plot, canvas);
+        canvas.closest('figure').dataset.drawn = String(xs.length);
+      } catch (e) {
+        console.error(`sweep chart ${o.key} failed:`, e);
+      }
+    }
+  }
+
+  drawHeatMap(box, s, done) {
+    for (const f of box.querySelectorAll('figure.chart')) if (f.dataset.chart !== 'sweep-heat') f.remove();
+    const [dx, dy] = s.dims;
+    const sys = this.system;
+    const o = OUTPUTS.find((x) => x.key === this.heatOutput) || OUTPUTS[0];
+    const uniq = (k) => [...new Set(s.plan.map((p) => p.coordinates[k]))].sort((a, b) => a - b);
+    const xs = uniq(0);
+    const ys = uniq(1);
+    const z = new Float64Array(xs.length * ys.length).fill(NaN);
+    for (const p of done) z[ys.indexOf(p.coordinates[1]) * xs.length + xs.indexOf(p.coordinates[0])] = show(o.kind, sys, p.row[o.key]);
+    const canvas = this.canvasIn(box, 'sweep-heat', `Heat map of ${o.label}`);
+    fitCanvas(canvas);
+    try {
+      drawHeatMap(canvas, {
+        title: `${o.label}: ${dx.label.toLowerCase()} × ${dy.label.toLowerCase()}`,
+        xName: withUnits(dx.label, dx.kind, sys),
+        yName: withUnits(dy.label, dy.kind, sys),
+        zName: withUnits(o.label, o.kind, sys),
+        xs: xs.map((x) => this.coordShown(dx, x)),
+        ys: ys.map((y) => this.coordShown(dy, y)),
+        z,
+      });
+      canvas.closest('figure').dataset.drawn = String(done.length);
+    } catch (e) {
+      console.error('heat map failed:', e);
+    }
+  }
+
+  /** CSV of the study table: parameters and outputs in SI (units in the headers). */
+  csv() {
+    const s = this.current;
+    const q = (t) => (/[",\n]/.test(t) ? `"${t.replace(/"/g, '""')}"` : t);
+    const names = s.study.parameters.map((p, k) => (p.kind === 'field' ? p.path : p.kind === 'oscillator_count' ? 'oscillator_count' : `equal_impulse_form_${k}`));
+    const lines = [[...names, 'label', ...OUTPUTS.map((o) => o.key)].map(q).join(',')];
+    for (const p of s.plan) {
+      if (!p.row) continue;
+      lines.push([...p.coordinates.map(String), q(String(p.label)), ...OUTPUTS.map((o) => (Number.isFinite(p.row[o.key]) ? String(p.row[o.key]) : ''))].join(','));
+    }
+    return `${lines.join('\n')}\n`;
+  }
+
+  exportCsv() {
+    if (!this.current) return;
+    download(new Blob([this.csv()], { type: 'text/csv' }), `${fileStem(this.current.caseName)}-sweep.csv`);
+  }
+}
