@@ -80,38 +80,22 @@ export function problemsText(problems) {
   return String(p?.message || p);
 }
 
+/** Whether a thrown value is the solver's own error object: {kind, message, fields, td_m?}. */
+const isReport = (v) => !!v && typeof v === 'object' && !(v instanceof Error) && KNOWN.has(v.kind) && typeof v.message === 'string';
+
 /**
- * The one conversion of a thrown value into a SolverError. The solver throws plain objects
- * {kind, message, fields, td_m?}; a JS exception or a wasm trap is a 'crash', a test fault a
- * 'fault'. `strings`: the kind of a bare string, which only the solver of this version still
- * throws (a run that became non-finite throws one from Run.advance: 'diverged').
+ * The one conversion of a thrown value into a SolverError. Every wasm export that fails throws
+ * a plain object {kind, message, fields, td_m?}, which is kept as it is; anything else (a JS
+ * exception, a wasm trap) is a 'crash'. A test fault is thrown as a SolverError of kind 'fault'.
  * @param {unknown} thrown
- * @param {{strings?: ErrorKind}} [options]
  * @returns {SolverError}
  */
-export function toSolverError(thrown, { strings = ERROR_KINDS.INTERNAL } = {}) {
+export function toSolverError(thrown) {
   const err = /** @type {any} */ (thrown);
   if (err instanceof SolverError) return err;
-  if (Array.isArray(err)) {
-    const fields = fieldList(err);
-    return new SolverError({ kind: ERROR_KINDS.INVALID, fields, message: `The case is not valid${fields[0] ? `: ${fieldText(fields[0])}` : ''}` });
-  }
-  if (err && typeof err === 'object' && !(err instanceof Error) && KNOWN.has(err.kind)) {
-    const fields = fieldList(err.fields);
-    const td = Number.isFinite(err.td_m) ? `at TD ${err.td_m.toFixed(1)} m ` : '';
-    let message = String(err.message ?? '');
-    if (err.kind === ERROR_KINDS.INVALID && fields.length) message = `${td ? `${td}the` : 'The'} case is not valid: ${fields.map(fieldText).join('; ')}`;
-    else if (!message) message = err.kind === ERROR_KINDS.DIVERGED ? `${td}the run became non-finite` : 'The solver failed';
-    return new SolverError({ kind: err.kind, message, fields, td_m: err.td_m });
-  }
-  if (typeof err === 'string') {
-    return strings === ERROR_KINDS.DIVERGED
-      ? new SolverError({ kind: ERROR_KINDS.DIVERGED, message: err })
-      : new SolverError({ kind: strings, message: `The solver failed: ${err}` });
-  }
+  if (isReport(err)) return new SolverError({ kind: err.kind, message: err.message, fields: fieldList(err.fields), td_m: err.td_m });
   if (typeof WebAssembly !== 'undefined' && err instanceof WebAssembly.RuntimeError) {
     return new SolverError({ kind: ERROR_KINDS.CRASH, message: `The solver stopped with an internal error (${err.message})` });
   }
-  if (err?.slidelabFault) return new SolverError({ kind: ERROR_KINDS.FAULT, message: err.message });
   return new SolverError({ kind: ERROR_KINDS.CRASH, message: `The solver failed: ${err?.message ? err.message : String(err)}` });
 }

@@ -3,10 +3,10 @@
 // panel (the case as JSON, in and out, and the CSV of the results).
 import { CHART_ORDER, CHART_TITLES } from './charts.js';
 import { embedSnippet } from './embed.js';
-import { alongStringCsv, download, fileStem, timeSeriesCsv } from './exporter.js';
+import { download, fileStem } from './exporter.js';
 import { MODE } from './mode.js';
 import { decodeFragment, encodeFragment, fingerprint, LinkError, patch, throttle } from './share.js';
-import { normalizeCase, presetCase, problemsText, validateCase } from './solver.js';
+import { alongStringCsv, normalizeCase, presetCase, problemsText, timeSeriesCsv, validateCase } from './solver.js';
 
 const $ = (id) => document.getElementById(id);
 

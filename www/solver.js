@@ -2,7 +2,7 @@
 // The one door to the wasm solver, for the page and its workers: every call of an export and
 // every .free() is here, and every thrown value leaves as a SolverError (errors.js).
 import init, * as wasm from './pkg/slidelab.js';
-import { ERROR_KINDS, toSolverError } from './errors.js';
+import { toSolverError } from './errors.js';
 
 export { ERROR_KINDS, SolverError, problemsText } from './errors.js';
 
@@ -37,7 +37,6 @@ export { ERROR_KINDS, SolverError, problemsText } from './errors.js';
  */
 
 /** @typedef {import('./errors.js').FieldError} FieldError */
-/** @typedef {import('./errors.js').ErrorKind} ErrorKind */
 
 let loading = null;
 /** Load the wasm module (once). */
@@ -50,14 +49,13 @@ export function ready() {
  * Call an export, turning whatever it throws into a SolverError.
  * @template T
  * @param {() => T} fn
- * @param {{strings?: ErrorKind}} [options]
  * @returns {T}
  */
-function call(fn, options) {
+function call(fn) {
   try {
     return fn();
   } catch (e) {
-    throw toSolverError(e, options);
+    throw toSolverError(e);
   }
 }
 
@@ -80,11 +78,7 @@ export const wellProfile = (c, stepM) => call(() => wasm.wellProfile(c, stepM));
 /** Sinusoidal and helical buckling loads along the string. */
 export const bucklingLimits = (c) => call(() => wasm.bucklingLimits(c));
 /** The case with every oscillator's amplitude zero: its twin without oscillators. @param {Case} c @returns {Case} */
-export function twinCase(c) {
-  const twin = structuredClone(c);
-  for (const tool of twin.oscillators || []) tool.amplitude_n = 0;
-  return twin;
-}
+export const twinCase = (c) => call(() => wasm.twinCase(c));
 /** Panics inside the wasm (a real trap), for tests. */
 export const debugPanic = () => call(() => wasm.debugPanic());
 
@@ -97,17 +91,40 @@ export const compareGrids = (summary, refined) => call(() => wasm.compareGrids(s
 
 // ------------------------------------------------------------------ studies
 
-/** A sweep's points ({coordinates, label, case}). */
-export const expandStudy = (study) => call(() => wasm.expandStudy(study));
+/**
+ * A sweep's runs: {parameters, points: [{coordinates, label, case, run, twin_run}], runs: [case]};
+ * every distinct case is in `runs` once, `run` and `twin_run` index it.
+ * @returns {{parameters: string[], points: {coordinates: number[], label: string, case: Case, run: number, twin_run: number}[], runs: Case[]}}
+ */
+export const planSweep = (study) => call(() => wasm.planSweep(study));
 /** One sweep row from a point and the digests of its two runs. */
 export const studyPoint = (coordinates, label, c, withDigest, withoutDigest) => call(() => wasm.studyPoint(coordinates, label, c, withDigest, withoutDigest));
-/** A design search's base case and candidate designs. */
-export const expandDesign = (design) => call(() => wasm.expandDesign(design));
+/** The sweep's table as CSV text, as the command line writes it; `rows`: the studyPoint rows. */
+export const sweepCsv = (parameters, rows) => call(() => wasm.sweepCsv(parameters, rows));
+/**
+ * A design search's runs: {base, runs: [case], twin_run, designs: [{count, spacing_m, case, run}]};
+ * `runs[twin_run]` is the base case's twin.
+ * @returns {{base: Case, runs: Case[], twin_run: number, designs: {count: number, spacing_m: number, case: Case, run: number}[]}}
+ */
+export const planDesign = (design) => call(() => wasm.planDesign(design));
 export const evaluateDesign = (design, candidate, run, twinDigest) => call(() => wasm.evaluateDesign(design, candidate, run, twinDigest));
 export const selectDesign = (design, candidates) => call(() => wasm.selectDesign(design, candidates));
+/** Every evaluated design as CSV text. */
+export const designCsv = (candidates) => call(() => wasm.designCsv(candidates));
+/** The two searches of a sliding limit: {runs: [case, twin]}. @returns {{runs: [Case, Case]}} */
+export const planLimit = (c) => call(() => wasm.planLimit(c));
 /** One sliding-limit search (blocks until done: run it in a worker). */
 export const searchSlidingLimit = (c, settings) => call(() => wasm.searchSlidingLimit(c, settings));
 export const combineSlidingLimit = (withSearch, withoutSearch, settings) => call(() => wasm.combineSlidingLimit(withSearch, withoutSearch, settings));
+/** The combined sliding limit's table as CSV text. */
+export const limitCsv = (combined) => call(() => wasm.limitCsv(combined));
+
+// ------------------------------------------------------------------ exports
+
+/** The time series of a run and its twin (their Run.result() objects) as CSV text, as the command line writes it. */
+export const timeSeriesCsv = (withResult, withoutResult) => call(() => wasm.timeSeriesCsv(withResult, withoutResult));
+/** The results along the string of a run and its twin as CSV text, as the command line writes it. */
+export const alongStringCsv = (withResult, withoutResult) => call(() => wasm.alongStringCsv(withResult, withoutResult));
 
 // ------------------------------------------------------------------ runs
 
@@ -129,15 +146,14 @@ export function simulate(c, onChunk) {
     let done = false;
     while (!done) {
       const c0 = performance.now();
-      // A run that became non-finite throws a bare string from advance.
-      done = call(() => run.advance(chunk), { strings: ERROR_KINDS.DIVERGED });
+      done = run.advance(chunk);
       const dt = performance.now() - c0;
       if (dt > 0) chunk = Math.max(50, Math.min(200000, Math.round((chunk * CHUNK_TARGET_MS) / dt)));
       if (!done) onChunk?.(run.stepsDone(), total);
     }
     return { result: run.result(), totalSteps: total };
   } catch (e) {
-    throw toSolverError(e, { strings: ERROR_KINDS.DIVERGED });
+    throw toSolverError(e);
   } finally {
     try {
       run?.free();

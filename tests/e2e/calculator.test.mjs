@@ -287,11 +287,12 @@ test('exports: CSV of every series, PNG and SVG of a chart, and the case as JSON
   };
   const csv = await save('#csv-time');
   const lines = csv.data.toString().trim().split('\n');
-  assert.match(lines[0], /^time_s,hook_load_n_with,wob_n_with,displacement_m_at_600m_with,/);
-  assert.ok(lines[0].includes('hook_load_n_without'));
+  // The command line's layout (src/export.rs): "_with_osc" and "_no_osc" columns.
+  assert.match(lines[0], /^time_s,hook_load_n_with_osc,wob_n_with_osc,displacement_m_at_600m_with_osc,/);
+  assert.ok(lines[0].includes('hook_load_n_no_osc'));
   assert.ok(lines.length > 10000, `${lines.length} rows: the export must not be decimated`);
   const md = await save('#csv-md');
-  assert.match(md.data.toString(), /^md_m,mean_friction_n_per_m_with,/);
+  assert.match(md.data.toString(), /^md_m,mean_friction_n_per_m_with_osc,/);
   const png = await save('figure[data-chart="hook"] button[data-export="png"]');
   assert.equal(png.data.subarray(1, 4).toString(), 'PNG');
   assert.match(png.name, /hook\.png$/);

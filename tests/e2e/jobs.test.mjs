@@ -131,17 +131,27 @@ test('the protocol: one constructor per message, result fields added in one plac
   assert.deepEqual(errorMessage(4, new SolverError({ kind: 'diverged', message: 'non-finite' })), { type: 'error', id: 4, kind: 'diverged', message: 'non-finite', fields: [] });
 });
 
-test('thrown values become SolverErrors in one place', () => {
-  const listed = toSolverError([{ field: 'numerics.ds_m', message: 'too large', value: 50, limit: 10, unit: 'm' }]);
-  assert.equal(listed.kind, 'invalid');
-  assert.deepEqual(listed.fields, [{ field: 'numerics.ds_m', message: 'too large', value: 50, limit: 10, unit: 'm' }]);
-  assert.equal(problemsText(listed), 'numerics.ds_m: too large');
-  const plain = toSolverError({ kind: 'diverged', message: 'the run became non-finite', fields: [], td_m: 900 });
-  assert.equal(plain.kind, 'diverged');
-  assert.equal(plain.td_m, 900);
-  assert.equal(toSolverError('bad data').kind, 'internal');
-  assert.equal(toSolverError('NaN at step 4', { strings: 'diverged' }).kind, 'diverged');
-  assert.equal(toSolverError(new WebAssembly.RuntimeError('unreachable')).kind, 'crash');
-  assert.equal(toSolverError(new TypeError('x is undefined')).kind, 'crash');
-  assert.equal(toSolverError({ kind: 'nonsense', message: 'm' }).kind, 'crash');
+test('thrown values become SolverErrors in one place: the solver\'s own shape kept, anything else a crash', () => {
+  const invalid = toSolverError({
+    kind: 'invalid',
+    message: 'the case is not valid: numerics.ds_m: too large',
+    fields: [{ field: 'numerics.ds_m', message: 'too large', value: 50, limit: 10, unit: 'm' }],
+  });
+  assert.equal(invalid.kind, 'invalid');
+  assert.equal(invalid.message, 'the case is not valid: numerics.ds_m: too large');
+  assert.deepEqual(invalid.fields, [{ field: 'numerics.ds_m', message: 'too large', value: 50, limit: 10, unit: 'm' }]);
+  assert.equal(problemsText(invalid), 'numerics.ds_m: too large');
+  const diverged = toSolverError({ kind: 'diverged', message: 'at TD 900.0 m the run became non-finite', fields: [], td_m: 900 });
+  assert.equal(diverged.kind, 'diverged');
+  assert.equal(diverged.td_m, 900);
+  assert.equal(toSolverError({ kind: 'internal', message: 'not a run digest', fields: [] }).kind, 'internal');
+  // Nothing is guessed from a value's JS type: all that is not the solver's shape is a crash.
+  for (const thrown of ['a bare string', [{ field: 'x', message: 'y' }], new TypeError('x is undefined'), { kind: 'nonsense', message: 'm' }]) {
+    assert.equal(toSolverError(thrown).kind, 'crash', String(thrown));
+  }
+  const trap = toSolverError(new WebAssembly.RuntimeError('unreachable'));
+  assert.equal(trap.kind, 'crash');
+  assert.match(trap.message, /internal error \(unreachable\)/);
+  const fault = new SolverError({ kind: 'fault', message: 'Test fault' });
+  assert.equal(toSolverError(fault), fault);
 });

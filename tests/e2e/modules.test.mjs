@@ -1,11 +1,13 @@
-// The page's pure modules, tested in Node: share-link encoding, the embed snippet, units, CSV.
+// The page's pure modules, tested in Node: share-link encoding, the embed snippet, units, file
+// names, case paths and the rule for typed numbers. (The CSV text is the solver's: src/export.rs.)
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import zlib from 'node:zlib';
 import { diff, patch, encodeFragment, decodeFragment, fingerprint, LinkError, MAX_JSON_BYTES } from '../../www/share.js';
 import { embedSnippet, embedUrl, fullPageUrl } from '../../www/embed.js';
 import { toDisplay, fromDisplay, KINDS } from '../../www/units.js';
-import { toCsv } from '../../www/exporter.js';
+import { fileStem } from '../../www/exporter.js';
+import { MAX_PHYSICAL_SI, parseList, readNumber } from '../../www/numbers.js';
 import { parsePath, getPath, setPath } from '../../www/casepath.js';
 
 const base = {
@@ -127,8 +129,9 @@ test('unit conversions invert each other and use the standard factors', () => {
   }
 });
 
-test('CSV columns and case paths', () => {
-  assert.equal(toCsv(['a', 'b,c'], [[1, 2], [3, NaN]]), 'a,"b,c"\n1,3\n2,\n');
+test('file names and case paths', () => {
+  assert.equal(fileStem('Case "A" / 3 km'), 'case-a-3-km');
+  assert.equal(fileStem(''), 'slidelab');
   assert.deepEqual(parsePath('oscillators[2].waveform.duty'), ['oscillators', 2, 'waveform', 'duty']);
   const o = structuredClone(base);
   setPath(o, 'oscillators[0].md_m', 900);
@@ -145,4 +148,19 @@ test('a "__proto__" key in a link stays a plain key and does not replace the pro
   assert.deepEqual(Object.keys(out.well), ['td_md_m', 'trajectory', '__proto__']);
   assert.equal(out.well.polluted, undefined);
   assert.equal({}.polluted, undefined);
+});
+
+test('one rule for a typed number, in the editor and the study inputs alike', () => {
+  assert.deepEqual(readNumber(' 3,5 ', { kind: 'depth', system: 'si' }), { si: 3.5 });
+  assert.ok(Math.abs(readNumber('1000', { kind: 'depth', system: 'oilfield' }).si - 304.8) < 1e-9);
+  assert.deepEqual(readNumber('', { kind: 'depth', system: 'si' }), { error: 'a value is needed' });
+  assert.deepEqual(readNumber('', { kind: 'depth', system: 'si', optional: true }), { si: undefined });
+  assert.deepEqual(readNumber('abc', { kind: 'force', system: 'si' }), { error: '"abc" is not a number' });
+  assert.deepEqual(readNumber('2.5', { kind: 'count', system: 'si', integer: true }), { error: 'a whole number is needed' });
+  assert.deepEqual(readNumber('0', { kind: 'count', system: 'si', min: 1 }), { error: 'must be at least 1' });
+  assert.deepEqual(readNumber('150', { kind: 'percent', system: 'si', max: 100 }), { error: 'must be at most 100' });
+  assert.deepEqual(readNumber('90', { kind: 'percent', system: 'si' }), { si: 0.9 });
+  assert.match(readNumber(String(MAX_PHYSICAL_SI * 10), { kind: 'modulus', system: 'si' }).error, /too large/);
+  assert.deepEqual(parseList('1, 2; 3 4'), [1, 2, 3, 4]);
+  assert.throws(() => parseList('1, x'), /"x" is not a number/);
 });

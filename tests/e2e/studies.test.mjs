@@ -148,6 +148,12 @@ test('the sliding limit shows both limits, the extension, what governs and a tab
   assert.match(rows.find((r) => r.criterion === L.governing).cells[0], /^selected: governs with/);
   const unsettled = L.unsettled_td_m.length + L.unsettled_td_no_osc_m.length;
   if (unsettled) assert.match(words, new RegExp(`${unsettled} of ${L.tried.length + L.tried_no_osc.length} depths tried did not settle within their maximum duration`));
+  // The limit table as CSV, written by the solver in the command line's layout: one row per
+  // criterion, then what governs.
+  const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#limit-csv')]);
+  const csv = fs.readFileSync(await dl.path(), 'utf8').trim().split('\n');
+  assert.match(csv[0], /^criterion,selected,limit_md_m,limit_md_no_osc_m,/);
+  assert.deepEqual(csv.slice(1).map((l) => l.split(',')[0]), ['hook_load', 'sliding_to_bottom', 'lockup', 'vertical_buckling', 'governing']);
   console.log(`limit (${ms} ms): ${text}`);
   assert.deepEqual(page.errors, []);
   await page.close();
@@ -191,6 +197,11 @@ test('the design search names a best design and draws the trade-off curve', asyn
   assert.match(words, /3 tools would need 7\.5 MPa, over the pressure budget/);
   assert.equal(await page.$$eval('#design-table tbody tr', (r) => r.length), 3);
   assert.ok(await inkedPixels(page, '#chart-design') > 3000);
+  // Every design evaluated as CSV, written by the solver in the command line's layout.
+  const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#design-csv')]);
+  const csv = fs.readFileSync(await dl.path(), 'utf8').trim().split('\n');
+  assert.match(csv[0], /^count,spacing_m,friction_reduction,/);
+  assert.deepEqual(csv.slice(1).map((l) => l.split(',').slice(0, 2).join(',')).sort(), ['1,400', '2,400', '3,400']);
   assert.deepEqual(page.errors, []);
   await page.close();
 });

@@ -4,7 +4,8 @@
 import { fitCanvas, PALETTE } from '../charts.js';
 import { el } from '../dom.js';
 import { withUnits } from '../numbers.js';
-import { drawPlot, evaluateDesign, expandDesign, Plot, problemsText, selectDesign, twinCase } from '../solver.js';
+import { download, fileStem } from '../exporter.js';
+import { designCsv, drawPlot, evaluateDesign, Plot, planDesign, problemsText, selectDesign } from '../solver.js';
 import { formatReadout, toDisplay, unitLabel, withUnit } from '../units.js';
 
 export class DesignStudy {
@@ -24,6 +25,7 @@ export class DesignStudy {
     /** The last search: {design, result, ms, failures, caseName}, or null. */
     this.current = null;
     tab.$('design-run').addEventListener('click', () => this.run());
+    tab.$('design-csv').addEventListener('click', () => this.exportCsv());
   }
 
   get system() {
@@ -65,48 +67,59 @@ export class DesignStudy {
   async run() {
     if (this.tab.blockReason()) return;
     const design = this.designFile();
-    let expanded;
+    let planned;
     try {
-      expanded = expandDesign(design);
+      planned = planDesign(design);
     } catch (problems) {
       this.tab.setStatus(`The design search cannot start: ${problemsText(problems)}`);
       document.body.dataset.studyState = 'invalid';
       return;
     }
-    const { base, designs } = expanded;
+    const { designs, runs, twin_run: twinRun } = planned;
     if (!designs.length) {
       this.tab.setStatus('No design fits in the string: try fewer tools, a smaller spacing or a smaller distance above the bit.');
       document.body.dataset.studyState = 'invalid';
       return;
     }
     // The twin first: every design is judged against its string friction.
-    const cases = [twinCase(base), ...designs.map((d) => d.case)];
+    const order = [twinRun, ...[...runs.keys()].filter((k) => k !== twinRun)];
+    const designsOf = (k) => designs.filter((d) => d.run === k);
+    const what = (k) => (k === twinRun ? 'the twin' : designsOf(k).map((d) => `${d.count} tools at ${d.spacing_m} m`).join(', '));
     const controller = this.tab.begin('design', `Design: ${designs.length} designs and the twin on ${this.tab.pool.size} workers`);
     let twin = null;
     const waiting = [];
     const candidates = [];
     const failures = [];
-    const evaluate = (i, r) => {
-      try {
-        candidates.push(evaluateDesign(design, designs[i - 1], r, twin));
-      } catch (e) {
-        failures.push(problemsText(e));
+    const evaluate = (k, r) => {
+      for (const d of designsOf(k)) {
+        try {
+          candidates.push(evaluateDesign(design, d, r, twin));
+        } catch (e) {
+          failures.push(problemsText(e));
+        }
       }
     };
     try {
-      const ms = await this.tab.runCases(cases, controller, {
-        label: 'Design',
-        onResult: (i, r) => {
-          // Keep only what the evaluation reads: a run's full series are large.
-          const slim = { digest: r.digest, md_m: r.md_m, axial_force_mean_n: r.axial_force_mean_n, axial_force_cycle_amplitude_n: r.axial_force_cycle_amplitude_n };
-          if (i === 0) {
-            twin = r.digest;
-            for (const [j, s] of waiting.splice(0)) evaluate(j, s);
-          } else if (twin) evaluate(i, slim);
-          else waiting.push([i, slim]);
+      const ms = await this.tab.runCases(
+        order.map((k) => runs[k]),
+        controller,
+        {
+          label: 'Design',
+          onResult: (i, r) => {
+            const k = order[i];
+            // Keep only what the evaluation reads: a run's full series are large.
+            const slim = { digest: r.digest, md_m: r.md_m, axial_force_mean_n: r.axial_force_mean_n, axial_force_cycle_amplitude_n: r.axial_force_cycle_amplitude_n };
+            if (k === twinRun) {
+              twin = r.digest;
+              for (const [j, s] of waiting.splice(0)) evaluate(j, s);
+            }
+            // A design equal to the twin (no tool fits) is judged on the twin's own run.
+            if (twin) evaluate(k, slim);
+            else waiting.push([k, slim]);
+          },
+          onError: (i, e) => failures.push(`${what(order[i])}: ${e.message}`),
         },
-        onError: (i, e) => failures.push(`${i === 0 ? 'the twin' : `${designs[i - 1].count} tools at ${designs[i - 1].spacing_m} m`}: ${e.message}`),
-      });
+      );
       if (!twin) throw new Error(`the twin without oscillators did not run (${failures[0] || 'unknown'})`);
       const result = selectDesign(design, candidates);
       this.current = { design, result, ms, failures, caseName: design.case.name };
@@ -143,10 +156,17 @@ export class DesignStudy {
     return text;
   }
 
+  /** Every design evaluated, as CSV (the command line's layout). */
+  exportCsv() {
+    const D = this.current;
+    if (D) download(new Blob([designCsv(D.result.candidates)], { type: 'text/csv' }), `${fileStem(D.caseName)}-designs.csv`);
+  }
+
   render() {
     const D = this.current;
     const words = this.tab.$('design-words');
     const tbody = this.tab.$('design-table');
+    this.tab.$('design-csv').disabled = !D;
     if (!D) {
       words.textContent = '';
       tbody.replaceChildren();

@@ -4,7 +4,8 @@
 import { fitCanvas, PALETTE } from '../charts.js';
 import { el } from '../dom.js';
 import { withUnits } from '../numbers.js';
-import { bucklingLimits, combineSlidingLimit, drawPlot, Plot, problemsText, twinCase } from '../solver.js';
+import { download, fileStem } from '../exporter.js';
+import { bucklingLimits, combineSlidingLimit, drawPlot, limitCsv, Plot, planLimit, problemsText } from '../solver.js';
 import { formatReadout, fromDisplay, seriesToDisplay, toDisplay, withUnit } from '../units.js';
 
 /** The sliding-limit criteria, in the solver's order (`ALL_CRITERIA` of src/study/limit.rs). */
@@ -32,6 +33,7 @@ export class LimitStudy {
     /** The last search: {result, with, without, settings, case, ms}, or null. */
     this.current = null;
     tab.$('limit-run').addEventListener('click', () => this.run());
+    tab.$('limit-csv').addEventListener('click', () => this.exportCsv());
   }
 
   get system() {
@@ -96,7 +98,9 @@ export class LimitStudy {
     const errors = [];
     const t0 = performance.now();
     try {
-      await this.tab.pool.map([c, twinCase(c)], (w, x) => w.limit(x, settings, { signal: controller.signal }), {
+      // The case as it is and its twin without oscillators, one search in each of two workers.
+      const { runs } = planLimit(c);
+      await this.tab.pool.map(runs, (w, x) => w.limit(x, settings, { signal: controller.signal }), {
         signal: controller.signal,
         onResult: (i, r) => {
           found[i] = r;
@@ -188,11 +192,18 @@ export class LimitStudy {
     return `slides to ${withUnit('depth', sys, limit, 5)} MD (within ${withUnit('depth', sys, res, 3)}); just deeper, ${this.criterionFails(g, R)}${g === 'lockup' || g === 'vertical_buckling' ? ` ${where}` : ''}`;
   }
 
+  /** The limit table as CSV (the command line's layout). */
+  exportCsv() {
+    const L = this.current;
+    if (L) download(new Blob([limitCsv(L.result)], { type: 'text/csv' }), `${fileStem(L.case.name)}-sliding-limit.csv`);
+  }
+
   render() {
     const dl = this.tab.$('limit-result');
     const words = this.tab.$('limit-words');
     const table = this.tab.$('limit-criteria');
     const L = this.current;
+    this.tab.$('limit-csv').disabled = !L;
     if (!L) {
       dl.replaceChildren();
       words.textContent = '';

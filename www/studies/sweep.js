@@ -4,7 +4,7 @@ import { fitCanvas, PALETTE } from '../charts.js';
 import { el } from '../dom.js';
 import { download, fileStem } from '../exporter.js';
 import { show, withUnits } from '../numbers.js';
-import { drawHeatMap, drawPlot, expandStudy, Plot, problemsText, studyPoint, twinCase } from '../solver.js';
+import { drawHeatMap, drawPlot, Plot, planSweep, problemsText, studyPoint, sweepCsv } from '../solver.js';
 import { formatReadout } from '../units.js';
 
 /** Sweep parameters: each gives the study file's parameter object from the setup values. */
@@ -196,9 +196,9 @@ export class SweepStudy {
     const tab = this.tab;
     if (tab.blockReason()) return;
     const study = this.studyFile();
-    let points;
+    let planned;
     try {
-      points = expandStudy(study);
+      planned = planSweep(study);
     } catch (problems) {
       tab.setStatus(`The sweep cannot start: ${problemsText(problems)}`);
       document.body.dataset.studyState = 'invalid';
@@ -212,26 +212,17 @@ export class SweepStudy {
         id: p.id,
         formLabels: p.forms ? [...p.forms].map((f) => `${FORMS[f].label}, ${formatReadout(p.frequency)} Hz`) : null,
       }));
-    // Each point needs its twin without oscillators; equal cases (the twins of an amplitude
-    // sweep, or a point that has no oscillators) run once.
-    const runs = [];
-    const index = new Map();
-    const addRun = (c) => {
-      const key = JSON.stringify(c);
-      if (!index.has(key)) {
-        index.set(key, runs.length);
-        runs.push({ case: c, digest: null, error: null });
-      }
-      return index.get(key);
-    };
-    const plan = points.map((p) => ({ ...p, w: addRun(p.case), wo: addRun(twinCase(p.case)), row: null, error: null }));
-    const controller = tab.begin('sweep', `Sweep: ${points.length} points, ${runs.length} runs on ${tab.pool.size} workers`);
-    this.current = { study, dims, plan, runs, caseName: study.case.name, done: false };
+    // Each point needs its twin without oscillators; the plan runs equal cases (the twins of an
+    // amplitude sweep, or a point that has no oscillators) once.
+    const runs = planned.runs.map((c) => ({ case: c, digest: null, error: null }));
+    const plan = planned.points.map((p) => ({ ...p, row: null, error: null }));
+    const controller = tab.begin('sweep', `Sweep: ${plan.length} points, ${runs.length} runs on ${tab.pool.size} workers`);
+    this.current = { study, parameters: planned.parameters, dims, plan, runs, caseName: study.case.name, done: false };
     this.render();
     const settle = () => {
       for (const p of plan) {
         if (p.row || p.error) continue;
-        const [a, b] = [runs[p.w], runs[p.wo]];
+        const [a, b] = [runs[p.run], runs[p.twin_run]];
         if (a.error || b.error) p.error = a.error || b.error;
         else if (a.digest && b.digest) {
           try {
@@ -392,21 +383,11 @@ export class SweepStudy {
     }
   }
 
-  /** CSV of the study table: parameters and outputs in SI (units in the headers). */
-  csv() {
-    const s = this.current;
-    const q = (t) => (/[",\n]/.test(t) ? `"${t.replace(/"/g, '""')}"` : t);
-    const names = s.study.parameters.map((p, k) => (p.kind === 'field' ? p.path : p.kind === 'oscillator_count' ? 'oscillator_count' : `equal_impulse_form_${k}`));
-    const lines = [[...names, 'label', ...OUTPUTS.map((o) => o.key)].map(q).join(',')];
-    for (const p of s.plan) {
-      if (!p.row) continue;
-      lines.push([...p.coordinates.map(String), q(String(p.label)), ...OUTPUTS.map((o) => (Number.isFinite(p.row[o.key]) ? String(p.row[o.key]) : ''))].join(','));
-    }
-    return `${lines.join('\n')}\n`;
-  }
-
+  /** The study table as CSV (the command line's layout): the points that finished, in SI. */
   exportCsv() {
-    if (!this.current) return;
-    download(new Blob([this.csv()], { type: 'text/csv' }), `${fileStem(this.current.caseName)}-sweep.csv`);
+    const s = this.current;
+    if (!s) return;
+    const text = sweepCsv(s.parameters, s.plan.filter((p) => p.row).map((p) => p.row));
+    download(new Blob([text], { type: 'text/csv' }), `${fileStem(s.caseName)}-sweep.csv`);
   }
 }
