@@ -19,10 +19,10 @@
 // to target/fuzz-links-findings/).
 import fs from 'node:fs';
 import path from 'node:path';
-import zlib from 'node:zlib';
 import { fileURLToPath } from 'node:url';
+import zlib from 'node:zlib';
 import fc from 'fast-check';
-import { decodeFragment, encodeFragment, patch, fingerprint, LinkError, MAX_LINK_CHARS } from '../www/share.js';
+import { decodeFragment, encodeFragment, fingerprint, LinkError, MAX_LINK_CHARS, patch } from '../www/share.js';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
 export const SEED_DIR = path.join(ROOT, 'tests', 'fuzz-links-seeds');
@@ -34,7 +34,11 @@ export function loadCorpus() {
   for (const f of fs.readdirSync(path.join(SEED_DIR, 'presets'))) {
     presets[f.replace(/\.json$/, '')] = JSON.parse(fs.readFileSync(path.join(SEED_DIR, 'presets', f), 'utf8'));
   }
-  const links = fs.readFileSync(path.join(SEED_DIR, 'links.txt'), 'utf8').split('\n').map((l) => l.trim()).filter((l) => l && !l.startsWith('//'));
+  const links = fs
+    .readFileSync(path.join(SEED_DIR, 'links.txt'), 'utf8')
+    .split('\n')
+    .map((l) => l.trim())
+    .filter((l) => l && !l.startsWith('//'));
   return { presets, links };
 }
 
@@ -85,25 +89,32 @@ export function fragments({ presets, links }) {
   const applyChar = (s, e) => {
     const at = s.length ? e.at % (s.length + 1) : 0;
     switch (e.op) {
-      case 'replace': return s.slice(0, at) + e.ch + s.slice(at + 1);
-      case 'insert': return s.slice(0, at) + e.text + s.slice(at);
-      case 'delete': return s.slice(0, at) + s.slice(at + e.n);
-      case 'truncate': return s.slice(0, at);
-      default: return s.slice(0, at) + s.slice(at, at + e.n) + s.slice(at);
+      case 'replace':
+        return s.slice(0, at) + e.ch + s.slice(at + 1);
+      case 'insert':
+        return s.slice(0, at) + e.text + s.slice(at);
+      case 'delete':
+        return s.slice(0, at) + s.slice(at + e.n);
+      case 'truncate':
+        return s.slice(0, at);
+      default:
+        return s.slice(0, at) + s.slice(at, at + e.n) + s.slice(at);
     }
   };
   const charMutated = fc.tuple(seed, fc.array(charEdit, { minLength: 1, maxLength: 6 })).map(([l, edits]) => edits.reduce(applyChar, l));
 
   // 2. Bytes of the deflate stream: bit flips, random bytes, splices.
-  const byteMutated = fc.tuple(seed, fc.array(fc.tuple(fc.nat(), fc.integer({ min: 0, max: 255 }), fc.boolean()), { minLength: 1, maxLength: 8 })).map(([l, edits]) => {
-    const bytes = Buffer.from(bodyOf(l), 'base64url');
-    for (const [at, v, flip] of edits) {
-      if (!bytes.length) break;
-      const i = at % bytes.length;
-      bytes[i] = flip ? bytes[i] ^ (1 << (v % 8)) : v;
-    }
-    return `#v1:${b64(bytes)}`;
-  });
+  const byteMutated = fc
+    .tuple(seed, fc.array(fc.tuple(fc.nat(), fc.integer({ min: 0, max: 255 }), fc.boolean()), { minLength: 1, maxLength: 8 }))
+    .map(([l, edits]) => {
+      const bytes = Buffer.from(bodyOf(l), 'base64url');
+      for (const [at, v, flip] of edits) {
+        if (!bytes.length) break;
+        const i = at % bytes.length;
+        bytes[i] = flip ? bytes[i] ^ (1 << (v % 8)) : v;
+      }
+      return `#v1:${b64(bytes)}`;
+    });
 
   // 3. Values of the decoded JSON: any JSON in place of a subtree, odd preset ids, odd keys.
   const replaceAt = (obj, pathBits, value) => {
@@ -115,23 +126,44 @@ export function fragments({ presets, links }) {
     copy[k] = replaceAt(obj[k], pathBits.slice(1), value);
     return copy;
   };
-  const jsonMutated = fc.tuple(payload, fc.array(fc.nat(), { maxLength: 6 }), fc.jsonValue({ maxDepth: 4 }), fc.constantFrom(...presetIds), fc.boolean()).map(([p, bits, value, id, changeId]) => {
-    let next = replaceAt(p, bits, value);
-    if (changeId && next && typeof next === 'object' && !Array.isArray(next)) next = { ...next, p: id };
-    return `#v1:${b64(zlib.deflateRawSync(Buffer.from(JSON.stringify(next) ?? 'null')))}`;
-  });
-  const oddKeys = fc.tuple(payload, fc.constantFrom('__proto__', 'constructor', 'prototype', 'kind', 'schema_version', 'toString'), fc.jsonValue({ maxDepth: 2 })).map(([p, key, v]) => {
-    const text = JSON.stringify(p).replace(/^\{"p":/, `{${JSON.stringify(key)}:${JSON.stringify(v)},"d0":{${JSON.stringify(key)}:${JSON.stringify(v)}},"p":`).replace(/"d":\{/, `"d":{${JSON.stringify(key)}:${JSON.stringify(v)},`);
-    return `#v1:${b64(zlib.deflateRawSync(Buffer.from(text)))}`;
-  });
+  const jsonMutated = fc
+    .tuple(payload, fc.array(fc.nat(), { maxLength: 6 }), fc.jsonValue({ maxDepth: 4 }), fc.constantFrom(...presetIds), fc.boolean())
+    .map(([p, bits, value, id, changeId]) => {
+      let next = replaceAt(p, bits, value);
+      if (changeId && next && typeof next === 'object' && !Array.isArray(next)) next = { ...next, p: id };
+      return `#v1:${b64(zlib.deflateRawSync(Buffer.from(JSON.stringify(next) ?? 'null')))}`;
+    });
+  const oddKeys = fc
+    .tuple(
+      payload,
+      fc.constantFrom('__proto__', 'constructor', 'prototype', 'kind', 'schema_version', 'toString'),
+      fc.jsonValue({ maxDepth: 2 }),
+    )
+    .map(([p, key, v]) => {
+      const text = JSON.stringify(p)
+        .replace(/^\{"p":/, `{${JSON.stringify(key)}:${JSON.stringify(v)},"d0":{${JSON.stringify(key)}:${JSON.stringify(v)}},"p":`)
+        .replace(/"d":\{/, `"d":{${JSON.stringify(key)}:${JSON.stringify(v)},`);
+      return `#v1:${b64(zlib.deflateRawSync(Buffer.from(text)))}`;
+    });
 
   // 4. Random text, with and without a plausible prefix.
   const prefix = fc.constantFrom('', '#', '#v1:', '#v1', '#v2:', '#v01:', '#V1:', 'v1:', '#v1::', '#v99999999999999999999:');
-  const random = fc.tuple(prefix, fc.oneof(fc.string({ maxLength: 300 }), fc.string({ unit: fc.constantFrom(...B64_CHARS), maxLength: 600 }), fc.string({ unit: 'binary', maxLength: 100 }))).map(([p, s]) => p + s);
+  const random = fc
+    .tuple(
+      prefix,
+      fc.oneof(
+        fc.string({ maxLength: 300 }),
+        fc.string({ unit: fc.constantFrom(...B64_CHARS), maxLength: 600 }),
+        fc.string({ unit: 'binary', maxLength: 100 }),
+      ),
+    )
+    .map(([p, s]) => p + s);
   const randomDeflate = fc.uint8Array({ maxLength: 400 }).map((bytes) => `#v1:${b64(zlib.deflateRawSync(bytes))}`);
 
   // 5. Deflate bombs and deep nesting: small links that expand a lot or nest deeply.
-  const bomb = fc.tuple(fc.integer({ min: 900_000, max: 8_000_000 }), fc.integer({ min: 0, max: 255 })).map(([n, v]) => `#v1:${b64(zlib.deflateRawSync(Buffer.alloc(n, v), { level: 9 }))}`);
+  const bomb = fc
+    .tuple(fc.integer({ min: 900_000, max: 8_000_000 }), fc.integer({ min: 0, max: 255 }))
+    .map(([n, v]) => `#v1:${b64(zlib.deflateRawSync(Buffer.alloc(n, v), { level: 9 }))}`);
   const deep = fc.tuple(fc.integer({ min: 10, max: 60_000 }), fc.constantFrom('{"a":', '[', '{"well":', '{"d":')).map(([n, open]) => {
     const close = open === '[' ? ']' : '}';
     return `#v1:${b64(zlib.deflateRawSync(Buffer.from(`{"p":"paper","d":{"well":${open.repeat(n)}1${close.repeat(n)}}}`)))}`;
@@ -186,23 +218,52 @@ async function makeSeeds() {
   fs.mkdirSync(path.join(SEED_DIR, 'presets'), { recursive: true });
   const presets = {};
   for (const n of names) {
-    const text = fs.existsSync(bin) ? execFileSync(bin, ['preset', n], { encoding: 'utf8' }) : execFileSync('cargo', ['run', '--release', '-q', '--', 'preset', n], { encoding: 'utf8', cwd: ROOT });
+    const text = fs.existsSync(bin)
+      ? execFileSync(bin, ['preset', n], { encoding: 'utf8' })
+      : execFileSync('cargo', ['run', '--release', '-q', '--', 'preset', n], { encoding: 'utf8', cwd: ROOT });
     presets[n] = JSON.parse(text);
-    fs.writeFileSync(path.join(SEED_DIR, 'presets', `${n}.json`), JSON.stringify(presets[n], null, 2) + '\n');
+    fs.writeFileSync(path.join(SEED_DIR, 'presets', `${n}.json`), `${JSON.stringify(presets[n], null, 2)}\n`);
   }
   const edits = [
     (c) => c,
     (c) => ({ ...c, name: 'Edited case "A" <b>' }),
     (c) => ({ ...c, well: { ...c.well, td_md_m: 3210.5 } }),
     (c) => ({ ...c, oscillators: c.oscillators.map((o) => ({ ...o, amplitude_n: 41500 })) }),
-    (c) => ({ ...c, oscillators: [...c.oscillators, { name: 'Extra', md_m: 1200, amplitude_n: 20000, frequency_hz: 12, start_time_s: 0, waveform: { kind: 'half_sine_pulse', duty: 0.3 } }] }),
-    (c) => ({ ...c, well: { ...c.well, trajectory: { kind: 'survey', stations: [{ md_m: 0, inclination_deg: 0, azimuth_deg: 0 }, { md_m: 500, inclination_deg: 0, azimuth_deg: 0 }, { md_m: 1400, inclination_deg: 90, azimuth_deg: 10 }, { md_m: c.well.td_md_m, inclination_deg: 90, azimuth_deg: 10 }] } } }),
+    (c) => ({
+      ...c,
+      oscillators: [
+        ...c.oscillators,
+        {
+          name: 'Extra',
+          md_m: 1200,
+          amplitude_n: 20000,
+          frequency_hz: 12,
+          start_time_s: 0,
+          waveform: { kind: 'half_sine_pulse', duty: 0.3 },
+        },
+      ],
+    }),
+    (c) => ({
+      ...c,
+      well: {
+        ...c.well,
+        trajectory: {
+          kind: 'survey',
+          stations: [
+            { md_m: 0, inclination_deg: 0, azimuth_deg: 0 },
+            { md_m: 500, inclination_deg: 0, azimuth_deg: 0 },
+            { md_m: 1400, inclination_deg: 90, azimuth_deg: 10 },
+            { md_m: c.well.td_md_m, inclination_deg: 90, azimuth_deg: 10 },
+          ],
+        },
+      },
+    }),
     (c) => ({ ...c, numerics: { ...c.numerics, dt: 'auto', analysis_start_s: 12, probe_md_m: [600, 1500, 2900] } }),
     (c) => ({ ...c, operation: { ...c.operation, wob: { kind: 'table', time_s: [0, 10, 30], force_n: [30000, 40000, 40000] } } }),
   ];
   const lines = ['// Share links of the presets and typical edits, made by `node scripts/fuzz-links.mjs --make-seeds`.'];
   for (const n of names) for (const e of edits) lines.push(await encodeFragment(n, presets[n], e(structuredClone(presets[n]))));
-  fs.writeFileSync(path.join(SEED_DIR, 'links.txt'), lines.join('\n') + '\n');
+  fs.writeFileSync(path.join(SEED_DIR, 'links.txt'), `${lines.join('\n')}\n`);
   console.log(`fuzz-links: wrote ${lines.length - 1} seed links and ${names.length} presets to ${path.relative(ROOT, SEED_DIR)}`);
 }
 
@@ -221,10 +282,14 @@ async function main() {
     fs.mkdirSync(dir, { recursive: true });
     const file = path.join(dir, `finding-${Date.now()}.txt`);
     fs.writeFileSync(file, `${r.counterexample}\n`);
-    console.log(`fuzz-links: FINDING after ${r.executions} executions (seed ${r.seed}): ${r.error}\nfragment (${String(r.counterexample).length} characters) written to ${path.relative(ROOT, file)}`);
+    console.log(
+      `fuzz-links: FINDING after ${r.executions} executions (seed ${r.seed}): ${r.error}\nfragment (${String(r.counterexample).length} characters) written to ${path.relative(ROOT, file)}`,
+    );
     process.exitCode = 1;
   } else {
-    console.log(`fuzz-links: ${r.executions} executions in ${(r.ms / 1000).toFixed(1)} s (${rate}/s, seed ${r.seed}): no finding (every fragment decoded or was refused with a LinkError, none took over ${EXEC_TIMEOUT_MS} ms)`);
+    console.log(
+      `fuzz-links: ${r.executions} executions in ${(r.ms / 1000).toFixed(1)} s (${rate}/s, seed ${r.seed}): no finding (every fragment decoded or was refused with a LinkError, none took over ${EXEC_TIMEOUT_MS} ms)`,
+    );
   }
 }
 

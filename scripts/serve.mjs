@@ -1,4 +1,5 @@
 #!/usr/bin/env node
+import fs from 'node:fs';
 // A small static file server for SlideLab's dist/ folder, with no dependencies.
 //
 //   node scripts/serve.mjs [DIR]        (DIR defaults to dist/)
@@ -6,7 +7,6 @@
 // Listens on 127.0.0.1, port $PORT or 8080; if that port is taken it takes a free one.
 // Prints the URL. Ctrl-C stops it. Also used by the browser tests (startServer).
 import http from 'node:http';
-import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 
@@ -34,7 +34,7 @@ export function resolveInside(root, urlPath) {
     return null;
   }
   if (decoded.includes('\0')) return null;
-  const full = path.resolve(root, '.' + path.posix.normalize('/' + decoded));
+  const full = path.resolve(root, `.${path.posix.normalize(`/${decoded}`)}`);
   if (full !== root && !full.startsWith(root + path.sep)) return null;
   return full;
 }

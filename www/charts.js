@@ -50,7 +50,7 @@ function pair(chart, ctx, pick, xKind, yKind) {
     [withRun, 'with oscillators', COLOR_WITH, false],
   ]) {
     const xy = run && pick(run);
-    if (!xy || !xy[0] || !xy[1]) continue;
+    if (!xy?.[0] || !xy[1]) continue;
     const x = xKind ? seriesToDisplay(xKind, ctx.system, xy[0]) : xy[0];
     const y = seriesToDisplay(yKind, ctx.system, xy[1]);
     chart.addSeries(name, x, y, color, dashed);
@@ -137,8 +137,13 @@ export const CHART_SPECS = {
       ctx.case.oscillators.forEach((o, i) => {
         const [dx, dy] = [interp(p.md_m, x, o.md_m), interp(p.md_m, y, o.md_m)];
         const r = span;
-        c.addSeries(`${o.name || `Osc ${i + 1}`} at ${formatReadout(toDisplay('depth', ctx.system, o.md_m), 5)} ${unitLabel('depth', ctx.system)}`,
-          new Float64Array([dx - r, dx, dx + r, dx, dx - r]), new Float64Array([dy, dy - r, dy, dy + r, dy]), TOOL_COLORS[i % TOOL_COLORS.length], false);
+        c.addSeries(
+          `${o.name || `Osc ${i + 1}`} at ${formatReadout(toDisplay('depth', ctx.system, o.md_m), 5)} ${unitLabel('depth', ctx.system)}`,
+          new Float64Array([dx - r, dx, dx + r, dx, dx - r]),
+          new Float64Array([dy, dy - r, dy, dy + r, dy]),
+          TOOL_COLORS[i % TOOL_COLORS.length],
+          false,
+        );
       });
       return series;
     },
@@ -220,7 +225,7 @@ export function readout(hover, px, py) {
   const { spec, ctx, series } = hover;
   const xu = unitLabel(spec.x[1], ctx.system);
   const yu = unitLabel(spec.y[1], ctx.system);
-  const parts = [`${spec.x[0]} ${formatReadout(x)}${xu ? ' ' + xu : ''}`];
+  const parts = [`${spec.x[0]} ${formatReadout(x)}${xu ? ` ${xu}` : ''}`];
   if (series.length && series[0].md) {
     // Vertical section: the well's MD nearest the cursor.
     const s = series[0];
@@ -233,10 +238,13 @@ export function readout(hover, px, py) {
         best = i;
       }
     }
-    parts.push(`${spec.y[0]} ${formatReadout(y)} ${yu}`, `nearest MD ${formatReadout(toDisplay('depth', ctx.system, s.md[best]))} ${unitLabel('depth', ctx.system)}`);
+    parts.push(
+      `${spec.y[0]} ${formatReadout(y)} ${yu}`,
+      `nearest MD ${formatReadout(toDisplay('depth', ctx.system, s.md[best]))} ${unitLabel('depth', ctx.system)}`,
+    );
   } else {
-    parts.push(`cursor ${formatReadout(y)}${yu ? ' ' + yu : ''}`);
-    for (const s of series) parts.push(`${s.name}: ${formatReadout(interp(s.x, s.y, x))}${yu ? ' ' + yu : ''}`);
+    parts.push(`cursor ${formatReadout(y)}${yu ? ` ${yu}` : ''}`);
+    for (const s of series) parts.push(`${s.name}: ${formatReadout(interp(s.x, s.y, x))}${yu ? ` ${yu}` : ''}`);
   }
   return parts.join(' · ');
 }

@@ -9,7 +9,7 @@ export function embedUrl(pageUrl, fragment, charts) {
   u.search = '';
   u.hash = '';
   u.searchParams.set('embed', '1');
-  if (charts && charts.length) u.searchParams.set('charts', charts.join(','));
+  if (charts?.length) u.searchParams.set('charts', charts.join(','));
   return `${u.href.replace(/%2C/g, ',')}${fragment || ''}`;
 }
 

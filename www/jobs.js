@@ -120,7 +120,13 @@ export class SolverWorker {
       const onError = (event) => {
         event.preventDefault?.();
         const where = event.filename ? ` (${event.filename.split('/').pop()}:${event.lineno})` : '';
-        job.settle(null, new SolverError({ kind: ERROR_KINDS.CRASH, message: `The solver worker failed to start or crashed${where}: ${event.message || 'unknown error'}` }));
+        job.settle(
+          null,
+          new SolverError({
+            kind: ERROR_KINDS.CRASH,
+            message: `The solver worker failed to start or crashed${where}: ${event.message || 'unknown error'}`,
+          }),
+        );
         stopOwnWorker();
       };
       const onAbort = () => {

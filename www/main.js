@@ -11,7 +11,16 @@ import { fullPageUrl } from './embed.js';
 import { SolverWorker } from './jobs.js';
 import { renderMarkdown } from './markdown.js';
 import { FAULT, MODE } from './mode.js';
-import { buildChartFrames, clearGrid, drawCharts, initResults, renderChartControls, renderGrid, renderResults, updateGridButton } from './results.js';
+import {
+  buildChartFrames,
+  clearGrid,
+  drawCharts,
+  initResults,
+  renderChartControls,
+  renderGrid,
+  renderResults,
+  updateGridButton,
+} from './results.js';
 import { LinkError } from './share.js';
 import { caseFromHash, initSharing, isOwnHash, setupExport, writeUrlSoon } from './sharing.js';
 import * as solver from './solver.js';
@@ -112,7 +121,12 @@ function validateNow() {
     // (a wasm trap says only "unreachable", which tells a user nothing). Say it in words, on
     // the input edited last, so that Run stays off and says which value to change.
     console.error('SlideLab validation failed:', e);
-    state.errors = [{ field: lastEditPath, message: 'SlideLab could not check this value (the solver stopped with an internal error): try another value' }];
+    state.errors = [
+      {
+        field: lastEditPath,
+        message: 'SlideLab could not check this value (the solver stopped with an internal error): try another value',
+      },
+    ];
   }
   editor?.showErrors(state.errors);
   updateRunButton();
@@ -304,7 +318,9 @@ async function checkGrid() {
     state.grid = { results: base, check, refinedSummary: pair.summary, ms };
     renderGrid();
     const moved = check.flagged.length;
-    setStatus(`Grid check done in ${(ms / 1000).toFixed(2)} s · ${moved ? `${moved} figure${moved > 1 ? 's' : ''} moved more than 2 %` : 'converged within 2 %'}`);
+    setStatus(
+      `Grid check done in ${(ms / 1000).toFixed(2)} s · ${moved ? `${moved} figure${moved > 1 ? 's' : ''} moved more than 2 %` : 'converged within 2 %'}`,
+    );
     document.body.dataset.gridState = 'done';
   } catch (err) {
     runState.controller.abort();
@@ -362,7 +378,11 @@ async function loadModelDoc() {
 }
 
 function setupTabs() {
-  const tabs = [['tab-calc', 'view-calc'], ['tab-studies', 'view-studies'], ['tab-model', 'view-model']];
+  const tabs = [
+    ['tab-calc', 'view-calc'],
+    ['tab-studies', 'view-studies'],
+    ['tab-model', 'view-model'],
+  ];
   for (const [tab, view] of tabs) {
     $(tab).addEventListener('click', () => {
       for (const [t, v] of tabs) {
@@ -415,7 +435,10 @@ async function main() {
   if (fromLink) {
     loadCase(fromLink.presetId, fromLink.presetCase, fromLink.case);
     if (fromLink.presetChanged) {
-      showMessage(`This link was made with an earlier version of the preset "${fromLink.presetId}". The values it changed are restored; the others are today's preset values.`, 'link');
+      showMessage(
+        `This link was made with an earlier version of the preset "${fromLink.presetId}". The values it changed are restored; the others are today's preset values.`,
+        'link',
+      );
     }
   } else {
     loadPreset('paper');

@@ -16,7 +16,13 @@ function inline(parent, text) {
   return parent;
 }
 
-const cells = (line) => line.trim().replace(/^\|/, '').replace(/\|$/, '').split('|').map((c) => c.trim());
+const cells = (line) =>
+  line
+    .trim()
+    .replace(/^\|/, '')
+    .replace(/\|$/, '')
+    .split('|')
+    .map((c) => c.trim());
 
 /** Render Markdown text into a DocumentFragment. `headingShift` demotes headings (1 → h2 …). */
 export function renderMarkdown(text, headingShift = 1) {
@@ -63,7 +69,7 @@ export function renderMarkdown(text, headingShift = 1) {
         let item = lines[i].replace(/^\s*[-*]\s+/, '');
         i++;
         while (i < lines.length && /^\s{2,}\S/.test(lines[i]) && !/^\s*[-*]\s+/.test(lines[i])) {
-          item += ' ' + lines[i].trim();
+          item += ` ${lines[i].trim()}`;
           i++;
         }
         ul.append(el('li', item));
@@ -74,7 +80,7 @@ export function renderMarkdown(text, headingShift = 1) {
     let para = line.trim();
     i++;
     while (i < lines.length && lines[i].trim() && !/^(#{1,6}\s|\s*\||\s*[-*]\s+)/.test(lines[i])) {
-      para += ' ' + lines[i].trim();
+      para += ` ${lines[i].trim()}`;
       i++;
     }
     frag.append(el('p', para));

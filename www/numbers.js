@@ -40,7 +40,8 @@ export function readNumber(raw, { kind, system, optional = false, integer = fals
 }
 
 /** The text an input shows for an SI value ('' for none). */
-export const shownText = (kind, system, si, digits = undefined) => (typeof si === 'number' ? formatNumber(show(kind, system, si), digits) : '');
+export const shownText = (kind, system, si, digits = undefined) =>
+  typeof si === 'number' ? formatNumber(show(kind, system, si), digits) : '';
 
 /** Numbers from "1, 2; 3 4" text; throws with the offending piece. */
 export function parseList(text) {

@@ -41,7 +41,14 @@ export const runMessage = (id, caseObj, fault = null) => ({ type: MSG.RUN, id, c
 export const limitMessage = (id, caseObj, settings) => ({ type: MSG.LIMIT, id, case: caseObj, settings });
 
 /** @returns {ProgressMessage} */
-export const progressMessage = (id, { fraction, stepsDone, totalSteps, elapsedMs }) => ({ type: MSG.PROGRESS, id, fraction, stepsDone, totalSteps, elapsedMs });
+export const progressMessage = (id, { fraction, stepsDone, totalSteps, elapsedMs }) => ({
+  type: MSG.PROGRESS,
+  id,
+  fraction,
+  stepsDone,
+  totalSteps,
+  elapsedMs,
+});
 
 /**
  * The result of a job, with the fields the page reads beside the solver's own: `elapsed_ms`

@@ -1,10 +1,11 @@
 // The Calculator tab's results: the chart frames and their drawing, the summary and margins, and
 // the grid check's sentence and table. It draws from the page state handed to initResults.
-import { ALL_CRITERIA, CRITERIA } from './studies.js';
-import { CHART_TITLES, available, chartSvg, clearChart, drawChart, readout } from './charts.js';
+
+import { available, CHART_TITLES, chartSvg, clearChart, drawChart, readout } from './charts.js';
 import { el } from './dom.js';
 import { download, fileStem } from './exporter.js';
 import { MODE } from './mode.js';
+import { ALL_CRITERIA, CRITERIA } from './studies.js';
 import { formatReadout, toDisplay, unitLabel, withUnit } from './units.js';
 
 const $ = (id) => document.getElementById(id);
@@ -50,7 +51,10 @@ export function buildChartFrames() {
     if (MODE.chartTools) {
       const tools = document.createElement('span');
       tools.className = 'chart-tools';
-      for (const [fmt, label] of [['png', 'PNG'], ['svg', 'SVG']]) {
+      for (const [fmt, label] of [
+        ['png', 'PNG'],
+        ['svg', 'SVG'],
+      ]) {
         const b = document.createElement('button');
         b.type = 'button';
         b.className = 'mini';
@@ -118,7 +122,10 @@ function marginWords(name, m, settled, sys) {
   const fails = m.margin < 0;
   switch (name) {
     case 'hook_load':
-      return { text: `${withUnit('force', sys, Math.abs(m.margin))} ${fails ? 'below' : 'above'} the minimum (${withUnit('force', sys, 0)})`, fails };
+      return {
+        text: `${withUnit('force', sys, Math.abs(m.margin))} ${fails ? 'below' : 'above'} the minimum (${withUnit('force', sys, 0)})`,
+        fails,
+      };
     case 'sliding_to_bottom': {
       const pace = `the bit keeps ${formatReadout((m.margin + BIT_PACE_NEEDED) * 100, 3)} % of the hook's pace (needs ${formatReadout(BIT_PACE_NEEDED * 100, 3)} %)`;
       // Judged on settled runs only: while the string still relaxes the bit may lag or lead.
@@ -126,7 +133,10 @@ function marginWords(name, m, settled, sys) {
       return { text: pace, fails };
     }
     default:
-      return { text: `compression ${withUnit('force', sys, Math.abs(m.margin))} ${fails ? 'past' : 'below'} the helical buckling load${at}`, fails };
+      return {
+        text: `compression ${withUnit('force', sys, Math.abs(m.margin))} ${fails ? 'past' : 'below'} the helical buckling load${at}`,
+        fails,
+      };
   }
 }
 
@@ -140,16 +150,41 @@ function renderMargins(s, sys) {
   }
   const body = el('tbody');
   for (const name of ALL_CRITERIA) {
-    const cells = [[s.margins, s.settled], [s.margins_no_osc, s.settled_no_osc]].map(([m, settled]) => {
+    const cells = [
+      [s.margins, s.settled],
+      [s.margins_no_osc, s.settled_no_osc],
+    ].map(([m, settled]) => {
       const w = marginWords(name, m[name], settled, sys);
       return el('td', { text: w.text, 'data-fails': String(w.fails), 'data-judged': w.judged === false ? 'false' : null });
     });
     const label = `${CRITERIA[name]?.short ?? name}${name === 'vertical_buckling' ? ' (advice)' : ''}`;
-    body.append(el('tr', { 'data-criterion': name }, el('th', { scope: 'row', text: label, title: `Fails when: ${CRITERIA[name]?.label ?? name} no longer holds.` }), ...cells));
+    body.append(
+      el(
+        'tr',
+        { 'data-criterion': name },
+        el('th', { scope: 'row', text: label, title: `Fails when: ${CRITERIA[name]?.label ?? name} no longer holds.` }),
+        ...cells,
+      ),
+    );
   }
-  const head = el('thead', {}, el('tr', {}, el('th', { scope: 'col', text: 'Criterion' }), el('th', { scope: 'col', text: 'With oscillators' }), el('th', { scope: 'col', text: 'Without' })));
+  const head = el(
+    'thead',
+    {},
+    el(
+      'tr',
+      {},
+      el('th', { scope: 'col', text: 'Criterion' }),
+      el('th', { scope: 'col', text: 'With oscillators' }),
+      el('th', { scope: 'col', text: 'Without' }),
+    ),
+  );
   box.replaceChildren(
-    el('h3', { id: 'margins-title', text: 'Margins at this TD', title: 'How far each sliding-limit criterion is from failing at this TD, on the window means (the Sliding limit study searches the depth where one fails).' }),
+    el('h3', {
+      id: 'margins-title',
+      text: 'Margins at this TD',
+      title:
+        'How far each sliding-limit criterion is from failing at this TD, on the window means (the Sliding limit study searches the depth where one fails).',
+    }),
     el('div', { class: 'table-scroll' }, el('table', { class: 'margin-table', 'aria-labelledby': 'margins-title' }, head, body)),
   );
   box.hidden = false;
@@ -164,17 +199,56 @@ function renderSummary() {
   // [label, value, tooltip, secondary text, class]
   const rows = [
     s.ratchet
-      ? ['Friction reduction', 'net friction pushes the string down (ratchet): not a reduction', 'Net friction acts down the hole: the tools ratchet the string along, so 1 − friction with / friction without is not a reduction.', `1 − friction with / without = ${reduction}; avg. friction coefficient ${formatReadout(s.string_avg_friction_coefficient, 3)}`, 'ratchet']
+      ? [
+          'Friction reduction',
+          'net friction pushes the string down (ratchet): not a reduction',
+          'Net friction acts down the hole: the tools ratchet the string along, so 1 − friction with / friction without is not a reduction.',
+          `1 − friction with / without = ${reduction}; avg. friction coefficient ${formatReadout(s.string_avg_friction_coefficient, 3)}`,
+          'ratchet',
+        ]
       : ['Friction reduction', reduction, 'How much the oscillators cut the string friction: 1 − friction with / friction without.'],
     ['Mean hook load with oscillators', withUnit('force', sys, s.mean_hook_load_n), 'Time-average over the analysis window.'],
     ['Mean hook load without', withUnit('force', sys, s.mean_hook_load_no_osc_n), 'The same case with every amplitude set to zero.'],
-    ['Hook-load swing (mean cycle)', withUnit('force', sys, s.hook_load_cycle_swing_n), "Peak-to-peak of the mean cycle of the hook load at the tools' frequency, with oscillators: it converges with the grid. The window extremes (largest minus smallest hook load) catch sharper shocks on a finer grid.", `window extremes: ${withUnit('force', sys, s.hook_load_swing_n)}, ${extremes}`],
-    ['Peak alternating force (mean cycle)', `${withUnit('force', sys, s.peak_cycle_force_n)} (${withUnit('stress', sys, s.peak_cycle_stress_pa)}) at ${withUnit('depth', sys, s.peak_cycle_md_m, 5)} MD`, "The largest amplitude of the mean cycle of the axial force at the tools' frequency, its stress and where it is: it converges with the grid, and the fatigue check uses it.", `window extremes: ${withUnit('force', sys, s.peak_alternating_force_n)} at ${withUnit('depth', sys, s.peak_alternating_md_m, 5)} MD, ${extremes}`],
-    ['String avg. friction coefficient', `${formatReadout(s.string_avg_friction_coefficient, 3)} with · ${formatReadout(s.string_avg_friction_coefficient_no_osc, 3)} without`, '∫F̄f ds / ∫N̄ ds over the window.'],
+    [
+      'Hook-load swing (mean cycle)',
+      withUnit('force', sys, s.hook_load_cycle_swing_n),
+      "Peak-to-peak of the mean cycle of the hook load at the tools' frequency, with oscillators: it converges with the grid. The window extremes (largest minus smallest hook load) catch sharper shocks on a finer grid.",
+      `window extremes: ${withUnit('force', sys, s.hook_load_swing_n)}, ${extremes}`,
+    ],
+    [
+      'Peak alternating force (mean cycle)',
+      `${withUnit('force', sys, s.peak_cycle_force_n)} (${withUnit('stress', sys, s.peak_cycle_stress_pa)}) at ${withUnit('depth', sys, s.peak_cycle_md_m, 5)} MD`,
+      "The largest amplitude of the mean cycle of the axial force at the tools' frequency, its stress and where it is: it converges with the grid, and the fatigue check uses it.",
+      `window extremes: ${withUnit('force', sys, s.peak_alternating_force_n)} at ${withUnit('depth', sys, s.peak_alternating_md_m, 5)} MD, ${extremes}`,
+    ],
+    [
+      'String avg. friction coefficient',
+      `${formatReadout(s.string_avg_friction_coefficient, 3)} with · ${formatReadout(s.string_avg_friction_coefficient_no_osc, 3)} without`,
+      '∫F̄f ds / ∫N̄ ds over the window.',
+    ],
     ['WOB', withUnit('force', sys, s.wob_n), 'Weight on bit held at the bit.'],
-    ['Bit advance', `${withUnit('displacement', sys, s.bit_advance_m)} with · ${withUnit('displacement', sys, s.bit_advance_no_osc_m)} without`, 'How far the bit moved over the run.'],
-    ['Settled', [['with', s.settled, s.settled_at_s, s.duration_s], ['without', s.settled_no_osc, s.settled_at_no_osc_s, s.duration_no_osc_s]], "Whether each run's analysis window settled: its two halves agree within 2 % and the bit keeps the hook's pace.", '', 'wide'],
-    ['Run', `${s.n_nodes} nodes × ${s.n_steps.toLocaleString('en-US')} steps, Δs ${withUnit('depth', sys, s.ds_m, 4)}, Δt ${formatReadout(s.dt_s, 3)} s, ${(r.runMs / 1000).toFixed(2)} s`, 'Size of the computation and the time it took here.', '', 'wide'],
+    [
+      'Bit advance',
+      `${withUnit('displacement', sys, s.bit_advance_m)} with · ${withUnit('displacement', sys, s.bit_advance_no_osc_m)} without`,
+      'How far the bit moved over the run.',
+    ],
+    [
+      'Settled',
+      [
+        ['with', s.settled, s.settled_at_s, s.duration_s],
+        ['without', s.settled_no_osc, s.settled_at_no_osc_s, s.duration_no_osc_s],
+      ],
+      "Whether each run's analysis window settled: its two halves agree within 2 % and the bit keeps the hook's pace.",
+      '',
+      'wide',
+    ],
+    [
+      'Run',
+      `${s.n_nodes} nodes × ${s.n_steps.toLocaleString('en-US')} steps, Δs ${withUnit('depth', sys, s.ds_m, 4)}, Δt ${formatReadout(s.dt_s, 3)} s, ${(r.runMs / 1000).toFixed(2)} s`,
+      'Size of the computation and the time it took here.',
+      '',
+      'wide',
+    ],
   ];
   const dl = $('summary');
   dl.replaceChildren();
@@ -185,7 +259,9 @@ function renderSummary() {
       // Settled: one part per run, an unsettled one in the warning colour.
       v.forEach(([who, settled, at, duration], i) => {
         if (i) dd.append(' · ');
-        dd.append(el('span', { class: settled ? 'settled' : 'unsettled', 'data-run': who, text: `${who}: ${settledWords(settled, at, duration)}` }));
+        dd.append(
+          el('span', { class: settled ? 'settled' : 'unsettled', 'data-run': who, text: `${who}: ${settledWords(settled, at, duration)}` }),
+        );
       });
     } else {
       dd.append(v);
@@ -224,9 +300,20 @@ const GRID_LABELS = {
 // The table's order: the summary's figures first, the margins, then what has no label; the
 // window extremes last.
 const GRID_ORDER = [
-  'friction_reduction', 'mean_hook_load_n', 'mean_hook_load_no_osc_n', 'hook_load_cycle_swing_n',
-  'peak_cycle_force_n', 'peak_cycle_md_m', 'peak_cycle_stress_pa', 'string_friction_n', 'string_friction_no_osc_n',
-  'string_avg_friction_coefficient', 'string_avg_friction_coefficient_no_osc', 'wob_n', 'bit_advance_m', 'bit_advance_no_osc_m',
+  'friction_reduction',
+  'mean_hook_load_n',
+  'mean_hook_load_no_osc_n',
+  'hook_load_cycle_swing_n',
+  'peak_cycle_force_n',
+  'peak_cycle_md_m',
+  'peak_cycle_stress_pa',
+  'string_friction_n',
+  'string_friction_no_osc_n',
+  'string_avg_friction_coefficient',
+  'string_avg_friction_coefficient_no_osc',
+  'wob_n',
+  'bit_advance_m',
+  'bit_advance_no_osc_m',
   ...['margins', 'margins_no_osc'].flatMap((m) => ALL_CRITERIA.flatMap((c) => [`${m}.${c}.margin`, `${m}.${c}.md_m`])),
 ];
 
@@ -312,20 +399,32 @@ export function renderGrid(message) {
   const dts = `Δt ${formatReadout(c.dt_s, 3)} → ${formatReadout(c.refined_dt_s, 3)} s`;
   const head = c.converged
     ? `Converged: every figure within 2 % with ${steps} (${dts}).`
-    : `Moved more than 2 % with ${steps} (${dts}): ${[...c.flagged].sort((x, y) => rank(x) - rank(y)).map(gridLabel).join('; ')}.`;
+    : `Moved more than 2 % with ${steps} (${dts}): ${[...c.flagged]
+        .sort((x, y) => rank(x) - rank(y))
+        .map(gridLabel)
+        .join('; ')}.`;
   const more = [];
   const extremes = c.rows.filter((r) => r.extreme && r.flagged);
-  more.push(`Window extremes are not counted${extremes.length ? `; ${extremes.length} of them moved more than 2 %, as they do on a finer grid` : ''}.`);
+  more.push(
+    `Window extremes are not counted${extremes.length ? `; ${extremes.length} of them moved more than 2 %, as they do on a finer grid` : ''}.`,
+  );
   // An unsettled run's means drift with time, which alone can move them between the grids.
   const a = g.results.summary;
   const b = g.refinedSummary;
   const where = (here, there) => (here && there ? '' : !here && !there ? 'on either grid' : !here ? 'on this grid' : 'on the refined grid');
-  const unsettled = [['with', where(a.settled, b.settled)], ['without', where(a.settled_no_osc, b.settled_no_osc)]].filter(([, w]) => w);
+  const unsettled = [
+    ['with', where(a.settled, b.settled)],
+    ['without', where(a.settled_no_osc, b.settled_no_osc)],
+  ].filter(([, w]) => w);
   if (unsettled.length) {
     const runs = unsettled.map(([who, w]) => `the run ${who} oscillators did not settle ${w}`).join(' and ');
-    more.push(`${runs[0].toUpperCase()}${runs.slice(1)}: ${unsettled.length > 1 ? 'their' : 'its'} means may still be drifting, which alone can move them between the grids (simulate longer, or let the runs go on until they settle: numerics.settle).`);
+    more.push(
+      `${runs[0].toUpperCase()}${runs.slice(1)}: ${unsettled.length > 1 ? 'their' : 'its'} means may still be drifting, which alone can move them between the grids (simulate longer, or let the runs go on until they settle: numerics.settle).`,
+    );
   }
-  more.push(`The refined runs took ${(g.ms / 1000).toFixed(2)} s, ${formatReadout(g.ms / Math.max(1, g.results.runMs), 2)}× the ${(g.results.runMs / 1000).toFixed(2)} s of the run.`);
+  more.push(
+    `The refined runs took ${(g.ms / 1000).toFixed(2)} s, ${formatReadout(g.ms / Math.max(1, g.results.runMs), 2)}× the ${(g.results.runMs / 1000).toFixed(2)} s of the run.`,
+  );
   words.replaceChildren(head, ' ', el('span', { class: 'more', text: more.join(' ') }));
   words.dataset.converged = String(c.converged);
 
@@ -337,18 +436,39 @@ export function renderGrid(message) {
   for (const r of rows) {
     const change = changeText(r);
     const mark = r.extreme ? 'window extreme — not expected to converge' : r.flagged ? '⚑ moved more than 2 %' : '';
-    const label = r.name === 'friction_reduction' && (a.ratchet || b.ratchet) ? `${gridLabel(r.name)} (ratchet: not a reduction)` : gridLabel(r.name);
-    body.append(el('tr', { 'data-name': r.name, 'data-flagged': String(r.flagged), 'data-extreme': String(r.extreme) },
-      el('th', { scope: 'row', text: label, title: r.name }),
-      el('td', { class: 'num', text: gridValue(r.name, r.value, sys) }),
-      el('td', { class: 'num', text: gridValue(r.name, r.refined, sys) }),
-      el('td', { class: 'num change', text: change, 'data-change': String(r.relative_change) }),
-      el('td', { class: 'mark', text: mark })));
+    const label =
+      r.name === 'friction_reduction' && (a.ratchet || b.ratchet) ? `${gridLabel(r.name)} (ratchet: not a reduction)` : gridLabel(r.name);
+    body.append(
+      el(
+        'tr',
+        { 'data-name': r.name, 'data-flagged': String(r.flagged), 'data-extreme': String(r.extreme) },
+        el('th', { scope: 'row', text: label, title: r.name }),
+        el('td', { class: 'num', text: gridValue(r.name, r.value, sys) }),
+        el('td', { class: 'num', text: gridValue(r.name, r.refined, sys) }),
+        el('td', { class: 'num change', text: change, 'data-change': String(r.relative_change) }),
+        el('td', { class: 'mark', text: mark }),
+      ),
+    );
   }
-  const th = (text, title, second) => el('th', { scope: 'col', title }, text, second && el('br'), second && el('span', { class: 'step', text: second }));
+  const th = (text, title, second) =>
+    el('th', { scope: 'col', title }, text, second && el('br'), second && el('span', { class: 'step', text: second }));
   table.replaceChildren(
-    el('caption', { text: `Every summary figure on this grid and on the refined one; flagged when it moved more than 2 % (change relative to the larger of the two)` }),
-    el('thead', {}, el('tr', {}, th('Figure'), th('This grid', '', `Δs ${ds(c.ds_m)}`), th('Refined', '', `Δs ${ds(c.refined_ds_m)}`), th('Change'), th('', 'Flagged figures and window extremes'))),
+    el('caption', {
+      text: `Every summary figure on this grid and on the refined one; flagged when it moved more than 2 % (change relative to the larger of the two)`,
+    }),
+    el(
+      'thead',
+      {},
+      el(
+        'tr',
+        {},
+        th('Figure'),
+        th('This grid', '', `Δs ${ds(c.ds_m)}`),
+        th('Refined', '', `Δs ${ds(c.refined_ds_m)}`),
+        th('Change'),
+        th('', 'Flagged figures and window extremes'),
+      ),
+    ),
     body,
   );
   details.hidden = false;
@@ -357,12 +477,14 @@ export function renderGrid(message) {
 export function renderChartControls() {
   const r = state.results;
   const sel = $('probe');
-  sel.replaceChildren(...r.withRun.probes.map((p, i) => {
-    const o = document.createElement('option');
-    o.value = String(i);
-    o.textContent = `${formatReadout(toDisplay('depth', state.system, p.md_m), 5)} ${unitLabel('depth', state.system)} MD`;
-    return o;
-  }));
+  sel.replaceChildren(
+    ...r.withRun.probes.map((p, i) => {
+      const o = document.createElement('option');
+      o.value = String(i);
+      o.textContent = `${formatReadout(toDisplay('depth', state.system, p.md_m), 5)} ${unitLabel('depth', state.system)} MD`;
+      return o;
+    }),
+  );
   sel.value = String(state.probe);
   sel.disabled = r.withRun.probes.length < 2;
   const slider = $('snapshot');

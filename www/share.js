@@ -71,7 +71,13 @@ export function patch(base, d) {
     if (v === null) delete out[k];
     // defineProperty, not assignment: a "__proto__" key from a link stays a plain (unknown) key
     // for the case reader to refuse, instead of replacing the object's prototype.
-    else Object.defineProperty(out, k, { value: Object.hasOwn(base, k) ? patch(base[k], v) : structuredClone(v), enumerable: true, writable: true, configurable: true });
+    else
+      Object.defineProperty(out, k, {
+        value: Object.hasOwn(base, k) ? patch(base[k], v) : structuredClone(v),
+        enumerable: true,
+        writable: true,
+        configurable: true,
+      });
   }
   return out;
 }
@@ -160,7 +166,8 @@ const DECODERS = {
       throw new LinkError('the link is damaged (its contents are not JSON)');
     }
     if (!isObj(payload) || typeof payload.p !== 'string') throw new LinkError('the link does not hold a SlideLab case');
-    if (nestsDeeperThan(payload, MAX_JSON_DEPTH)) throw new LinkError(`the link nests deeper than ${MAX_JSON_DEPTH} levels; it is not a SlideLab case`);
+    if (nestsDeeperThan(payload, MAX_JSON_DEPTH))
+      throw new LinkError(`the link nests deeper than ${MAX_JSON_DEPTH} levels; it is not a SlideLab case`);
     if (payload.d !== undefined && !isObj(payload.d)) throw new LinkError('the link does not hold a SlideLab case');
     return { presetId: payload.p, delta: payload.d, presetFingerprint: typeof payload.h === 'string' ? payload.h : null };
   },
@@ -173,7 +180,8 @@ const DECODERS = {
 export async function decodeFragment(hash) {
   const frag = (hash || '').replace(/^#/, '');
   if (!frag) return null;
-  if (frag.length > MAX_LINK_CHARS) throw new LinkError(`the link is ${frag.length} characters long, more than a SlideLab case can be (${MAX_LINK_CHARS})`);
+  if (frag.length > MAX_LINK_CHARS)
+    throw new LinkError(`the link is ${frag.length} characters long, more than a SlideLab case can be (${MAX_LINK_CHARS})`);
   const m = frag.match(/^(v\d+):(.*)$/s);
   if (!m) throw new LinkError('the link is not a SlideLab case link (it should start with #v1:)');
   const decoder = DECODERS[m[1]];

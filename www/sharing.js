@@ -59,7 +59,12 @@ export async function caseFromHash(hash) {
 }
 
 function currentEmbedCode() {
-  return embedSnippet({ pageUrl: location.href, fragment: location.hash, charts: [...state.embedCharts], title: `SlideLab: ${state.case?.name || 'case'}` });
+  return embedSnippet({
+    pageUrl: location.href,
+    fragment: location.hash,
+    charts: [...state.embedCharts],
+    title: `SlideLab: ${state.case?.name || 'case'}`,
+  });
 }
 
 export function updateEmbedCode() {
@@ -135,4 +140,3 @@ export function setupExport() {
     box.append(label);
   }
 }
-

@@ -1,10 +1,11 @@
 // @ts-check
 // The one door to the wasm solver, for the page and its workers: every call of an export and
 // every .free() is here, and every thrown value leaves as a SolverError (errors.js).
-import init, * as wasm from './pkg/slidelab.js';
-import { toSolverError } from './errors.js';
 
-export { ERROR_KINDS, SolverError, problemsText } from './errors.js';
+import { toSolverError } from './errors.js';
+import init, * as wasm from './pkg/slidelab.js';
+
+export { ERROR_KINDS, problemsText, SolverError } from './errors.js';
 
 /**
  * A case as the Rust schema has it (SI units); see src/case.rs for every field.
@@ -98,7 +99,8 @@ export const compareGrids = (summary, refined) => call(() => wasm.compareGrids(s
  */
 export const planSweep = (study) => call(() => wasm.planSweep(study));
 /** One sweep row from a point and the digests of its two runs. */
-export const studyPoint = (coordinates, label, c, withDigest, withoutDigest) => call(() => wasm.studyPoint(coordinates, label, c, withDigest, withoutDigest));
+export const studyPoint = (coordinates, label, c, withDigest, withoutDigest) =>
+  call(() => wasm.studyPoint(coordinates, label, c, withDigest, withoutDigest));
 /** The sweep's table as CSV text, as the command line writes it; `rows`: the studyPoint rows. */
 export const sweepCsv = (parameters, rows) => call(() => wasm.sweepCsv(parameters, rows));
 /**
@@ -115,7 +117,8 @@ export const designCsv = (candidates) => call(() => wasm.designCsv(candidates));
 export const planLimit = (c) => call(() => wasm.planLimit(c));
 /** One sliding-limit search (blocks until done: run it in a worker). */
 export const searchSlidingLimit = (c, settings) => call(() => wasm.searchSlidingLimit(c, settings));
-export const combineSlidingLimit = (withSearch, withoutSearch, settings) => call(() => wasm.combineSlidingLimit(withSearch, withoutSearch, settings));
+export const combineSlidingLimit = (withSearch, withoutSearch, settings) =>
+  call(() => wasm.combineSlidingLimit(withSearch, withoutSearch, settings));
 /** The combined sliding limit's table as CSV text. */
 export const limitCsv = (combined) => call(() => wasm.limitCsv(combined));
 

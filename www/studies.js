@@ -29,7 +29,8 @@ export class Studies {
     this.limitStudy = new LimitStudy(this);
     this.designStudy = new DesignStudy(this);
     this.$('study-cancel').addEventListener('click', () => this.cancel());
-    const save = (obj, what) => download(new Blob([`${JSON.stringify(obj, null, 2)}\n`], { type: 'application/json' }), `${fileStem(obj.case.name)}-${what}.json`);
+    const save = (obj, what) =>
+      download(new Blob([`${JSON.stringify(obj, null, 2)}\n`], { type: 'application/json' }), `${fileStem(obj.case.name)}-${what}.json`);
     this.$('sweep-save').addEventListener('click', () => save(this.sweepStudy.studyFile(), 'study'));
     this.$('design-save').addEventListener('click', () => save(this.designStudy.designFile(), 'design'));
     this.render();
@@ -143,29 +144,37 @@ export class Studies {
       const f = cases.length ? sum / cases.length : 1;
       const elapsed = (performance.now() - t0) / 1000;
       const left = f > 0.03 ? (elapsed * (1 - f)) / f : NaN;
-      this.setProgress(f, `${label}: ${done} of ${cases.length} runs done · ${Math.floor(f * 100)} %${Number.isFinite(left) ? ` · ${left < 1 ? '<1' : Math.round(left)} s left` : ''}`);
+      this.setProgress(
+        f,
+        `${label}: ${done} of ${cases.length} runs done · ${Math.floor(f * 100)} %${Number.isFinite(left) ? ` · ${left < 1 ? '<1' : Math.round(left)} s left` : ''}`,
+      );
     };
-    await this.pool.map(cases, (w, c, i) => w.run(c, {
-      signal: controller.signal,
-      onProgress: (p) => {
-        fractions[i] = p.fraction;
-        update();
+    await this.pool.map(
+      cases,
+      (w, c, i) =>
+        w.run(c, {
+          signal: controller.signal,
+          onProgress: (p) => {
+            fractions[i] = p.fraction;
+            update();
+          },
+        }),
+      {
+        signal: controller.signal,
+        onResult: (i, r) => {
+          fractions[i] = 1;
+          done++;
+          update();
+          onResult(i, r);
+        },
+        onError: (i, e) => {
+          fractions[i] = 1;
+          done++;
+          update();
+          onError(i, e);
+        },
       },
-    }), {
-      signal: controller.signal,
-      onResult: (i, r) => {
-        fractions[i] = 1;
-        done++;
-        update();
-        onResult(i, r);
-      },
-      onError: (i, e) => {
-        fractions[i] = 1;
-        done++;
-        update();
-        onError(i, e);
-      },
-    });
+    );
     return performance.now() - t0;
   }
 
@@ -174,7 +183,6 @@ export class Studies {
     console.error(`SlideLab ${what} failed:`, e?.message || e);
     this.end('failed', `The ${what} failed: ${problemsText(e)}`);
   }
-
 
   /** Called when the tab is shown or the window resized: draw what is there. */
   shown() {

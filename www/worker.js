@@ -1,9 +1,10 @@
 // The solver's Web Worker (a module worker). It loads the same wasm package as the page (through
 // solver.js), runs one case at a time in chunks, posts progress, and transfers the result's
 // Float64Arrays back without copying. The messages are those of protocol.js.
+
+import { toSolverError } from './errors.js';
 import { errorMessage, FAULTS, MSG, progressMessage, resultMessage } from './protocol.js';
 import { debugPanic, ERROR_KINDS, ready, SolverError, searchSlidingLimit, simulate } from './solver.js';
-import { toSolverError } from './errors.js';
 
 const loaded = ready();
 
@@ -23,7 +24,10 @@ function buffersOf(value, out = []) {
 function injectFault(fault, fraction) {
   if (!fault || fraction < 0.1) return;
   if (fault === FAULTS.THROW) {
-    throw new SolverError({ kind: ERROR_KINDS.FAULT, message: 'Test fault: the solver worker was asked to throw part-way through the run' });
+    throw new SolverError({
+      kind: ERROR_KINDS.FAULT,
+      message: 'Test fault: the solver worker was asked to throw part-way through the run',
+    });
   }
   if (fault === FAULTS.PANIC) debugPanic(); // traps: RuntimeError: unreachable
 }

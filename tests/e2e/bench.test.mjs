@@ -1,9 +1,10 @@
 // Speed figures of the page in headless Chromium (printed; only the wasm size is a hard limit,
 // since timings depend on the machine's load).
-import { test, before, after } from 'node:test';
+
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
+import { after, before, test } from 'node:test';
 import { fileURLToPath } from 'node:url';
 import { launch, waitForRun } from './helpers.mjs';
 
@@ -54,7 +55,9 @@ test('benchmark: a 10-point amplitude sweep and the sliding-limit search of the 
   const study = async (button) => {
     const t0 = Date.now();
     await page.click(button);
-    await page.waitForFunction(() => document.body.dataset.studyState && document.body.dataset.studyState !== 'running', null, { timeout: 300000 });
+    await page.waitForFunction(() => document.body.dataset.studyState && document.body.dataset.studyState !== 'running', null, {
+      timeout: 300000,
+    });
     const ms = Date.now() - t0;
     assert.equal(await page.evaluate(() => document.body.dataset.studyState), 'done', await page.textContent('#study-status'));
     return ms;

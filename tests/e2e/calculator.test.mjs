@@ -1,11 +1,12 @@
 // Browser tests of the calculator page (issue 4): editing, validation, units, charts, progress
 // and cancel, share links, embedding, export.
-import { test, before, after } from 'node:test';
+
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import http from 'node:http';
+import { after, before, test } from 'node:test';
 import zlib from 'node:zlib';
-import { launch, waitForRun, inkedPixels, clearUnits } from './helpers.mjs';
+import { clearUnits, inkedPixels, launch, waitForRun } from './helpers.mjs';
 
 let b;
 before(async () => {
@@ -89,7 +90,10 @@ test('editing a field and running uses the edit', async () => {
   assert.equal(c.oscillators[3].name, 'Oscillator 5');
   await page.click('[aria-label="Remove oscillator 4"]');
   c = await caseOf(page);
-  assert.deepEqual(c.oscillators.map((o) => o.name), ['Oscillator 1', 'Oscillator 2', 'Oscillator 3', 'Oscillator 4']);
+  assert.deepEqual(
+    c.oscillators.map((o) => o.name),
+    ['Oscillator 1', 'Oscillator 2', 'Oscillator 3', 'Oscillator 4'],
+  );
   // A waveform with a parameter.
   await page.selectOption('select[data-path="oscillators[0].waveform"]', 'half_sine_pulse');
   await page.fill('[data-path="oscillators[0].waveform.duty"]', '0.4');
@@ -206,7 +210,11 @@ test('a corrupted or oversized link shows a message and the default case', async
     return c;
   })();
   const bomb = zlib.deflateRawSync(Buffer.alloc(4_000_000, 32)).toString('base64url');
-  for (const [frag, why] of [['#v1:Zm9vYmFy-garbage', /damaged|base64/], [`#v1:${bomb}`, /expands to more than/], ['#v9:abc', /version v9/]]) {
+  for (const [frag, why] of [
+    ['#v1:Zm9vYmFy-garbage', /damaged|base64/],
+    [`#v1:${bomb}`, /expands to more than/],
+    ['#v9:abc', /version v9/],
+  ]) {
     const page = await b.newPage();
     await page.addInitScript(clearUnits);
     await page.goto(`${b.url}${frag}`);
@@ -215,7 +223,7 @@ test('a corrupted or oversized link shows a message and the default case', async
     assert.match(msg, /could not be opened/);
     assert.match(msg, why);
     assert.deepEqual(await caseOf(page), paper);
-    assert.ok(await inkedPixels(page, '#chart-hook') > 4000);
+    assert.ok((await inkedPixels(page, '#chart-hook')) > 4000);
     assert.deepEqual(page.errors, []);
     await page.close();
   }
@@ -238,7 +246,9 @@ test('embed mode shows only the chosen charts and works in an iframe on another 
 
   const embedUrl = `${b.url}?embed=1&charts=hook,friction${hash}`;
   const direct = await freshPage(embedUrl);
-  const shown = await direct.$$eval('#charts figure.chart', (f) => f.filter((x) => !x.hidden && x.offsetParent).map((x) => x.dataset.chart));
+  const shown = await direct.$$eval('#charts figure.chart', (f) =>
+    f.filter((x) => !x.hidden && x.offsetParent).map((x) => x.dataset.chart),
+  );
   assert.deepEqual(shown, ['hook', 'friction']);
   assert.equal(await direct.isVisible('.editor-pane'), false);
   assert.equal(await direct.isVisible('#open-full'), true);
@@ -250,7 +260,7 @@ test('embed mode shows only the chosen charts and works in an iframe on another 
   lap('direct');
 
   // A page on another origin (another port) that embeds it.
-  const host = http.createServer((req, res) => {
+  const host = http.createServer((_req, res) => {
     res.writeHead(200, { 'Content-Type': 'text/html' });
     res.end(`<!doctype html><title>host</title><h1>Host page</h1><iframe id="f" src="${embedUrl}" width="900" height="800"></iframe>`);
   });
@@ -333,23 +343,35 @@ test('survey stations can be pasted with a header line', async () => {
 });
 
 test('a link made against an earlier version of its preset still opens, with a note', async () => {
-  const payload = { p: 'paper', h: 'old-preset', d: { well: { td_md_m: 3100 }, oscillators: [{ name: 'Only tool', md_m: 2900, amplitude_n: 20000, frequency_hz: 8, start_time_s: 0, waveform: { kind: 'square' } }] } };
+  const payload = {
+    p: 'paper',
+    h: 'old-preset',
+    d: {
+      well: { td_md_m: 3100 },
+      oscillators: [{ name: 'Only tool', md_m: 2900, amplitude_n: 20000, frequency_hz: 8, start_time_s: 0, waveform: { kind: 'square' } }],
+    },
+  };
   const frag = `#v1:${zlib.deflateRawSync(Buffer.from(JSON.stringify(payload))).toString('base64url')}`;
   const page = await freshPage(`${b.url}${frag}`);
   assert.match(await page.textContent('#message'), /earlier version of the preset "paper"/);
   const c = await caseOf(page);
   assert.equal(c.well.td_md_m, 3100);
-  assert.deepEqual(c.oscillators.map((o) => [o.name, o.md_m, o.waveform.kind]), [['Only tool', 2900, 'square']]);
+  assert.deepEqual(
+    c.oscillators.map((o) => [o.name, o.md_m, o.waveform.kind]),
+    [['Only tool', 2900, 'square']],
+  );
   assert.deepEqual(page.errors, []);
   await page.close();
 });
 
 test('every input has a label, and the editor works from the keyboard', async () => {
   const page = await freshPage();
-  const unlabelled = await page.$$eval('input, select, textarea', (els) => els
-    .filter((e) => e.type !== 'hidden' && !(e.closest('[hidden]')))
-    .filter((e) => !(e.getAttribute('aria-label') || (e.id && document.querySelector(`label[for="${e.id}"]`)) || e.closest('label')))
-    .map((e) => e.outerHTML.slice(0, 120)));
+  const unlabelled = await page.$$eval('input, select, textarea', (els) =>
+    els
+      .filter((e) => e.type !== 'hidden' && !e.closest('[hidden]'))
+      .filter((e) => !(e.getAttribute('aria-label') || (e.id && document.querySelector(`label[for="${e.id}"]`)) || e.closest('label')))
+      .map((e) => e.outerHTML.slice(0, 120)),
+  );
   assert.deepEqual(unlabelled, []);
   // Tab to the TD field, type a new value, run with Ctrl+Enter.
   await page.focus('[data-path="well.td_md_m"]');
@@ -360,7 +382,7 @@ test('every input has a label, and the editor works from the keyboard', async ()
   assert.equal((await caseOf(page)).well.td_md_m, 3050);
   await page.keyboard.press('Control+Enter');
   await waitForRun(page, 'done');
-  assert.equal((await page.evaluate(() => window.slidelab.state.results.case.well.td_md_m)), 3050);
+  assert.equal(await page.evaluate(() => window.slidelab.state.results.case.well.td_md_m), 3050);
   assert.deepEqual(page.errors, []);
   await page.close();
 });
@@ -380,8 +402,13 @@ test('the summary says whether each run settled, gives the margins at this TD, a
   assert.ok(swing.startsWith(`${Number((s.hook_load_cycle_swing_n / 1e3).toPrecision(4))} kN`), swing);
   // Margins: the four criteria with and without the tools, in words with units.
   assert.equal(await page.textContent('#margins h3'), 'Margins at this TD');
-  const margins = await page.$$eval('#margins tbody tr', (trs) => trs.map((tr) => [tr.dataset.criterion, ...[...tr.children].map((c) => c.textContent)]));
-  assert.deepEqual(margins.map((m) => m[0]), ['hook_load', 'sliding_to_bottom', 'lockup', 'vertical_buckling']);
+  const margins = await page.$$eval('#margins tbody tr', (trs) =>
+    trs.map((tr) => [tr.dataset.criterion, ...[...tr.children].map((c) => c.textContent)]),
+  );
+  assert.deepEqual(
+    margins.map((m) => m[0]),
+    ['hook_load', 'sliding_to_bottom', 'lockup', 'vertical_buckling'],
+  );
   assert.match(margins[0][2], /^[\d.]+ kN above the minimum \(0 kN\)$/);
   assert.match(margins[1][2], /^the bit keeps [\d.]+ % of the hook's pace \(needs 90 %\)$/);
   assert.match(margins[1][3], /not judged, the run has not settled$/);
@@ -392,8 +419,14 @@ test('the summary says whether each run settled, gives the margins at this TD, a
   assert.equal(await page.getAttribute('#margins tr[data-criterion="vertical_buckling"] td:nth-of-type(2)', 'data-fails'), 'true');
   // Units switch.
   await page.check('input[name="units"][value="oilfield"]');
-  assert.match(await page.textContent('#margins tr[data-criterion="lockup"] td'), /^compression [\d.]+ klbf below the helical buckling load at [\d,.]+ ft MD$/);
-  assert.match(await page.textContent('#summary [data-key="Peak alternating force (mean cycle)"] dd'), /klbf \([\d.]+ ksi\) at [\d,.]+ ft MD/);
+  assert.match(
+    await page.textContent('#margins tr[data-criterion="lockup"] td'),
+    /^compression [\d.]+ klbf below the helical buckling load at [\d,.]+ ft MD$/,
+  );
+  assert.match(
+    await page.textContent('#summary [data-key="Peak alternating force (mean cycle)"] dd'),
+    /klbf \([\d.]+ ksi\) at [\d,.]+ ft MD/,
+  );
   assert.deepEqual(page.errors, []);
   await page.close();
 });
@@ -402,7 +435,8 @@ test('a ratchet is not shown as a friction reduction', async () => {
   const page = await freshPage();
   // Strong short pulses at a low frequency push the string down the hole.
   const c = await caseOf(page);
-  for (const o of c.oscillators) Object.assign(o, { amplitude_n: 100000, frequency_hz: 2, waveform: { kind: 'half_sine_pulse', duty: 0.25 } });
+  for (const o of c.oscillators)
+    Object.assign(o, { amplitude_n: 100000, frequency_hz: 2, waveform: { kind: 'half_sine_pulse', duty: 0.25 } });
   Object.assign(c.numerics, { ds_m: 6, duration_s: 10 });
   c.name = 'Ratchet';
   await page.setInputFiles('#case-load', { name: 'ratchet.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(c)) });

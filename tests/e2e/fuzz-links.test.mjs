@@ -1,8 +1,9 @@
 // A short smoke run of the share-link fuzzer (scripts/fuzz-links.mjs; `npm run fuzz:links` runs
 // it for two minutes): every seed link decodes, and 5 s of mutated fragments find nothing.
-import { test } from 'node:test';
+
 import assert from 'node:assert/strict';
-import { fuzzLinks, loadCorpus, decodeLikeThePage } from '../../scripts/fuzz-links.mjs';
+import { test } from 'node:test';
+import { decodeLikeThePage, fuzzLinks, loadCorpus } from '../../scripts/fuzz-links.mjs';
 import { decodeFragment } from '../../www/share.js';
 
 test('every seed link decodes to its preset', async () => {

@@ -1,9 +1,10 @@
 // Browser tests of the grid check: the case of the results and its twin again with Δs and Δt
 // halved, in the page's two workers with its progress and Cancel, and every summary figure of
 // both grids in a table.
-import { test, before, after } from 'node:test';
+
 import assert from 'node:assert/strict';
-import { launch, waitForRun, clearUnits } from './helpers.mjs';
+import { after, before, test } from 'node:test';
+import { clearUnits, launch, waitForRun } from './helpers.mjs';
 
 let b;
 before(async () => {
@@ -12,7 +13,6 @@ before(async () => {
 after(async () => {
   await b?.close();
 });
-
 
 async function freshPage() {
   const page = await b.newPage();
@@ -45,13 +45,16 @@ async function cheapRun(page) {
   await waitForRun(page, 'done');
 }
 
-const gridRows = (page) => page.$$eval('#grid-table tbody tr', (trs) => trs.map((tr) => ({
-  name: tr.dataset.name,
-  flagged: tr.dataset.flagged === 'true',
-  extreme: tr.dataset.extreme === 'true',
-  cells: [...tr.children].map((c) => c.textContent),
-  change: Number(tr.querySelector('td.change').dataset.change),
-})));
+const gridRows = (page) =>
+  page.$$eval('#grid-table tbody tr', (trs) =>
+    trs.map((tr) => ({
+      name: tr.dataset.name,
+      flagged: tr.dataset.flagged === 'true',
+      extreme: tr.dataset.extreme === 'true',
+      cells: [...tr.children].map((c) => c.textContent),
+      change: Number(tr.querySelector('td.change').dataset.change),
+    })),
+  );
 
 test('Check the grid runs the case on the refined grid and shows every figure on both', async () => {
   const page = await freshPage();
@@ -120,7 +123,10 @@ test('a refined grid past the size of a run is refused in words; Cancel stops a 
   await waitForRun(page, 'done', 60000);
   await page.click('#grid-check');
   await waitForGrid(page, 'refused', 2000);
-  assert.match(await page.textContent('#grid-words'), /^The grid check cannot run the refined grid \(Δs 3 → 1\.5 m, Δt halved\): numerics\.duration_s: .*node-steps/);
+  assert.match(
+    await page.textContent('#grid-words'),
+    /^The grid check cannot run the refined grid \(Δs 3 → 1\.5 m, Δt halved\): numerics\.duration_s: .*node-steps/,
+  );
   assert.equal(await page.isHidden('#message'), true);
   assert.equal(await page.isDisabled('#grid-check'), false);
 

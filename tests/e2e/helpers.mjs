@@ -26,7 +26,7 @@ export function chromePath() {
   const state = path.join(ROOT, 'target', 'slidelab-setup.env');
   if (fs.existsSync(state)) {
     const m = fs.readFileSync(state, 'utf8').match(/^SLIDELAB_CHROME=(.+)$/m);
-    if (m && m[1].trim()) return m[1].trim();
+    if (m?.[1].trim()) return m[1].trim();
   }
   return '/usr/bin/chromium';
 }
@@ -78,16 +78,19 @@ export function clearUnits() {
 
 /** Wait until the page's run has finished (body[data-run-state] is set to `state`). */
 export async function waitForRun(page, state = 'done', timeout = 30000) {
-  await page.waitForFunction(
-    (s) => document.body.dataset.runState && document.body.dataset.runState !== 'running'
-      ? document.body.dataset.runState === s || `ended as ${document.body.dataset.runState}`
-      : false,
-    state,
-    { timeout },
-  ).then(async (h) => {
-    const v = await h.jsonValue();
-    if (v !== true) throw new Error(`run ${v}, expected ${state}`);
-  });
+  await page
+    .waitForFunction(
+      (s) =>
+        document.body.dataset.runState && document.body.dataset.runState !== 'running'
+          ? document.body.dataset.runState === s || `ended as ${document.body.dataset.runState}`
+          : false,
+      state,
+      { timeout },
+    )
+    .then(async (h) => {
+      const v = await h.jsonValue();
+      if (v !== true) throw new Error(`run ${v}, expected ${state}`);
+    });
 }
 
 /** How many pixels of a canvas are not white (or transparent). */
@@ -105,13 +108,19 @@ export async function inkedPixels(page, selector) {
 
 /** Pixels of a canvas close to a colour ("#rrggbb"). */
 export async function pixelsOfColor(page, selector, hex, tolerance = 40) {
-  return page.$eval(selector, (canvas, [hex, tol]) => {
-    const r0 = parseInt(hex.slice(1, 3), 16), g0 = parseInt(hex.slice(3, 5), 16), b0 = parseInt(hex.slice(5, 7), 16);
-    const { data } = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height);
-    let n = 0;
-    for (let i = 0; i < data.length; i += 4) {
-      if (Math.abs(data[i] - r0) + Math.abs(data[i + 1] - g0) + Math.abs(data[i + 2] - b0) < tol) n++;
-    }
-    return n;
-  }, [hex, tolerance]);
+  return page.$eval(
+    selector,
+    (canvas, [hex, tol]) => {
+      const r0 = parseInt(hex.slice(1, 3), 16),
+        g0 = parseInt(hex.slice(3, 5), 16),
+        b0 = parseInt(hex.slice(5, 7), 16);
+      const { data } = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height);
+      let n = 0;
+      for (let i = 0; i < data.length; i += 4) {
+        if (Math.abs(data[i] - r0) + Math.abs(data[i + 1] - g0) + Math.abs(data[i + 2] - b0) < tol) n++;
+      }
+      return n;
+    },
+    [hex, tolerance],
+  );
 }

@@ -1,10 +1,11 @@
 // The worker client (www/jobs.js) and the worker protocol (www/protocol.js, www/errors.js),
 // tested in Node against a stand-in Worker that answers as the page's worker does.
-import { test } from 'node:test';
+
 import assert from 'node:assert/strict';
+import { test } from 'node:test';
+import { problemsText, SolverError, toSolverError } from '../../www/errors.js';
 import { SolverWorker, WorkerPool } from '../../www/jobs.js';
-import { MSG, resultMessage, errorMessage, progressMessage, runMessage } from '../../www/protocol.js';
-import { SolverError, toSolverError, problemsText } from '../../www/errors.js';
+import { errorMessage, MSG, progressMessage, resultMessage, runMessage } from '../../www/protocol.js';
 
 /** Every stand-in worker made, in order. `FakeWorker.answer(worker, msg)` may reply at once. */
 class FakeWorker extends EventTarget {
@@ -43,7 +44,10 @@ function fresh(answer = null) {
 /** The promise's outcome, or 'pending' if it has not settled within `ms`. */
 function outcome(promise, ms = 50) {
   return Promise.race([
-    promise.then((v) => ({ value: v }), (e) => ({ error: e })),
+    promise.then(
+      (v) => ({ value: v }),
+      (e) => ({ error: e }),
+    ),
     new Promise((r) => setTimeout(() => r('pending'), ms)),
   ]);
 }
@@ -74,7 +78,7 @@ test('aborting a pre-empted job later leaves the newer job and its worker alone'
   await outcome(first);
   stale.abort();
   const live = FakeWorker.made[1];
-  assert.equal(live.terminated, false, 'the stale abort terminated the newer job\'s worker');
+  assert.equal(live.terminated, false, "the stale abort terminated the newer job's worker");
   const progress = [];
   const third = w.run({ name: 'c' }, { onProgress: (p) => progress.push(p.fraction) });
   // The second was pre-empted in turn by the third, on a worker of its own.
@@ -102,7 +106,18 @@ test('abort of the running job terminates its worker; the next job starts a fres
 });
 
 test('an error message becomes a SolverError with its kind, fields and TD; the worker is replaced', async () => {
-  fresh((worker, msg) => setTimeout(() => worker.reply(errorMessage(msg.id, { kind: 'invalid', message: 'at TD 812.0 m the case is not valid: well.td_md_m: too short', fields: [{ field: 'well.td_md_m', message: 'too short' }], td_m: 812 }))));
+  fresh((worker, msg) =>
+    setTimeout(() =>
+      worker.reply(
+        errorMessage(msg.id, {
+          kind: 'invalid',
+          message: 'at TD 812.0 m the case is not valid: well.td_md_m: too short',
+          fields: [{ field: 'well.td_md_m', message: 'too short' }],
+          td_m: 812,
+        }),
+      ),
+    ),
+  );
   const w = new SolverWorker();
   const out = await outcome(w.limit({}, {}), 200);
   assert.ok(out.error instanceof SolverError);
@@ -118,9 +133,16 @@ test('the pool retires its idle workers when a study finishes', async () => {
   const pool = new WorkerPool(2);
   const got = [];
   await pool.map([{ n: 1 }, { n: 2 }, { n: 3 }], (w, c) => w.run(c), { onResult: (i, r) => got.push([i, r.n]) });
-  assert.deepEqual(got.sort(), [[0, 1], [1, 2], [2, 3]]);
+  assert.deepEqual(got.sort(), [
+    [0, 1],
+    [1, 2],
+    [2, 3],
+  ]);
   assert.equal(FakeWorker.made.length, 2);
-  assert.ok(FakeWorker.made.every((w) => w.terminated), 'an idle pool worker was left running');
+  assert.ok(
+    FakeWorker.made.every((w) => w.terminated),
+    'an idle pool worker was left running',
+  );
   assert.ok(pool.workers.every((w) => w.worker === null && !w.busy));
 });
 
@@ -128,10 +150,16 @@ test('the protocol: one constructor per message, result fields added in one plac
   assert.deepEqual(runMessage(7, { a: 1 }, 'throw'), { type: 'run', id: 7, case: { a: 1 }, fault: 'throw' });
   const r = resultMessage(3, { x: 1 }, { elapsedMs: 12.5 });
   assert.deepEqual(r, { type: 'result', id: 3, result: { x: 1, elapsed_ms: 12.5 } });
-  assert.deepEqual(errorMessage(4, new SolverError({ kind: 'diverged', message: 'non-finite' })), { type: 'error', id: 4, kind: 'diverged', message: 'non-finite', fields: [] });
+  assert.deepEqual(errorMessage(4, new SolverError({ kind: 'diverged', message: 'non-finite' })), {
+    type: 'error',
+    id: 4,
+    kind: 'diverged',
+    message: 'non-finite',
+    fields: [],
+  });
 });
 
-test('thrown values become SolverErrors in one place: the solver\'s own shape kept, anything else a crash', () => {
+test("thrown values become SolverErrors in one place: the solver's own shape kept, anything else a crash", () => {
   const invalid = toSolverError({
     kind: 'invalid',
     message: 'the case is not valid: numerics.ds_m: too large',
@@ -146,7 +174,12 @@ test('thrown values become SolverErrors in one place: the solver\'s own shape ke
   assert.equal(diverged.td_m, 900);
   assert.equal(toSolverError({ kind: 'internal', message: 'not a run digest', fields: [] }).kind, 'internal');
   // Nothing is guessed from a value's JS type: all that is not the solver's shape is a crash.
-  for (const thrown of ['a bare string', [{ field: 'x', message: 'y' }], new TypeError('x is undefined'), { kind: 'nonsense', message: 'm' }]) {
+  for (const thrown of [
+    'a bare string',
+    [{ field: 'x', message: 'y' }],
+    new TypeError('x is undefined'),
+    { kind: 'nonsense', message: 'm' },
+  ]) {
     assert.equal(toSolverError(thrown).kind, 'crash', String(thrown));
   }
   const trap = toSolverError(new WebAssembly.RuntimeError('unreachable'));

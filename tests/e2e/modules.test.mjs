@@ -1,14 +1,15 @@
 // The page's pure modules, tested in Node: share-link encoding, the embed snippet, units, file
 // names, case paths and the rule for typed numbers. (The CSV text is the solver's: src/export.rs.)
-import { test } from 'node:test';
+
 import assert from 'node:assert/strict';
+import { test } from 'node:test';
 import zlib from 'node:zlib';
-import { diff, patch, encodeFragment, decodeFragment, fingerprint, LinkError, MAX_JSON_BYTES } from '../../www/share.js';
+import { getPath, parsePath, setPath } from '../../www/casepath.js';
 import { embedSnippet, embedUrl, fullPageUrl } from '../../www/embed.js';
-import { toDisplay, fromDisplay, KINDS } from '../../www/units.js';
 import { fileStem } from '../../www/exporter.js';
 import { MAX_PHYSICAL_SI, parseList, readNumber } from '../../www/numbers.js';
-import { parsePath, getPath, setPath } from '../../www/casepath.js';
+import { decodeFragment, diff, encodeFragment, fingerprint, LinkError, MAX_JSON_BYTES, patch } from '../../www/share.js';
+import { fromDisplay, KINDS, toDisplay } from '../../www/units.js';
 
 const base = {
   schema_version: 1,
@@ -57,21 +58,23 @@ test('damaged, unknown and oversized links are refused with a message', async ()
   await assert.rejects(decodeFragment('#v1:AAAA'), /damaged/);
   await assert.rejects(decodeFragment('#v7:abc'), /version v7/);
   await assert.rejects(decodeFragment('#hello'), /not a SlideLab case link/);
-  await assert.rejects(decodeFragment('#v1:' + 'A'.repeat(300_000)), /characters long/);
+  await assert.rejects(decodeFragment(`#v1:${'A'.repeat(300_000)}`), /characters long/);
   // A small link that inflates past the cap is stopped while streaming.
   const bomb = zlib.deflateRawSync(Buffer.alloc(MAX_JSON_BYTES * 4, 32)).toString('base64url');
   assert.ok(bomb.length < 10_000);
-  await assert.rejects(decodeFragment('#v1:' + bomb), /expands to more than/);
+  await assert.rejects(decodeFragment(`#v1:${bomb}`), /expands to more than/);
   const notJson = zlib.deflateRawSync(Buffer.from('{"p": ')).toString('base64url');
-  await assert.rejects(decodeFragment('#v1:' + notJson), /not JSON/);
+  await assert.rejects(decodeFragment(`#v1:${notJson}`), /not JSON/);
   const notCase = zlib.deflateRawSync(Buffer.from('[1,2]')).toString('base64url');
-  await assert.rejects(decodeFragment('#v1:' + notCase), /does not hold a SlideLab case/);
+  await assert.rejects(decodeFragment(`#v1:${notCase}`), /does not hold a SlideLab case/);
   assert.equal(await decodeFragment(''), null);
   // Found by scripts/fuzz-links.mjs: a 1 kB link nesting 100,000 deep overflowed the stack of
   // patch() with a RangeError; it is now refused while decoding.
-  const deep = zlib.deflateRawSync(Buffer.from(`{"p":"paper","d":{"well":${'{"a":'.repeat(100_000)}1${'}'.repeat(100_000)}}}`)).toString('base64url');
+  const deep = zlib
+    .deflateRawSync(Buffer.from(`{"p":"paper","d":{"well":${'{"a":'.repeat(100_000)}1${'}'.repeat(100_000)}}}`))
+    .toString('base64url');
   assert.ok(deep.length < 2000);
-  await assert.rejects(decodeFragment('#v1:' + deep), (e) => e instanceof LinkError && /nests deeper than 64 levels/.test(e.message));
+  await assert.rejects(decodeFragment(`#v1:${deep}`), (e) => e instanceof LinkError && /nests deeper than 64 levels/.test(e.message));
 });
 
 test('a deflate bomb at the link length cap is refused before it is inflated in full', async () => {
@@ -84,18 +87,22 @@ test('a deflate bomb at the link length cap is refused before it is inflated in 
     constructor(format) {
       const inner = new Original(format);
       this.writable = inner.writable;
-      this.readable = inner.readable.pipeThrough(new TransformStream({
-        transform(chunk, controller) {
-          produced += chunk.length;
-          controller.enqueue(chunk);
-        },
-      }));
+      this.readable = inner.readable.pipeThrough(
+        new TransformStream({
+          transform(chunk, controller) {
+            produced += chunk.length;
+            controller.enqueue(chunk);
+          },
+        }),
+      );
     }
   };
   try {
     const t0 = performance.now();
-    await assert.rejects(decodeFragment('#v1:' + bomb), (e) => e instanceof LinkError && /expands to more than 1000 kB/.test(e.message));
-    console.log(`bomb: ${bomb.length}-character link expanding to 100 MB refused after ${produced} bytes in ${(performance.now() - t0).toFixed(0)} ms`);
+    await assert.rejects(decodeFragment(`#v1:${bomb}`), (e) => e instanceof LinkError && /expands to more than 1000 kB/.test(e.message));
+    console.log(
+      `bomb: ${bomb.length}-character link expanding to 100 MB refused after ${produced} bytes in ${(performance.now() - t0).toFixed(0)} ms`,
+    );
   } finally {
     globalThis.DecompressionStream = Original;
   }
@@ -104,7 +111,12 @@ test('a deflate bomb at the link length cap is refused before it is inflated in 
 });
 
 test('the embed snippet is an iframe of the embed URL with the case, attributes escaped', () => {
-  const s = embedSnippet({ pageUrl: 'https://example.org/slidelab/?fault=x#old', fragment: '#v1:abc', charts: ['hook', 'friction'], title: 'Case "A" <b>' });
+  const s = embedSnippet({
+    pageUrl: 'https://example.org/slidelab/?fault=x#old',
+    fragment: '#v1:abc',
+    charts: ['hook', 'friction'],
+    title: 'Case "A" <b>',
+  });
   assert.equal(
     s,
     '<iframe src="https://example.org/slidelab/?embed=1&amp;charts=hook,friction#v1:abc" width="800" height="840" title="Case &quot;A&quot; &lt;b&gt;" style="border:1px solid #d6dbe3;max-width:100%" loading="lazy"></iframe>',

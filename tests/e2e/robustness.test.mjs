@@ -2,10 +2,11 @@
 // a link, the Content-Security-Policy, bad values in every numeric field, and the size limits
 // (a survey file with a bad cell, a case past the page's run limits); inputs that once made the
 // validation itself panic (issue 15).
-import { test, before, after } from 'node:test';
+
 import assert from 'node:assert/strict';
+import { after, before, test } from 'node:test';
 import zlib from 'node:zlib';
-import { launch, waitForRun, inkedPixels } from './helpers.mjs';
+import { inkedPixels, launch, waitForRun } from './helpers.mjs';
 
 let b;
 before(async () => {
@@ -38,9 +39,18 @@ test('a panic inside the wasm (a real trap) becomes a message, the worker is re-
   const message = await page.textContent('#message');
   assert.match(message, /internal error \(unreachable/);
   // The worker's own panic hook reported the panic, and the page logged the failed run.
-  assert.ok(page.errors.some((e) => /SlideLab panicked: .*debugPanic/s.test(e)), `no panic report: ${page.errors}`);
-  assert.ok(page.errors.some((e) => /SlideLab run failed: .*unreachable/.test(e)), `no run failure: ${page.errors}`);
-  assert.ok(page.errors.every((e) => /SlideLab (panicked|run failed)/.test(e)), `unexpected errors: ${page.errors}`);
+  assert.ok(
+    page.errors.some((e) => /SlideLab panicked: .*debugPanic/s.test(e)),
+    `no panic report: ${page.errors}`,
+  );
+  assert.ok(
+    page.errors.some((e) => /SlideLab run failed: .*unreachable/.test(e)),
+    `no run failure: ${page.errors}`,
+  );
+  assert.ok(
+    page.errors.every((e) => /SlideLab (panicked|run failed)/.test(e)),
+    `unexpected errors: ${page.errors}`,
+  );
   // The inputs are as the link made them.
   const c = await caseOf(page);
   assert.equal(c.operation.wob.force_n, 35000);
@@ -49,7 +59,7 @@ test('a panic inside the wasm (a real trap) becomes a message, the worker is re-
   await page.click('#run');
   await waitForRun(page, 'done');
   assert.equal(await page.isHidden('#message'), true);
-  assert.ok(await inkedPixels(page, '#chart-hook') > 5000);
+  assert.ok((await inkedPixels(page, '#chart-hook')) > 5000);
   assert.match(await page.textContent('#summary [data-key="WOB"]'), /35 kN/);
   await page.close();
 });
@@ -89,7 +99,12 @@ test('hostile text in a link is shown literally and never runs; the CSP allows o
   // The policy: only the page's own scripts and wasm.
   const csp = await page.getAttribute('meta[http-equiv="Content-Security-Policy"]', 'content');
   assert.ok(csp, 'no Content-Security-Policy meta tag');
-  const directives = Object.fromEntries(csp.split(';').map((d) => d.trim().split(/\s+/)).map(([k, ...v]) => [k, v]));
+  const directives = Object.fromEntries(
+    csp
+      .split(';')
+      .map((d) => d.trim().split(/\s+/))
+      .map(([k, ...v]) => [k, v]),
+  );
   assert.deepEqual(directives['script-src'], ["'self'", "'wasm-unsafe-eval'"]);
   assert.deepEqual(directives['default-src'], ["'self'"]);
   assert.deepEqual(directives['object-src'], ["'none'"]);
@@ -102,7 +117,10 @@ test('hostile text in a link is shown literally and never runs; the CSP allows o
   });
   await page.waitForTimeout(100);
   assert.equal(await page.evaluate(() => window.__pwned), undefined);
-  assert.ok(page.errors.slice(csp0).every((e) => /Content Security Policy/.test(e)), `${page.errors}`);
+  assert.ok(
+    page.errors.slice(csp0).every((e) => /Content Security Policy/.test(e)),
+    `${page.errors}`,
+  );
   assert.deepEqual(page.errors.slice(0, csp0), []);
   await page.close();
 });
@@ -145,14 +163,20 @@ test('every numeric field: empty, text, negative, huge and NaN each show a messa
         const run = document.getElementById('run');
         const reason = document.getElementById('run-reason').textContent;
         const msg = errorEl()?.textContent || '';
-        if (!msg || !run.disabled || !/Run is off/.test(reason)) failures.push(`${path} = "${bad}": message "${msg}", run ${run.disabled ? 'off' : 'ON'}, reason "${reason}"`);
+        if (!msg || !run.disabled || !/Run is off/.test(reason))
+          failures.push(`${path} = "${bad}": message "${msg}", run ${run.disabled ? 'off' : 'ON'}, reason "${reason}"`);
       }
       set(input, original);
-      if (document.getElementById('run').disabled || errorEl()?.textContent) failures.push(`${path}: fixing it back to ${original} did not clear the message: ${document.getElementById('run-reason').textContent}`);
+      if (document.getElementById('run').disabled || errorEl()?.textContent)
+        failures.push(
+          `${path}: fixing it back to ${original} did not clear the message: ${document.getElementById('run-reason').textContent}`,
+        );
     }
     return { fields: inputs.length, checks, failures, gaps };
   });
-  console.log(`bad input: ${report.fields} numeric fields, ${report.checks} bad values tried; still accepted (known, for the solver's validation): ${report.gaps.join(', ') || 'none'}`);
+  console.log(
+    `bad input: ${report.fields} numeric fields, ${report.checks} bad values tried; still accepted (known, for the solver's validation): ${report.gaps.join(', ') || 'none'}`,
+  );
   assert.ok(report.fields >= 30, `only ${report.fields} numeric fields found`);
   assert.deepEqual(report.failures, []);
   assert.equal(await page.isEnabled('#run'), true);
@@ -166,20 +190,38 @@ test('a survey file with text in a number column names its row and column; a cas
   await waitForRun(page, 'done');
   await page.selectOption('select[data-path="well.trajectory.kind"]', 'survey');
   const file = page.locator('input[type="file"][aria-label^="Load survey stations"]');
-  await file.setInputFiles({ name: 'survey.csv', mimeType: 'text/csv', buffer: Buffer.from('MD,Inc,Azi\n0,0,0\n500,0,0\n1400,ninety,0\n3000,90,0\n') });
+  await file.setInputFiles({
+    name: 'survey.csv',
+    mimeType: 'text/csv',
+    buffer: Buffer.from('MD,Inc,Azi\n0,0,0\n500,0,0\n1400,ninety,0\n3000,90,0\n'),
+  });
   const err = page.locator('[data-field="well.trajectory.stations"] .field-error');
-  await page.waitForFunction(() => /row/.test(document.querySelector('[data-field="well.trajectory.stations"] .field-error')?.textContent || ''));
+  await page.waitForFunction(() =>
+    /row/.test(document.querySelector('[data-field="well.trajectory.stations"] .field-error')?.textContent || ''),
+  );
   const text = await err.textContent();
   assert.match(text, /survey\.csv: .*row 4.*column 2|survey\.csv: .*row 4.*inclination/i, text);
   assert.equal(await page.isDisabled('#run'), true);
   // A good file replaces the stations.
-  await file.setInputFiles({ name: 'ok.csv', mimeType: 'text/csv', buffer: Buffer.from('MD (m),Inclination,Azimuth\n0,0,0\n500,0,0\n1400,90,0\n3000,90,0\n') });
+  await file.setInputFiles({
+    name: 'ok.csv',
+    mimeType: 'text/csv',
+    buffer: Buffer.from('MD (m),Inclination,Azimuth\n0,0,0\n500,0,0\n1400,90,0\n3000,90,0\n'),
+  });
   await page.waitForFunction(() => !document.getElementById('run').disabled);
   assert.equal((await caseOf(page)).well.trajectory.stations[2].inclination_deg, 90);
   // A survey file over the size limit is refused before it is read.
   await file.setInputFiles({ name: 'huge.csv', mimeType: 'text/csv', buffer: Buffer.alloc(3 * 1024 * 1024, '1,2,3\n') });
-  await page.waitForFunction(() => /huge\.csv is 3\.0 MB, more than the 2 MB/.test(document.querySelector('[data-field="well.trajectory.stations"] .field-error')?.textContent || ''));
-  await file.setInputFiles({ name: 'ok.csv', mimeType: 'text/csv', buffer: Buffer.from('MD,Inc,Azi\n0,0,0\n500,0,0\n1400,90,0\n3000,90,0\n') });
+  await page.waitForFunction(() =>
+    /huge\.csv is 3\.0 MB, more than the 2 MB/.test(
+      document.querySelector('[data-field="well.trajectory.stations"] .field-error')?.textContent || '',
+    ),
+  );
+  await file.setInputFiles({
+    name: 'ok.csv',
+    mimeType: 'text/csv',
+    buffer: Buffer.from('MD,Inc,Azi\n0,0,0\n500,0,0\n1400,90,0\n3000,90,0\n'),
+  });
   await page.waitForFunction(() => !document.getElementById('run').disabled);
   // Past the page's run limits: the size is named and nothing starts.
   // 600 s of the paper case: 1.5 million steps × 1001 nodes, within every field's range.
@@ -239,8 +281,14 @@ test('a check that fails inside the wasm (a real trap) is reported on the edited
   assert.doesNotMatch(shown, /unreachable/);
   assert.match(await page.textContent('#run-reason'), /numerics\.ds_m: SlideLab could not check this value/);
   assert.equal(await page.isDisabled('#run'), true);
-  assert.ok(page.errors.some((e) => /SlideLab panicked: .*debugPanic/s.test(e)), `no panic report: ${page.errors}`);
-  assert.ok(page.errors.some((e) => /SlideLab validation failed/.test(e)), `no failure report: ${page.errors}`);
+  assert.ok(
+    page.errors.some((e) => /SlideLab panicked: .*debugPanic/s.test(e)),
+    `no panic report: ${page.errors}`,
+  );
+  assert.ok(
+    page.errors.some((e) => /SlideLab validation failed/.test(e)),
+    `no failure report: ${page.errors}`,
+  );
   // The fault was one check: the next edit is checked normally and the case runs.
   await ds.fill('6');
   await page.waitForFunction(() => !document.getElementById('run').disabled);

@@ -1,10 +1,11 @@
 // The static server: MIME types the browser insists on, and no way out of the served folder.
-import { test, before, after } from 'node:test';
+
 import assert from 'node:assert/strict';
 import http from 'node:http';
 import path from 'node:path';
+import { after, before, test } from 'node:test';
 import { fileURLToPath } from 'node:url';
-import { startServer, resolveInside } from '../../scripts/serve.mjs';
+import { resolveInside, startServer } from '../../scripts/serve.mjs';
 
 const dist = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..', 'dist');
 let srv;
@@ -15,10 +16,12 @@ after(() => new Promise((r) => srv.server.close(r)));
 
 function get(rawPath) {
   return new Promise((resolve, reject) => {
-    http.get({ host: '127.0.0.1', port: srv.port, path: rawPath }, (res) => {
-      res.resume();
-      res.on('end', () => resolve(res));
-    }).on('error', reject);
+    http
+      .get({ host: '127.0.0.1', port: srv.port, path: rawPath }, (res) => {
+        res.resume();
+        res.on('end', () => resolve(res));
+      })
+      .on('error', reject);
   });
 }
 

@@ -2,10 +2,11 @@
 // the heat map of a two-parameter sweep, the sliding limit and its buckling chart, the
 // oscillator design search, and Cancel. Short cases (the paper case simulated for 4 s) keep
 // them quick.
-import { test, before, after } from 'node:test';
+
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
-import { launch, waitForRun, inkedPixels } from './helpers.mjs';
+import { after, before, test } from 'node:test';
+import { inkedPixels, launch, waitForRun } from './helpers.mjs';
 
 let b;
 before(async () => {
@@ -37,17 +38,19 @@ async function studiesPage(seconds = 4) {
 }
 
 async function waitForStudy(page, state = 'done', timeout = 60000) {
-  await page.waitForFunction(
-    (s) => {
-      const v = document.body.dataset.studyState;
-      return v && v !== 'running' ? (v === s || `ended as ${v}: ${document.getElementById('study-status').textContent}`) : false;
-    },
-    state,
-    { timeout },
-  ).then(async (h) => {
-    const v = await h.jsonValue();
-    if (v !== true) throw new Error(`study ${v}, expected ${state}`);
-  });
+  await page
+    .waitForFunction(
+      (s) => {
+        const v = document.body.dataset.studyState;
+        return v && v !== 'running' ? v === s || `ended as ${v}: ${document.getElementById('study-status').textContent}` : false;
+      },
+      state,
+      { timeout },
+    )
+    .then(async (h) => {
+      const v = await h.jsonValue();
+      if (v !== true) throw new Error(`study ${v}, expected ${state}`);
+    });
 }
 
 test('a 3-point amplitude sweep runs in the pool, draws every output and exports its table', async () => {
@@ -59,15 +62,27 @@ test('a 3-point amplitude sweep runs in the pool, draws every output and exports
   await waitForStudy(page);
   assert.match(await page.textContent('#study-status'), /Sweep done: 3 of 3 points/);
   assert.equal(await page.$$eval('#sweep-table tbody tr[data-done="true"]', (r) => r.length), 3);
-  for (const key of ['mean_hook_load_n', 'hook_load_swing_n', 'string_friction_n', 'friction_reduction', 'string_avg_friction_coefficient', 'peak_alternating_stress_pa']) {
+  for (const key of [
+    'mean_hook_load_n',
+    'hook_load_swing_n',
+    'string_friction_n',
+    'friction_reduction',
+    'string_avg_friction_coefficient',
+    'peak_alternating_stress_pa',
+  ]) {
     const n = await inkedPixels(page, `#chart-sweep-${key}`);
     assert.ok(n > 3000, `sweep chart ${key} has only ${n} drawn pixels`);
   }
   // Friction reduction grows with the amplitude.
-  const reduction = await page.$$eval('#sweep-table tbody tr', (rows) => rows.map((r) => Number(r.children[4].textContent.replace(/,/g, ''))));
+  const reduction = await page.$$eval('#sweep-table tbody tr', (rows) =>
+    rows.map((r) => Number(r.children[4].textContent.replace(/,/g, ''))),
+  );
   assert.ok(reduction[0] < reduction[2], `friction reduction ${reduction}`);
   const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#sweep-csv')]);
-  const csv = fs.readFileSync(await dl.path(), 'utf8').trim().split('\n');
+  const csv = fs
+    .readFileSync(await dl.path(), 'utf8')
+    .trim()
+    .split('\n');
   assert.match(csv[0], /^oscillators\[\*\]\.amplitude_n,label,mean_hook_load_n,/);
   assert.equal(csv.length, 4);
   assert.equal(Number(csv[1].split(',')[0]), 10000);
@@ -92,14 +107,14 @@ test('a two-parameter sweep draws a heat map', async () => {
   const n = await inkedPixels(page, '#chart-sweep-heat');
   assert.ok(n > 20000, `the heat map has only ${n} drawn pixels`);
   await page.selectOption('#sweep-heat-output', 'mean_hook_load_n');
-  assert.ok(await inkedPixels(page, '#chart-sweep-heat') > 20000);
+  assert.ok((await inkedPixels(page, '#chart-sweep-heat')) > 20000);
   assert.deepEqual(page.errors, []);
   await page.close();
 });
 
 test('the sliding limit shows both limits, the extension, what governs and a table by criterion; the buckling chart is drawn', async () => {
   const page = await studiesPage(4);
-  assert.ok(await inkedPixels(page, '#chart-buckling') > 3000, 'no buckling chart');
+  assert.ok((await inkedPixels(page, '#chart-buckling')) > 3000, 'no buckling chart');
   // The criteria that govern: the first three by default; none selected turns the button off.
   const checked = () => page.$$eval('#study-limit-criteria input[type="checkbox"]', (cs) => cs.map((c) => `${c.value}=${c.checked}`));
   assert.deepEqual(await checked(), ['hook_load=true', 'sliding_to_bottom=true', 'lockup=true', 'vertical_buckling=false']);
@@ -126,19 +141,32 @@ test('the sliding limit shows both limits, the extension, what governs and a tab
   assert.ok(L.limit_md_m >= L.limit_md_no_osc_m, `limit with ${L.limit_md_m} < without ${L.limit_md_no_osc_m}`);
   assert.deepEqual(L.criteria.lockup.selected && !L.criteria.vertical_buckling.selected, true);
   // The table: one row per criterion, each named in words with a row header.
-  const rows = await page.$$eval('#limit-criteria tbody tr', (trs) => trs.map((tr) => ({
-    criterion: tr.dataset.criterion,
-    selected: tr.dataset.selected,
-    head: tr.querySelector('th[scope="row"]')?.textContent,
-    cells: [...tr.querySelectorAll('td')].map((td) => td.textContent),
-  })));
-  assert.deepEqual(rows.map((r) => r.criterion), ['hook_load', 'sliding_to_bottom', 'lockup', 'vertical_buckling']);
-  assert.deepEqual(rows.map((r) => r.selected), ['true', 'true', 'true', 'false']);
+  const rows = await page.$$eval('#limit-criteria tbody tr', (trs) =>
+    trs.map((tr) => ({
+      criterion: tr.dataset.criterion,
+      selected: tr.dataset.selected,
+      head: tr.querySelector('th[scope="row"]')?.textContent,
+      cells: [...tr.querySelectorAll('td')].map((td) => td.textContent),
+    })),
+  );
+  assert.deepEqual(
+    rows.map((r) => r.criterion),
+    ['hook_load', 'sliding_to_bottom', 'lockup', 'vertical_buckling'],
+  );
+  assert.deepEqual(
+    rows.map((r) => r.selected),
+    ['true', 'true', 'true', 'false'],
+  );
   assert.equal(await page.$$eval('#limit-criteria thead th[scope="col"]', (t) => t.length), 7);
   for (const r of rows) {
     assert.ok(r.head && !/_/.test(r.head), `criterion ${r.criterion} not named in words: ${r.head}`);
     assert.equal(r.cells.length, 6);
-    for (const cell of r.cells.slice(1, 3)) assert.match(cell, /^([\d,.]+ m|holds to the deepest TD searched \([\d,.]+ m\)|fails even at the shallowest TD.*|does not apply)$/, `${r.criterion}: ${cell}`);
+    for (const cell of r.cells.slice(1, 3))
+      assert.match(
+        cell,
+        /^([\d,.]+ m|holds to the deepest TD searched \([\d,.]+ m\)|fails even at the shallowest TD.*|does not apply)$/,
+        `${r.criterion}: ${cell}`,
+      );
   }
   assert.equal(rows[3].cells[0], 'advice');
   // The governing criterion is named, in the summary, the words and its table row.
@@ -147,13 +175,23 @@ test('the sliding limit shows both limits, the extension, what governs and a tab
   assert.match(text, new RegExp(`Governing \\(with\\)${names[L.governing]}`));
   assert.match(rows.find((r) => r.criterion === L.governing).cells[0], /^selected: governs with/);
   const unsettled = L.unsettled_td_m.length + L.unsettled_td_no_osc_m.length;
-  if (unsettled) assert.match(words, new RegExp(`${unsettled} of ${L.tried.length + L.tried_no_osc.length} depths tried did not settle within their maximum duration`));
+  if (unsettled)
+    assert.match(
+      words,
+      new RegExp(`${unsettled} of ${L.tried.length + L.tried_no_osc.length} depths tried did not settle within their maximum duration`),
+    );
   // The limit table as CSV, written by the solver in the command line's layout: one row per
   // criterion, then what governs.
   const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#limit-csv')]);
-  const csv = fs.readFileSync(await dl.path(), 'utf8').trim().split('\n');
+  const csv = fs
+    .readFileSync(await dl.path(), 'utf8')
+    .trim()
+    .split('\n');
   assert.match(csv[0], /^criterion,selected,limit_md_m,limit_md_no_osc_m,/);
-  assert.deepEqual(csv.slice(1).map((l) => l.split(',')[0]), ['hook_load', 'sliding_to_bottom', 'lockup', 'vertical_buckling', 'governing']);
+  assert.deepEqual(
+    csv.slice(1).map((l) => l.split(',')[0]),
+    ['hook_load', 'sliding_to_bottom', 'lockup', 'vertical_buckling', 'governing'],
+  );
   console.log(`limit (${ms} ms): ${text}`);
   assert.deepEqual(page.errors, []);
   await page.close();
@@ -180,7 +218,10 @@ test('a depth that cannot be judged during a search is reported with its TD and 
     // A search that stops at the kick-off point instead says the criterion fails at the top.
     assert.match(await page.textContent('#limit-criteria'), /fails even at the shallowest TD/);
   }
-  assert.deepEqual(page.errors.filter((e) => !/SlideLab sliding-limit search failed/.test(e)), []);
+  assert.deepEqual(
+    page.errors.filter((e) => !/SlideLab sliding-limit search failed/.test(e)),
+    [],
+  );
   await page.close();
 });
 
@@ -196,12 +237,21 @@ test('the design search names a best design and draws the trade-off curve', asyn
   assert.match(words, /^Best design: 2 tools, 400 m apart/);
   assert.match(words, /3 tools would need 7\.5 MPa, over the pressure budget/);
   assert.equal(await page.$$eval('#design-table tbody tr', (r) => r.length), 3);
-  assert.ok(await inkedPixels(page, '#chart-design') > 3000);
+  assert.ok((await inkedPixels(page, '#chart-design')) > 3000);
   // Every design evaluated as CSV, written by the solver in the command line's layout.
   const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#design-csv')]);
-  const csv = fs.readFileSync(await dl.path(), 'utf8').trim().split('\n');
+  const csv = fs
+    .readFileSync(await dl.path(), 'utf8')
+    .trim()
+    .split('\n');
   assert.match(csv[0], /^count,spacing_m,friction_reduction,/);
-  assert.deepEqual(csv.slice(1).map((l) => l.split(',').slice(0, 2).join(',')).sort(), ['1,400', '2,400', '3,400']);
+  assert.deepEqual(
+    csv
+      .slice(1)
+      .map((l) => l.split(',').slice(0, 2).join(','))
+      .sort(),
+    ['1,400', '2,400', '3,400'],
+  );
   assert.deepEqual(page.errors, []);
   await page.close();
 });
@@ -215,7 +265,11 @@ test('Cancel stops a study at once and terminates its workers; inputs are kept',
   const before = page.workers().length;
   await page.fill('#study-p0-count', '4');
   await page.click('#sweep-run');
-  await page.waitForFunction(() => /\d+ %/.test(document.getElementById('study-progress-text').textContent) && !/ 0 %/.test(document.getElementById('study-progress-text').textContent));
+  await page.waitForFunction(
+    () =>
+      /\d+ %/.test(document.getElementById('study-progress-text').textContent) &&
+      !/ 0 %/.test(document.getElementById('study-progress-text').textContent),
+  );
   assert.ok(page.workers().length > before, 'the study did not start its workers');
   const t0 = Date.now();
   await page.click('#study-cancel');

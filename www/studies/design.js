@@ -3,8 +3,8 @@
 // the trade-off chart.
 import { fitCanvas, PALETTE } from '../charts.js';
 import { el } from '../dom.js';
-import { withUnits } from '../numbers.js';
 import { download, fileStem } from '../exporter.js';
+import { withUnits } from '../numbers.js';
 import { designCsv, drawPlot, evaluateDesign, Plot, planDesign, problemsText, selectDesign } from '../solver.js';
 import { formatReadout, toDisplay, unitLabel, withUnit } from '../units.js';
 
@@ -34,19 +34,39 @@ export class DesignStudy {
 
   renderSetup() {
     const v = this.values;
-    const n = (key, label, kind, opts) => this.tab.inputs.num(`design-${key}`, label, kind, () => v[`design_${key}`], (x) => (v[`design_${key}`] = x), opts);
+    const n = (key, label, kind, opts) =>
+      this.tab.inputs.num(
+        `design-${key}`,
+        label,
+        kind,
+        () => v[`design_${key}`],
+        (x) => (v[`design_${key}`] = x),
+        opts,
+      );
     this.tab.$('design-setup').replaceChildren(
       n('pressure_budget_pa', 'Pump-pressure budget for the tools', 'pressure', { min: 0 }),
       n('pressure_drop_per_tool_pa', 'Pressure drop per tool', 'pressure', { min: 0 }),
       n('endurance_limit_pa', 'Endurance limit (pipe body)', 'stress', { min: 0 }),
       n('ultimate_strength_pa', 'Ultimate tensile strength (Goodman)', 'stress', { min: 0 }),
       n('stress_concentration_factor', 'Stress concentration factor', 'ratio', { min: 1 }),
-      this.tab.inputs.list('design-counts', 'Tool counts to try', 'count', () => v.design_counts, (x) => (v.design_counts = x), { integer: true }),
-      this.tab.inputs.list('design-spacings', 'Spacings to try', 'depth', () => v.design_spacings_m, (x) => (v.design_spacings_m = x)),
+      this.tab.inputs.list(
+        'design-counts',
+        'Tool counts to try',
+        'count',
+        () => v.design_counts,
+        (x) => (v.design_counts = x),
+        { integer: true },
+      ),
+      this.tab.inputs.list(
+        'design-spacings',
+        'Spacings to try',
+        'depth',
+        () => v.design_spacings_m,
+        (x) => (v.design_spacings_m = x),
+      ),
       n('lowest_tool_above_bit_m', 'Lowest tool above the bit', 'depth', { min: 0 }),
     );
   }
-
 
   designFile() {
     const v = this.values;
@@ -84,7 +104,12 @@ export class DesignStudy {
     // The twin first: every design is judged against its string friction.
     const order = [twinRun, ...[...runs.keys()].filter((k) => k !== twinRun)];
     const designsOf = (k) => designs.filter((d) => d.run === k);
-    const what = (k) => (k === twinRun ? 'the twin' : designsOf(k).map((d) => `${d.count} tools at ${d.spacing_m} m`).join(', '));
+    const what = (k) =>
+      k === twinRun
+        ? 'the twin'
+        : designsOf(k)
+            .map((d) => `${d.count} tools at ${d.spacing_m} m`)
+            .join(', ');
     const controller = this.tab.begin('design', `Design: ${designs.length} designs and the twin on ${this.tab.pool.size} workers`);
     let twin = null;
     const waiting = [];
@@ -108,7 +133,12 @@ export class DesignStudy {
           onResult: (i, r) => {
             const k = order[i];
             // Keep only what the evaluation reads: a run's full series are large.
-            const slim = { digest: r.digest, md_m: r.md_m, axial_force_mean_n: r.axial_force_mean_n, axial_force_cycle_amplitude_n: r.axial_force_cycle_amplitude_n };
+            const slim = {
+              digest: r.digest,
+              md_m: r.md_m,
+              axial_force_mean_n: r.axial_force_mean_n,
+              axial_force_cycle_amplitude_n: r.axial_force_cycle_amplitude_n,
+            };
             if (k === twinRun) {
               twin = r.digest;
               for (const [j, s] of waiting.splice(0)) evaluate(j, s);
@@ -125,8 +155,13 @@ export class DesignStudy {
       this.current = { design, result, ms, failures, caseName: design.case.name };
       this.render();
       const unsettled = candidates.filter((c) => c.settled === false).length;
-      const drift = unsettled ? ` ${unsettled} of ${candidates.length} designs did not settle within their maximum duration: their figures may still be drifting.` : '';
-      this.tab.end('done', `Design search done: ${candidates.length} designs in ${(ms / 1000).toFixed(2)} s${failures.length ? ` (${failures.length} failed: ${failures[0]})` : ''}.${drift}`);
+      const drift = unsettled
+        ? ` ${unsettled} of ${candidates.length} designs did not settle within their maximum duration: their figures may still be drifting.`
+        : '';
+      this.tab.end(
+        'done',
+        `Design search done: ${candidates.length} designs in ${(ms / 1000).toFixed(2)} s${failures.length ? ` (${failures.length} failed: ${failures[0]})` : ''}.${drift}`,
+      );
     } catch (e) {
       this.tab.failed(e, 'design search');
     }
@@ -142,14 +177,18 @@ export class DesignStudy {
       return `No design stays inside both limits${c ? `: even ${c.count} tool${c.count > 1 ? 's' : ''} ${!c.within_pressure ? `need ${withUnit('pressure', sys, c.pressure_pa)} against a budget of ${withUnit('pressure', sys, design.pressure_budget_pa)}` : `reach a fatigue utilisation of ${formatReadout(c.fatigue_utilisation * 100, 3)} %`}` : ''}.`;
     }
     const where = b.tool_md_m.map((x) => formatReadout(toDisplay('depth', sys, x), 5)).join(', ');
-    let text = `Best design: ${b.count} tool${b.count > 1 ? 's' : ''}, ${withUnit('depth', sys, b.spacing_m)} apart (at ${where} ${unitLabel('depth', sys)} MD): `
-      + `friction reduction ${formatReadout(b.friction_reduction * 100, 3)} %, pump pressure ${withUnit('pressure', sys, b.pressure_pa)} of a ${withUnit('pressure', sys, design.pressure_budget_pa)} budget, `
-      + `fatigue utilisation ${formatReadout(b.fatigue_utilisation * 100, 3)} % (highest at ${withUnit('depth', sys, b.fatigue_md_m)} MD).`;
+    let text =
+      `Best design: ${b.count} tool${b.count > 1 ? 's' : ''}, ${withUnit('depth', sys, b.spacing_m)} apart (at ${where} ${unitLabel('depth', sys)} MD): ` +
+      `friction reduction ${formatReadout(b.friction_reduction * 100, 3)} %, pump pressure ${withUnit('pressure', sys, b.pressure_pa)} of a ${withUnit('pressure', sys, design.pressure_budget_pa)} budget, ` +
+      `fatigue utilisation ${formatReadout(b.fatigue_utilisation * 100, 3)} % (highest at ${withUnit('depth', sys, b.fatigue_md_m)} MD).`;
     const more = result.curve.filter((c) => c.count > b.count).sort((x, y) => x.count - y.count)[0];
     if (more) {
-      if (!more.within_pressure) text += ` ${more.count} tools would need ${withUnit('pressure', sys, more.pressure_pa)}, over the pressure budget.`;
-      else if (!more.within_fatigue) text += ` ${more.count} tools would take the alternating stress past the Goodman-corrected endurance limit (utilisation ${formatReadout(more.fatigue_utilisation * 100, 3)} %).`;
-      else if (more.friction_reduction <= b.friction_reduction) text += ` More tools do not reduce the friction further (${more.count} tools: ${formatReadout(more.friction_reduction * 100, 3)} %).`;
+      if (!more.within_pressure)
+        text += ` ${more.count} tools would need ${withUnit('pressure', sys, more.pressure_pa)}, over the pressure budget.`;
+      else if (!more.within_fatigue)
+        text += ` ${more.count} tools would take the alternating stress past the Goodman-corrected endurance limit (utilisation ${formatReadout(more.fatigue_utilisation * 100, 3)} %).`;
+      else if (more.friction_reduction <= b.friction_reduction)
+        text += ` More tools do not reduce the friction further (${more.count} tools: ${formatReadout(more.friction_reduction * 100, 3)} %).`;
     } else {
       text += ' It is the largest count tried; try larger counts to see where a limit binds.';
     }
@@ -174,21 +213,52 @@ export class DesignStudy {
     }
     const sys = this.system;
     words.textContent = this.words();
-    const head = el('tr', {}, ...['Tools', withUnits('Spacing', 'depth', sys), 'Friction reduction (%)', withUnits('Pressure', 'pressure', sys), 'Fatigue utilisation (%)', 'Inside both limits'].map((t) => el('th', { scope: 'col', text: t })));
-    const rows = [...D.result.candidates].sort((a, b) => a.count - b.count || a.spacing_m - b.spacing_m).map((c) => el('tr', { 'data-best': String(!!D.result.best && c.count === D.result.best.count && c.spacing_m === D.result.best.spacing_m) },
-      el('td', { text: String(c.count) }), el('td', { text: formatReadout(toDisplay('depth', sys, c.spacing_m), 5) }), el('td', { text: formatReadout(c.friction_reduction * 100, 3) }),
-      el('td', { text: formatReadout(toDisplay('pressure', sys, c.pressure_pa), 4) }), el('td', { text: formatReadout(c.fatigue_utilisation * 100, 3) }),
-      el('td', { text: c.within_pressure && c.within_fatigue ? 'yes' : !c.within_pressure ? 'no: pressure' : 'no: fatigue' })));
+    const head = el(
+      'tr',
+      {},
+      ...[
+        'Tools',
+        withUnits('Spacing', 'depth', sys),
+        'Friction reduction (%)',
+        withUnits('Pressure', 'pressure', sys),
+        'Fatigue utilisation (%)',
+        'Inside both limits',
+      ].map((t) => el('th', { scope: 'col', text: t })),
+    );
+    const rows = [...D.result.candidates]
+      .sort((a, b) => a.count - b.count || a.spacing_m - b.spacing_m)
+      .map((c) =>
+        el(
+          'tr',
+          { 'data-best': String(!!D.result.best && c.count === D.result.best.count && c.spacing_m === D.result.best.spacing_m) },
+          el('td', { text: String(c.count) }),
+          el('td', { text: formatReadout(toDisplay('depth', sys, c.spacing_m), 5) }),
+          el('td', { text: formatReadout(c.friction_reduction * 100, 3) }),
+          el('td', { text: formatReadout(toDisplay('pressure', sys, c.pressure_pa), 4) }),
+          el('td', { text: formatReadout(c.fatigue_utilisation * 100, 3) }),
+          el('td', { text: c.within_pressure && c.within_fatigue ? 'yes' : !c.within_pressure ? 'no: pressure' : 'no: fatigue' }),
+        ),
+      );
     tbody.replaceChildren(el('thead', {}, head), el('tbody', {}, ...rows));
     const canvas = this.tab.$('chart-design');
     if (canvas.closest('[hidden]')) return;
     fitCanvas(canvas);
     const curve = [...D.result.curve].sort((a, b) => a.count - b.count);
     const xs = new Float64Array(curve.map((c) => c.count));
-    const plot = new Plot('Trade-off: friction reduction and fatigue against the number of tools', 'number of tools (best spacing of each)', 'percent');
+    const plot = new Plot(
+      'Trade-off: friction reduction and fatigue against the number of tools',
+      'number of tools (best spacing of each)',
+      'percent',
+    );
     if (xs.length) {
       plot.addSeries('friction reduction (%)', xs, new Float64Array(curve.map((c) => c.friction_reduction * 100)), PALETTE.with, false);
-      plot.addSeries('fatigue utilisation (%, 100 = limit)', xs, new Float64Array(curve.map((c) => c.fatigue_utilisation * 100)), PALETTE.without, false);
+      plot.addSeries(
+        'fatigue utilisation (%, 100 = limit)',
+        xs,
+        new Float64Array(curve.map((c) => c.fatigue_utilisation * 100)),
+        PALETTE.without,
+        false,
+      );
       plot.addSeries('fatigue limit', new Float64Array([xs[0], xs[xs.length - 1]]), new Float64Array([100, 100]), PALETTE.grey, true);
     }
     const budgetTools = D.design.pressure_budget_pa / D.design.pressure_drop_per_tool_pa;
@@ -201,5 +271,4 @@ export class DesignStudy {
       console.error('design chart failed:', e);
     }
   }
-
 }

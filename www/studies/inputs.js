@@ -31,7 +31,15 @@ export class StudyInputs {
   /** A labelled number input bound to `get`/`set` in SI; a bad value shows its message. */
   num(key, label, kind, get, set, { integer = false, min = null, max = null, title = '' } = {}) {
     const id = `study-${key}`;
-    const input = el('input', { type: 'text', id, class: 'num', inputmode: 'decimal', autocomplete: 'off', title, value: shownText(kind, this.system, get()) });
+    const input = el('input', {
+      type: 'text',
+      id,
+      class: 'num',
+      inputmode: 'decimal',
+      autocomplete: 'off',
+      title,
+      value: shownText(kind, this.system, get()),
+    });
     const error = el('span', { class: 'field-error', id: `${id}-err`, 'aria-live': 'polite' });
     input.setAttribute('aria-describedby', error.id);
     input.addEventListener('input', () => {
@@ -45,7 +53,15 @@ export class StudyInputs {
   /** A labelled list input ("a, b, c") bound in SI. */
   list(key, label, kind, get, set, { integer = false, title = '' } = {}) {
     const id = `study-${key}`;
-    const input = el('input', { type: 'text', id, autocomplete: 'off', title, value: get().map((v) => shownText(kind, this.system, v, 8)).join(', ') });
+    const input = el('input', {
+      type: 'text',
+      id,
+      autocomplete: 'off',
+      title,
+      value: get()
+        .map((v) => shownText(kind, this.system, v, 8))
+        .join(', '),
+    });
     const error = el('span', { class: 'field-error', id: `${id}-err`, 'aria-live': 'polite' });
     input.setAttribute('aria-describedby', error.id);
     input.addEventListener('input', () => {
@@ -78,7 +94,13 @@ export class StudyInputs {
     for (const [v, text] of options) select.append(el('option', { value: v, text }));
     select.value = value;
     select.addEventListener('change', () => onChange(select.value));
-    return el('div', { class: 'field' }, el('label', { for: id, text: label }), el('div', { class: 'input-wrap' }, select), el('span', { class: 'field-error' }));
+    return el(
+      'div',
+      { class: 'field' },
+      el('label', { for: id, text: label }),
+      el('div', { class: 'input-wrap' }, select),
+      el('span', { class: 'field-error' }),
+    );
   }
 
   shell(id, label, title, input, error, unit) {

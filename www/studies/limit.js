@@ -3,8 +3,8 @@
 // and the buckling check along the string.
 import { fitCanvas, PALETTE } from '../charts.js';
 import { el } from '../dom.js';
-import { withUnits } from '../numbers.js';
 import { download, fileStem } from '../exporter.js';
+import { withUnits } from '../numbers.js';
 import { bucklingLimits, combineSlidingLimit, drawPlot, limitCsv, Plot, planLimit, problemsText } from '../solver.js';
 import { formatReadout, fromDisplay, seriesToDisplay, toDisplay, withUnit } from '../units.js';
 
@@ -43,11 +43,52 @@ export class LimitStudy {
   renderSetup() {
     const v = this.values;
     this.tab.$('limit-setup').replaceChildren(
-      this.tab.inputs.num('limit-min-hook', 'Minimum hook load', 'force', () => v.limit_min_hook_load_n, (x) => (v.limit_min_hook_load_n = x), { title: 'The string slides while the hook load stays at or above this.' }),
-      this.tab.inputs.select('limit-basis', 'Judged on', [['mean', 'window means (slides on average)'], ['envelope', 'extremes of the vibration']], v.limit_basis, (b) => (v.limit_basis = b)),
-      this.tab.inputs.num('limit-tolerance', 'Resolution', 'depth', () => v.limit_tolerance_m, (x) => (v.limit_tolerance_m = x), { min: 0.001 }),
-      this.tab.inputs.num('limit-max-md', 'Deepest TD searched', 'depth', () => v.limit_max_md_m, (x) => (v.limit_max_md_m = x), { min: 0 }),
-      this.tab.inputs.num('limit-bit-speed', 'Bit speed at least', 'percent', () => v.limit_min_bit_speed_fraction, (x) => (v.limit_min_bit_speed_fraction = x), { min: 0, max: 100, title: 'Sliding to bottom: the bit must advance at least this share of the hook\'s advance over the analysis window.' }),
+      this.tab.inputs.num(
+        'limit-min-hook',
+        'Minimum hook load',
+        'force',
+        () => v.limit_min_hook_load_n,
+        (x) => (v.limit_min_hook_load_n = x),
+        { title: 'The string slides while the hook load stays at or above this.' },
+      ),
+      this.tab.inputs.select(
+        'limit-basis',
+        'Judged on',
+        [
+          ['mean', 'window means (slides on average)'],
+          ['envelope', 'extremes of the vibration'],
+        ],
+        v.limit_basis,
+        (b) => (v.limit_basis = b),
+      ),
+      this.tab.inputs.num(
+        'limit-tolerance',
+        'Resolution',
+        'depth',
+        () => v.limit_tolerance_m,
+        (x) => (v.limit_tolerance_m = x),
+        { min: 0.001 },
+      ),
+      this.tab.inputs.num(
+        'limit-max-md',
+        'Deepest TD searched',
+        'depth',
+        () => v.limit_max_md_m,
+        (x) => (v.limit_max_md_m = x),
+        { min: 0 },
+      ),
+      this.tab.inputs.num(
+        'limit-bit-speed',
+        'Bit speed at least',
+        'percent',
+        () => v.limit_min_bit_speed_fraction,
+        (x) => (v.limit_min_bit_speed_fraction = x),
+        {
+          min: 0,
+          max: 100,
+          title: "Sliding to bottom: the bit must advance at least this share of the hook's advance over the analysis window.",
+        },
+      ),
       this.criteriaInput(),
     );
   }
@@ -55,10 +96,15 @@ export class LimitStudy {
   /** Checkboxes: which criteria decide the limit (the others are searched as advice). */
   criteriaInput() {
     const v = this.values;
-    const box = el('fieldset', { class: 'limit-criteria-choice', id: 'study-limit-criteria' }, el('legend', { text: 'Criteria that govern (the others are reported as advice)' }));
+    const box = el(
+      'fieldset',
+      { class: 'limit-criteria-choice', id: 'study-limit-criteria' },
+      el('legend', { text: 'Criteria that govern (the others are reported as advice)' }),
+    );
     const error = el('span', { class: 'field-error', id: 'study-limit-criteria-err', 'aria-live': 'polite' });
     box.setAttribute('aria-describedby', error.id);
-    const check = () => this.tab.inputs.setError('limit-criteria', box, error, v.limit_criteria.size ? '' : 'select at least one criterion');
+    const check = () =>
+      this.tab.inputs.setError('limit-criteria', box, error, v.limit_criteria.size ? '' : 'select at least one criterion');
     for (const name of ALL_CRITERIA) {
       const cb = el('input', { type: 'checkbox', value: name, id: `study-limit-criterion-${name}` });
       cb.checked = v.limit_criteria.has(name);
@@ -73,7 +119,6 @@ export class LimitStudy {
     if (!v.limit_criteria.size) check();
     return box;
   }
-
 
   /** The limit settings of the setup, as `searchSlidingLimit` and `combineSlidingLimit` take them. */
   settings() {
@@ -113,7 +158,10 @@ export class LimitStudy {
       const result = combineSlidingLimit(found[0], found[1], settings);
       this.current = { result, with: found[0], without: found[1], settings, case: c, ms };
       this.render();
-      this.tab.end('done', `Sliding limit found in ${(ms / 1000).toFixed(2)} s (${result.tried.length} + ${result.tried_no_osc.length} depths tried).`);
+      this.tab.end(
+        'done',
+        `Sliding limit found in ${(ms / 1000).toFixed(2)} s (${result.tried.length} + ${result.tried_no_osc.length} depths tried).`,
+      );
     } catch (e) {
       this.tab.failed(e, 'sliding-limit search');
     }
@@ -160,7 +208,8 @@ export class LimitStudy {
   boundText(bound, limit, firstFails) {
     const sys = this.system;
     if (bound === 'deepest') return `holds to the deepest TD searched (${withUnit('depth', sys, this.current.settings.max_md_m, 5)})`;
-    if (bound === 'shallowest') return `fails even at the shallowest TD${firstFails != null ? ` (${withUnit('depth', sys, firstFails, 5)})` : ''}`;
+    if (bound === 'shallowest')
+      return `fails even at the shallowest TD${firstFails != null ? ` (${withUnit('depth', sys, firstFails, 5)})` : ''}`;
     if (bound === 'not_applicable') return 'does not apply';
     return limit === null || limit === undefined ? '–' : withUnit('depth', sys, limit, 5);
   }
@@ -228,7 +277,19 @@ export class LimitStudy {
     dl.replaceChildren(...rows.map(([k, v]) => el('div', { 'data-key': k }, el('dt', { text: k }), el('dd', { text: v }))));
 
     // One row per criterion, with and without the tools.
-    const head = el('tr', {}, ...['Criterion', 'Role', 'Limit with oscillators', 'Limit without', 'Binds with oscillators', 'Binds without', 'Resolution with / without'].map((t) => el('th', { scope: 'col', text: t })));
+    const head = el(
+      'tr',
+      {},
+      ...[
+        'Criterion',
+        'Role',
+        'Limit with oscillators',
+        'Limit without',
+        'Binds with oscillators',
+        'Binds without',
+        'Resolution with / without',
+      ].map((t) => el('th', { scope: 'col', text: t })),
+    );
     const body = el('tbody');
     for (const name of ALL_CRITERIA) {
       const c = R.criteria[name];
@@ -236,19 +297,33 @@ export class LimitStudy {
       const governs = [R.governing === name ? 'with' : null, R.governing_no_osc === name ? 'without' : null].filter(Boolean);
       const role = c.selected ? `selected${governs.length ? `: governs ${governs.join(' and ')}` : ''}` : 'advice';
       // The final bracket's width; criteria that cannot govern stay on the coarse grid's.
-      const res = (r, search) => (r === null || r === undefined ? '–' : `${withUnit('depth', sys, r, 3)}${search?.criteria?.[name]?.on_case_grid === false ? ' (coarse grid)' : ''}`);
+      const res = (r, search) =>
+        r === null || r === undefined
+          ? '–'
+          : `${withUnit('depth', sys, r, 3)}${search?.criteria?.[name]?.on_case_grid === false ? ' (coarse grid)' : ''}`;
       const resolution = `${res(c.resolution_m, L.with)} / ${res(c.resolution_no_osc_m, L.without)}`;
-      body.append(el('tr', { 'data-criterion': name, 'data-selected': String(c.selected), 'data-governs': String(governs.length > 0) },
-        el('th', { scope: 'row', text: CRITERIA[name]?.label ?? name, title: `Fails when ${this.criterionFails(name, R)}.` }),
-        el('td', { text: role }),
-        el('td', { text: this.boundText(c.bound, c.limit_md_m, c.first_fails_md_m) }),
-        el('td', { text: this.boundText(c.bound_no_osc, c.limit_md_no_osc_m, c.first_fails_md_no_osc_m) }),
-        el('td', { text: this.bindsText(name, c.binds_at_md_m, c.first_fails_md_m) }),
-        el('td', { text: this.bindsText(name, c.binds_at_md_no_osc_m, c.first_fails_md_no_osc_m) }),
-        el('td', { text: resolution })));
+      body.append(
+        el(
+          'tr',
+          { 'data-criterion': name, 'data-selected': String(c.selected), 'data-governs': String(governs.length > 0) },
+          el('th', { scope: 'row', text: CRITERIA[name]?.label ?? name, title: `Fails when ${this.criterionFails(name, R)}.` }),
+          el('td', { text: role }),
+          el('td', { text: this.boundText(c.bound, c.limit_md_m, c.first_fails_md_m) }),
+          el('td', { text: this.boundText(c.bound_no_osc, c.limit_md_no_osc_m, c.first_fails_md_no_osc_m) }),
+          el('td', { text: this.bindsText(name, c.binds_at_md_m, c.first_fails_md_m) }),
+          el('td', { text: this.bindsText(name, c.binds_at_md_no_osc_m, c.first_fails_md_no_osc_m) }),
+          el('td', { text: resolution }),
+        ),
+      );
     }
     const basis = R.basis === 'envelope' ? 'extremes of the vibration' : 'window means';
-    table.replaceChildren(el('caption', { text: `Sliding limit by criterion, judged on the ${basis}: the deepest TD at which each holds, where it binds just deeper, and the width of the final bracket` }), el('thead', {}, head), body);
+    table.replaceChildren(
+      el('caption', {
+        text: `Sliding limit by criterion, judged on the ${basis}: the deepest TD at which each holds, where it binds just deeper, and the width of the final bracket`,
+      }),
+      el('thead', {}, head),
+      body,
+    );
 
     // In words: what governs with and without, the extension, advice and unsettled runs.
     const name = L.case.name ? `"${L.case.name}"` : 'the case';
@@ -267,11 +342,17 @@ export class LimitStudy {
       const where = (md) => (n === 'lockup' || n === 'vertical_buckling' ? ` (${this.bindsWhere(n, md)})` : '');
       const early = (fails, limit) => fails !== null && fails !== undefined && (limit === null || limit === undefined || fails <= limit);
       const parts = [];
-      if (early(c.first_fails_md_m, R.limit_md_m)) parts.push(`with the oscillators from TD ${withUnit('depth', sys, c.first_fails_md_m, 5)}${where(c.binds_at_md_m)}`);
-      if (early(c.first_fails_md_no_osc_m, R.limit_md_no_osc_m)) parts.push(`without the oscillators from TD ${withUnit('depth', sys, c.first_fails_md_no_osc_m, 5)}${where(c.binds_at_md_no_osc_m)}`);
-      if (parts.length) text += ` Advice (not selected to govern): ${this.criterionFails(n, R)} ${parts.join(', and ')}, shallower than the limit.`;
+      if (early(c.first_fails_md_m, R.limit_md_m))
+        parts.push(`with the oscillators from TD ${withUnit('depth', sys, c.first_fails_md_m, 5)}${where(c.binds_at_md_m)}`);
+      if (early(c.first_fails_md_no_osc_m, R.limit_md_no_osc_m))
+        parts.push(
+          `without the oscillators from TD ${withUnit('depth', sys, c.first_fails_md_no_osc_m, 5)}${where(c.binds_at_md_no_osc_m)}`,
+        );
+      if (parts.length)
+        text += ` Advice (not selected to govern): ${this.criterionFails(n, R)} ${parts.join(', and ')}, shallower than the limit.`;
     }
-    if (unsettled) text += ` ${unsettled} of ${tried} depths tried did not settle within their maximum duration; their means may still be drifting.`;
+    if (unsettled)
+      text += ` ${unsettled} of ${tried} depths tried did not settle within their maximum duration; their means may still be drifting.`;
     words.textContent = text;
   }
 
@@ -290,14 +371,21 @@ export class LimitStudy {
     }
     const sys = this.system;
     const md = seriesToDisplay('depth', sys, limits.md_m);
-    const compression = (values) => seriesToDisplay('force', sys, Float64Array.from(values, (f) => Math.max(0, -f)));
+    const compression = (values) =>
+      seriesToDisplay(
+        'force',
+        sys,
+        Float64Array.from(values, (f) => Math.max(0, -f)),
+      );
     const series = [];
     let top = 0;
     if (r && r.withRun.md_m.length === limits.md_m.length) {
       const peak = compression(r.withRun.axial_force_min_n);
       series.push(['peak compression with oscillators', peak, PALETTE.with, false]);
-      if (r.withRun.axial_force_mean_n) series.push(['mean compression with oscillators', compression(r.withRun.axial_force_mean_n), PALETTE.green, false]);
-      if (r.withoutRun.axial_force_mean_n) series.push(['mean compression without', compression(r.withoutRun.axial_force_mean_n), PALETTE.without, true]);
+      if (r.withRun.axial_force_mean_n)
+        series.push(['mean compression with oscillators', compression(r.withRun.axial_force_mean_n), PALETTE.green, false]);
+      if (r.withoutRun.axial_force_mean_n)
+        series.push(['mean compression without', compression(r.withoutRun.axial_force_mean_n), PALETTE.without, true]);
       for (const [, y] of series) for (const v of y) top = Math.max(top, v);
     }
     // The thresholds grow without bound where the hole is near vertical; clip them to keep the
@@ -307,7 +395,10 @@ export class LimitStudy {
     const median = sorted.length ? sorted[sorted.length >> 1] : 1;
     const cap = Math.max(3 * top, 2 * median, 1e-9);
     const clip = (y) => y.map((v) => (Number.isFinite(v) ? Math.min(v, cap) : cap));
-    series.unshift(['sinusoidal buckling load', clip(seriesToDisplay('force', sys, limits.sinusoidal_n)), PALETTE.pink, true], ['helical buckling load', clip(hel), PALETTE.black, true]);
+    series.unshift(
+      ['sinusoidal buckling load', clip(seriesToDisplay('force', sys, limits.sinusoidal_n)), PALETTE.pink, true],
+      ['helical buckling load', clip(hel), PALETTE.black, true],
+    );
     fitCanvas(canvas);
     const plot = new Plot('Buckling check along the string', withUnits('MD', 'depth', sys), withUnits('compressive force', 'force', sys));
     for (const [name, y, color, dashed] of series) plot.addSeries(name, md, y, color, dashed);

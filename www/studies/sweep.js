@@ -96,7 +96,11 @@ export class SweepStudy {
     const p = this.params[k];
     const options = Object.entries(SWEEP_PARAMS).map(([id, s]) => [id, s.label]);
     if (k === 1) options.unshift(['none', 'none (one-parameter sweep)']);
-    const box = el('fieldset', { class: 'sweep-param', 'data-param': String(k) }, el('legend', { text: k === 0 ? 'Parameter' : 'Second parameter (heat map)' }));
+    const box = el(
+      'fieldset',
+      { class: 'sweep-param', 'data-param': String(k) },
+      el('legend', { text: k === 0 ? 'Parameter' : 'Second parameter (heat map)' }),
+    );
     box.append(
       inputs.select(`p${k}`, 'Swept input', options, p.id, (id) => {
         this.params[k] = id === 'none' ? { id: 'none' } : this.defaultParam(id);
@@ -133,9 +137,12 @@ export class SweepStudy {
       );
       return box;
     }
-    const bind = (key) => [() => p[key], (v) => {
-      p[key] = v;
-    }];
+    const bind = (key) => [
+      () => p[key],
+      (v) => {
+        p[key] = v;
+      },
+    ];
     if (spec.type === 'tool') box.append(inputs.num(`p${k}-tool`, 'Tool number', 'count', ...bind('tool'), { integer: true, min: 1 }));
     if (spec.type === 'count') {
       box.append(inputs.list(`p${k}-list`, 'Numbers of tools', 'count', ...bind('list'), { integer: true }));
@@ -179,7 +186,8 @@ export class SweepStudy {
     if (spec.type === 'forms') {
       return { kind: 'equal_impulse', forms: [...p.forms].map((id) => ({ waveform: FORMS[id].waveform, frequency_hz: p.frequency })) };
     }
-    if (spec.type === 'count') return { kind: 'oscillator_count', values: p.list.map((x) => Math.round(x)), from_md_m: p.fromMd, to_md_m: p.toMd };
+    if (spec.type === 'count')
+      return { kind: 'oscillator_count', values: p.list.map((x) => Math.round(x)), from_md_m: p.fromMd, to_md_m: p.toMd };
     if (spec.type === 'tool') return { kind: 'field', path: `oscillators[${Math.round(p.tool) - 1}].md_m`, values };
     return { kind: 'field', path: spec.path, values };
   }
@@ -260,7 +268,10 @@ export class SweepStudy {
         ? ` ${unsettled} of ${plan.length} points did not settle within their maximum duration (with or without the tools): their means may still be drifting.`
         : '';
       const failed = bad ? ` (${bad} failed: ${plan.find((p) => p.error).error})` : '';
-      tab.end('done', `Sweep done: ${plan.length - bad} of ${plan.length} points in ${(ms / 1000).toFixed(2)} s on ${tab.pool.size} workers${failed}.${drift}`);
+      tab.end(
+        'done',
+        `Sweep done: ${plan.length - bad} of ${plan.length} points in ${(ms / 1000).toFixed(2)} s on ${tab.pool.size} workers${failed}.${drift}`,
+      );
     } catch (e) {
       tab.failed(e, 'sweep');
     }
@@ -286,7 +297,7 @@ export class SweepStudy {
     const s = this.current;
     const box = $('sweep-charts');
     const table = $('sweep-table');
-    $('sweep-csv').disabled = !s || !s.plan.some((p) => p.row);
+    $('sweep-csv').disabled = !s?.plan.some((p) => p.row);
     $('sweep-heat-label').hidden = !s || s.dims.length < 2;
     if (!s) {
       box.replaceChildren();
@@ -304,7 +315,9 @@ export class SweepStudy {
       const labels = String(p.label).split(/\s*[×,;]\s*/);
       s.dims.forEach((d, k) => {
         const text =
-          d.type === 'forms' ? (d.formLabels?.[p.coordinates[k]] ?? labels[k] ?? String(p.coordinates[k])) : formatReadout(this.coordShown(d, p.coordinates[k]), 5);
+          d.type === 'forms'
+            ? (d.formLabels?.[p.coordinates[k]] ?? labels[k] ?? String(p.coordinates[k]))
+            : formatReadout(this.coordShown(d, p.coordinates[k]), 5);
         tr.append(el('td', { text }));
       });
       for (const o of OUTPUTS) {
@@ -339,7 +352,8 @@ export class SweepStudy {
     const sys = this.system;
     const pts = done.map((p) => ({ x: this.coordShown(d, p.coordinates[0]), row: p.row })).sort((a, b) => a.x - b.x);
     const xs = new Float64Array(pts.map((p) => p.x));
-    const xName = d.type === 'forms' ? `waveform (${d.formLabels.map((l, i) => `${i} = ${l}`).join('; ')})` : withUnits(d.label, d.kind, sys);
+    const xName =
+      d.type === 'forms' ? `waveform (${d.formLabels.map((l, i) => `${i} = ${l}`).join('; ')})` : withUnits(d.label, d.kind, sys);
     for (const o of OUTPUTS) {
       const canvas = this.canvasIn(box, `sweep-${o.key}`, `${o.label} against ${d.label}`);
       fitCanvas(canvas);
@@ -387,7 +401,10 @@ export class SweepStudy {
   exportCsv() {
     const s = this.current;
     if (!s) return;
-    const text = sweepCsv(s.parameters, s.plan.filter((p) => p.row).map((p) => p.row));
+    const text = sweepCsv(
+      s.parameters,
+      s.plan.filter((p) => p.row).map((p) => p.row),
+    );
     download(new Blob([text], { type: 'text/csv' }), `${fileStem(s.caseName)}-sweep.csv`);
   }
 }
