@@ -1,6 +1,6 @@
-// SlideLab page: the case being edited, the Run of the case and its twin without oscillators in
-// two solver workers, the grid check, and the wiring of the page's parts (editor.js, results.js,
-// sharing.js, studies.js; what the embed shows is mode.js). The wasm package is loaded here too,
+// SlideLab page: the case being edited, its validation and the Run button, and the wiring of the
+// page's parts (editor.js, runs.js, results.js, sharing.js, studies.js; what the embed shows is
+// mode.js). The wasm package is loaded here too,
 // through solver.js (presets, validation, summaries and the charts, drawn on the main thread).
 //
 // State: `state.case` is the case being edited (SI, as the Rust schema has it). A run works on a
@@ -8,29 +8,25 @@
 // case they belong to.
 import { Editor } from './editor.js';
 import { fullPageUrl } from './embed.js';
-import { SolverWorker } from './jobs.js';
 import { renderMarkdown } from './markdown.js';
 import { FAULT, MODE } from './mode.js';
-import {
-  buildChartFrames,
-  clearGrid,
-  drawCharts,
-  initResults,
-  renderChartControls,
-  renderGrid,
-  renderResults,
-  updateGridButton,
-} from './results.js';
+import { buildChartFrames, drawCharts, initResults, renderChartControls, renderResults } from './results.js';
+import { cancelRun, checkGrid, initRuns, runCase } from './runs.js';
 import { LinkError } from './share.js';
 import { caseFromHash, initSharing, isOwnHash, setupExport, writeUrlSoon } from './sharing.js';
 import * as solver from './solver.js';
-import { problemsText } from './solver.js';
 import { Studies } from './studies.js';
-import { formatReadout, toDisplay, withUnit } from './units.js';
 
 const $ = (id) => document.getElementById(id);
 let pendingFault = FAULT.run;
 let validateFault = FAULT.validate;
+
+/** The test fault of the first run (?fault=throw or panic), once. */
+function takeFault() {
+  const fault = pendingFault;
+  pendingFault = null;
+  return fault;
+}
 
 // Storage can be refused (a third-party iframe, privacy settings): the page works without it.
 const storage = {
@@ -66,7 +62,6 @@ const state = {
   snapshot: 0,
   embedCharts: new Set(['hook', 'friction']),
 };
-const workers = [new SolverWorker(), new SolverWorker()];
 let editor;
 let studies;
 
@@ -87,13 +82,6 @@ function clearMessage(kind) {
 
 function setStatus(text) {
   $('status').textContent = text;
-}
-
-function formatSeconds(s) {
-  if (!Number.isFinite(s)) return '';
-  if (s < 1) return '<1 s';
-  if (s < 90) return `${Math.round(s)} s`;
-  return `${Math.round(s / 60)} min`;
 }
 
 const debounce = (fn, ms) => {
@@ -174,188 +162,6 @@ function loadPreset(id) {
   loadCase(id, c, structuredClone(c));
 }
 
-// ------------------------------------------------------------------ runs
-
-function setRunning(running) {
-  $('cancel').disabled = !running;
-  $('progress').hidden = !running;
-  document.body.classList.toggle('running', running);
-  updateGridButton();
-}
-
-/** Start a job of the two solver workers (`kind`: 'run' or 'grid'); a job already going is stopped. */
-function beginJob(kind) {
-  if (state.run) state.run.controller.abort();
-  const runState = { controller: new AbortController(), kind };
-  state.run = runState;
-  setRunning(true);
-  clearMessage('run');
-  $('progress-bar').value = 0;
-  $('progress-text').textContent = '0 %';
-  return runState;
-}
-
-function endJob(runState) {
-  if (state.run === runState) {
-    state.run = null;
-    setRunning(false);
-  }
-}
-
-/**
- * Run a case and its twin without oscillators in the two workers, with progress (`label` goes in
- * front of it). Resolves with {withRun, withoutRun, summary}; rejects as SolverWorker.run does.
- */
-async function runPair(caseObj, runState, { fault = null, label = '' } = {}) {
-  const fractions = [0, 0];
-  const t0 = performance.now();
-  const onProgress = (k) => (p) => {
-    if (state.run !== runState) return;
-    fractions[k] = p.fraction;
-    const f = (fractions[0] + fractions[1]) / 2;
-    const elapsed = (performance.now() - t0) / 1000;
-    const left = f > 0.02 ? (elapsed * (1 - f)) / f : NaN;
-    $('progress-bar').value = f;
-    $('progress-text').textContent = `${label}${Math.floor(f * 100)} %${Number.isFinite(left) ? ` · ${formatSeconds(left)} left` : ''}`;
-  };
-  const { signal } = runState.controller;
-  const [withRun, withoutRun] = await Promise.all([
-    workers[0].run(caseObj, { signal, onProgress: onProgress(0), fault }),
-    workers[1].run(solver.twinCase(caseObj), { signal, onProgress: onProgress(1) }),
-  ]);
-  return { withRun, withoutRun, summary: solver.summarise(caseObj, withRun.digest, withoutRun.digest) };
-}
-
-/** "friction reduction 95.0 %", or the ratchet in words where net friction pushes the string down. */
-function reductionWords(s) {
-  return s.ratchet
-    ? 'net friction pushes the string down (ratchet): not a reduction'
-    : `friction reduction ${(s.friction_reduction * 100).toFixed(1)} %`;
-}
-
-async function runCase() {
-  if (runBlockReason()) return;
-  const runState = beginJob('run');
-  const caseObj = structuredClone(state.case);
-  const editVersion = state.editVersion;
-  const fault = pendingFault;
-  pendingFault = null;
-  const t0 = performance.now();
-  document.body.dataset.runState = 'running';
-  setStatus('Running the case and its twin without oscillators…');
-  try {
-    const { withRun, withoutRun, summary } = await runPair(caseObj, runState, { fault });
-    let profile = null;
-    try {
-      profile = solver.wellProfile(caseObj, Math.max(5, caseObj.well.td_md_m / 400));
-    } catch (e) {
-      console.warn('no well profile', e);
-    }
-    state.results = { case: caseObj, editVersion, withRun, withoutRun, summary, profile, runMs: performance.now() - t0 };
-    clearGrid();
-    state.probe = Math.min(state.probe, Math.max(0, withRun.probes.length - 1));
-    state.snapshot = Math.min(state.snapshot, Math.max(0, withRun.snapshots.length - 1));
-    renderResults();
-    studies?.drawBuckling();
-    const ms = performance.now() - t0;
-    setStatus(`Done in ${(ms / 1000).toFixed(2)} s · ${reductionWords(summary)}`);
-    document.body.dataset.runState = 'done';
-  } catch (err) {
-    runState.controller.abort();
-    if (err.name === 'AbortError') {
-      if (state.run === runState) {
-        setStatus('Run cancelled.');
-        document.body.dataset.runState = 'cancelled';
-      }
-    } else {
-      console.error('SlideLab run failed:', err.message);
-      showMessage(err.message);
-      if (err.fields?.length) editor.showErrors(err.fields);
-      setStatus('The run failed; the page is still usable.');
-      document.body.dataset.runState = 'failed';
-    }
-  } finally {
-    endJob(runState);
-  }
-}
-
-/**
- * The grid check: the case of the results shown and its twin again on the refined grid (Δs and
- * Δt halved), in the same workers with the same progress and Cancel, then every summary number
- * of both grids side by side (compareGrids).
- */
-async function checkGrid() {
-  const base = state.results;
-  if (!base || state.run) return;
-  const sys = state.system;
-  const steps = `Δs ${formatReadout(toDisplay('depth', sys, base.summary.ds_m), 4)} → ${withUnit('depth', sys, base.summary.ds_m / 2, 4)}`;
-  // The refined case can be past the solver's limits (the size of a run) where the case is not.
-  let refined;
-  let problems;
-  try {
-    refined = solver.refinedCase(base.case);
-    problems = solver.validateCase(refined);
-  } catch (e) {
-    problems = e;
-  }
-  if (!Array.isArray(problems) || problems.length) {
-    state.grid = null;
-    renderGrid(`The grid check cannot run the refined grid (${steps}, Δt halved): ${problemsText(problems)}.`);
-    setStatus('The grid check did not run; the results shown are unchanged.');
-    document.body.dataset.gridState = 'refused';
-    return;
-  }
-  const runState = beginJob('grid');
-  state.grid = null;
-  document.body.dataset.gridState = 'running';
-  renderGrid(`Running the case and its twin with ${steps} and Δt halved…`);
-  setStatus(`Checking the grid: the case and its twin again with ${steps} and Δt halved…`);
-  const t0 = performance.now();
-  try {
-    const pair = await runPair(refined, runState, { label: 'Grid check: ' });
-    const check = solver.compareGrids(base.summary, pair.summary);
-    const ms = performance.now() - t0;
-    state.grid = { results: base, check, refinedSummary: pair.summary, ms };
-    renderGrid();
-    const moved = check.flagged.length;
-    setStatus(
-      `Grid check done in ${(ms / 1000).toFixed(2)} s · ${moved ? `${moved} figure${moved > 1 ? 's' : ''} moved more than 2 %` : 'converged within 2 %'}`,
-    );
-    document.body.dataset.gridState = 'done';
-  } catch (err) {
-    runState.controller.abort();
-    if (err.name === 'AbortError') {
-      renderGrid('The grid check was cancelled.');
-      if (state.run === runState) setStatus('Grid check cancelled.');
-      document.body.dataset.gridState = 'cancelled';
-    } else {
-      const why = err?.message ?? String(err);
-      console.error('SlideLab grid check failed:', why);
-      showMessage(`The grid check failed on the refined grid: ${why}`);
-      renderGrid('The grid check failed: see the message above.');
-      setStatus('The grid check failed; the results shown are unchanged.');
-      document.body.dataset.gridState = 'failed';
-    }
-  } finally {
-    endJob(runState);
-  }
-}
-
-function cancelRun() {
-  if (!state.run) return;
-  const { kind } = state.run;
-  state.run.controller.abort();
-  state.run = null;
-  setRunning(false);
-  if (kind === 'grid') {
-    setStatus('Grid check cancelled.');
-    document.body.dataset.gridState = 'cancelled';
-  } else {
-    setStatus('Run cancelled.');
-    document.body.dataset.runState = 'cancelled';
-  }
-}
-
 // ------------------------------------------------------------------ start
 
 let modelLoaded = false;
@@ -397,8 +203,17 @@ function setupTabs() {
 }
 
 async function main() {
-  // Start the solver workers now, so that they load their wasm while the page loads its own.
-  for (const w of workers) w.ensure();
+  // The run's workers start now, so that they load their wasm while the page loads its own.
+  initRuns({
+    state,
+    editor: () => editor,
+    studies: () => studies,
+    runBlockReason,
+    takeFault,
+    showMessage,
+    clearMessage,
+    setStatus,
+  });
   await solver.ready();
   if (MODE.embed) {
     document.body.classList.add('embed');

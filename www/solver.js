@@ -134,10 +134,11 @@ export const alongStringCsv = (withResult, withoutResult) => call(() => wasm.alo
 const CHUNK_TARGET_MS = 40;
 
 /**
- * Run a case to its end in chunks of about 40 ms. `onChunk(stepsDone, totalSteps)` is called
- * after every chunk but the last (it may throw, which stops the run). Blocks: run it in a worker.
+ * Run a case to its end in chunks of about 40 ms. `onChunk(stepsDone, totalSteps, done)` is
+ * called after every chunk, the last one too (it may throw, which stops the run before its result
+ * is taken). Blocks: run it in a worker.
  * @param {Case} c
- * @param {(stepsDone: number, totalSteps: number) => void} [onChunk]
+ * @param {(stepsDone: number, totalSteps: number, done: boolean) => void} [onChunk]
  * @returns {{result: RunResult, totalSteps: number}}
  */
 export function simulate(c, onChunk) {
@@ -152,7 +153,7 @@ export function simulate(c, onChunk) {
       done = run.advance(chunk);
       const dt = performance.now() - c0;
       if (dt > 0) chunk = Math.max(50, Math.min(200000, Math.round((chunk * CHUNK_TARGET_MS) / dt)));
-      if (!done) onChunk?.(run.stepsDone(), total);
+      onChunk?.(run.stepsDone(), total, done);
     }
     return { result: run.result(), totalSteps: total };
   } catch (e) {

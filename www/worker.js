@@ -37,10 +37,10 @@ async function runCase(msg) {
   const t0 = performance.now();
   try {
     await loaded;
-    const { result, totalSteps } = simulate(msg.case, (stepsDone, total) => {
+    const { result, totalSteps } = simulate(msg.case, (stepsDone, total, done) => {
       const fraction = total > 0 ? Math.min(1, stepsDone / total) : 1;
       injectFault(msg.fault, fraction);
-      self.postMessage(progressMessage(id, { fraction, stepsDone, totalSteps: total, elapsedMs: performance.now() - t0 }));
+      if (!done) self.postMessage(progressMessage(id, { fraction, stepsDone, totalSteps: total, elapsedMs: performance.now() - t0 }));
     });
     self.postMessage(resultMessage(id, result, { totalSteps, elapsedMs: performance.now() - t0 }), buffersOf(result));
   } catch (err) {
