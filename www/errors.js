@@ -1,6 +1,7 @@
 // @ts-check
-// The solver's errors as the page sees them: one SolverError class, the one conversion of
-// whatever a wasm export or the worker threw into it, and the one way to put its problems in words.
+// The solver's errors as the page sees them: the SolverError class, its one conversion, its words.
+// A wasm export that fails throws {kind, message, fields, td_m?}; it is kept as it is. Anything
+// else (a JS exception, a wasm trap) is a 'crash'.
 
 /**
  * One problem with one input. `field` is the schema path (`well.td_md_m`); `value` and `limit`

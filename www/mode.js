@@ -1,6 +1,5 @@
 // @ts-check
-// What the page is asked to be by its address: the full page or the embed (?embed=1&charts=…),
-// as one table of what each shows and does, and the test hooks (?fault=…).
+// The page's two modes, full page and embed (?embed=1&charts=…), as one table; the test hooks.
 import { CHART_ORDER, CHART_SPECS } from './charts.js';
 
 const params = new URLSearchParams(globalThis.location?.search ?? '');

@@ -1,7 +1,6 @@
 // @ts-check
-// Numbers typed into the page: the one rule that reads and checks a typed number (the case
-// editor and the study inputs both use it), lists of numbers, and display ↔ SI for every kind:
-// the unit kinds of units.js plus 'count' (a plain number) and 'percent' (a fraction × 100).
+// Typed numbers: the one rule that reads and checks them (editor and study inputs), and SI ↔ shown.
+// The kinds are those of units.js plus 'count' (a plain number) and 'percent' (a fraction × 100).
 import { formatNumber, fromDisplay, toDisplay, unitLabel } from './units.js';
 
 /**

@@ -1,7 +1,6 @@
 // @ts-check
-// The solver worker's protocol: the message kinds, one constructor for every message in either
-// direction, and the fields a result gains on its way back. worker.js and jobs.js build and read
-// messages only through this module.
+// The solver worker's protocol: message kinds, a constructor for each message, the result fields.
+// worker.js and jobs.js build and read messages only through this module.
 //
 // Page → worker:  run     {type, id, case, fault?}   fault: FAULTS.THROW (a JS error) or
 //                                                     FAULTS.PANIC (a real wasm trap), for tests

@@ -1,5 +1,5 @@
-// The Calculator tab's results: the chart frames and their drawing, the summary and margins, and
-// the grid check's sentence and table. It draws from the page state handed to initResults.
+// The Calculator tab's results: chart frames and drawing, summary, margins and the grid-check table.
+// It draws from the page state handed to initResults.
 
 import { available, CHART_TITLES, chartSvg, clearChart, drawChart, readout } from './charts.js';
 import { el } from './dom.js';

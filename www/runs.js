@@ -1,5 +1,4 @@
-// The Calculator tab's runs: the case and its twin without oscillators in two solver workers,
-// with one progress bar and Cancel, and the grid check (the same pair again on the refined grid).
+// The Calculator tab's runs: the case and its twin in two workers, progress, Cancel, the grid check.
 import { SolverWorker } from './jobs.js';
 import { clearGrid, renderGrid, renderResults, updateGridButton } from './results.js';
 import * as solver from './solver.js';

@@ -1,6 +1,6 @@
-// Sharing the case: its link in the address bar (written as the case changes, read when the
-// page opens or the link changes), the embed code, the copy buttons, and the files of the Export
-// panel (the case as JSON, in and out, and the CSV of the results).
+// Sharing the case: its link in the address bar, the embed code, copy buttons and the Export files.
+// The link is written as the case changes and read when the page opens or the link changes; the
+// Export panel saves and loads the case as JSON and saves the results' CSV.
 import { CHART_ORDER, CHART_TITLES } from './charts.js';
 import { embedSnippet } from './embed.js';
 import { download, fileStem } from './exporter.js';

@@ -1,6 +1,6 @@
 // @ts-check
-// The one door to the wasm solver, for the page and its workers: every call of an export and
-// every .free() is here, and every thrown value leaves as a SolverError (errors.js).
+// The one door to the wasm solver (page and workers): every export's call and every .free().
+// Whatever an export throws leaves as a SolverError (errors.js).
 
 import { toSolverError } from './errors.js';
 import init, * as wasm from './pkg/slidelab.js';

@@ -1,5 +1,6 @@
-// What the case editor shows: every group of fields, described once (path, label, unit kind,
-// tip), with the defaults a field takes when its variant or a new table row is chosen.
+// What the case editor shows: every group of fields described once, with their defaults.
+// Each field has a path, a label, a unit kind and a tip; a variant or a new table row takes its
+// defaults from here.
 
 /** The largest survey file read (the solver's parseSurveyCsv refuses more than 2 MiB). */
 export const MAX_SURVEY_FILE_BYTES = 2 * 1024 * 1024;

@@ -1,6 +1,5 @@
-// The case editor's tables and text areas: rows of sections, hole and oscillators (with their
-// waveform cells), "x, y" pairs and survey stations pasted or loaded from a file. Each takes the
-// Editor (editor.js) whose case, unit system and error slots it works with.
+// The case editor's tables and text areas: table rows, waveform cells, pairs and survey stations.
+// Each function takes the Editor (editor.js) whose case, unit system and error slots it uses.
 import { getPath, setPath } from '../casepath.js';
 import { el } from '../dom.js';
 import { formatNumber, fromDisplay, toDisplay, unitLabel } from '../units.js';

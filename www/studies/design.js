@@ -1,6 +1,4 @@
-// The oscillator design search of the Studies tab: its limits and the designs to try, the runs
-// of every design and the base case's twin on the pool, and the best design in words, a table and
-// the trade-off chart.
+// The Studies tab's oscillator design search: setup, runs on the pool, best design, table, chart.
 import { fitCanvas, PALETTE } from '../charts.js';
 import { el } from '../dom.js';
 import { download, fileStem } from '../exporter.js';

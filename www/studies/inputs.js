@@ -1,5 +1,4 @@
-// The Studies tab's setup inputs: labelled number, list and choice inputs bound to SI values,
-// and the tab's record of which of them hold a value that cannot be used.
+// The Studies tab's setup inputs: number, list and choice inputs bound to SI, and their errors.
 import { el } from '../dom.js';
 import { parseList, readNumber, shownText, unitOf } from '../numbers.js';
 

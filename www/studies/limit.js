@@ -1,6 +1,6 @@
-// The sliding-limit study of the Studies tab: its criteria and settings, the two searches
-// (with and without oscillators) on two workers, their combined result in words and a table,
-// and the buckling check along the string.
+// The Studies tab's sliding-limit search: criteria, settings, the two searches, result, buckling.
+// The search runs with and without oscillators in two workers; the result is shown in words and a
+// table, with the buckling check along the string.
 import { fitCanvas, PALETTE } from '../charts.js';
 import { el } from '../dom.js';
 import { download, fileStem } from '../exporter.js';

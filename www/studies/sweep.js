@@ -1,5 +1,4 @@
-// The parameter sweep of the Studies tab: what can be swept, its setup, its runs on the pool,
-// and its table, line charts, heat map and CSV.
+// The Studies tab's parameter sweep: what can be swept, setup, runs on the pool, table, charts, CSV.
 import { fitCanvas, PALETTE } from '../charts.js';
 import { el } from '../dom.js';
 import { download, fileStem } from '../exporter.js';
