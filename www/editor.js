@@ -1,5 +1,5 @@
-// The case editor: groups of fields generated from the case object and their descriptions
-// (editor/groups.js); the scalar fields are built here, the tables and text areas in
+// The case editor: its groups of fields, the scalar fields, and the errors placed beside them.
+// The fields are described in editor/groups.js; tables and text areas are built in
 // editor/tables.js. Values are kept in SI in the case; each input shows its value in the chosen
 // unit system and converts what is typed back to SI. Validation messages from the Rust side are
 // placed next to the field their `field` path names (or the nearest enclosing one). Case text is
@@ -8,12 +8,8 @@ import { ancestors, getPath, setPath } from './casepath.js';
 import { el } from './dom.js';
 import { GROUPS } from './editor/groups.js';
 import { nextId, pairsField, surveyField, tableField } from './editor/tables.js';
-import { MAX_PHYSICAL_SI, parseList, readNumber, shownText } from './numbers.js';
+import { parseList, readNumber, shownText } from './numbers.js';
 import { fromDisplay, toDisplay, unitLabel } from './units.js';
-
-export { GROUPS, MAX_SURVEY_FILE_BYTES, stationsFromTrajectory, WAVEFORMS } from './editor/groups.js';
-export { parseRows } from './editor/tables.js';
-export { MAX_PHYSICAL_SI };
 
 export class Editor {
   /**

@@ -8,8 +8,6 @@ import { limitMessage, MSG, runMessage } from './protocol.js';
 
 /** @typedef {import('./protocol.js').ProgressMessage} ProgressMessage */
 
-export { SolverError };
-
 let nextId = 1;
 
 const abortError = (message) => new DOMException(message, 'AbortError');

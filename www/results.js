@@ -5,7 +5,7 @@ import { available, CHART_TITLES, chartSvg, clearChart, drawChart, readout } fro
 import { el } from './dom.js';
 import { download, fileStem } from './exporter.js';
 import { MODE } from './mode.js';
-import { ALL_CRITERIA, CRITERIA } from './studies.js';
+import { ALL_CRITERIA, CRITERIA } from './studies/limit.js';
 import { formatReadout, toDisplay, unitLabel, withUnit } from './units.js';
 
 const $ = (id) => document.getElementById(id);

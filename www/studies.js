@@ -1,6 +1,6 @@
-// The Studies tab: parameter sweeps, the sliding drilling limit with its buckling check, and
-// the oscillator design search (studies/sweep.js, studies/limit.js, studies/design.js). This
-// module wires the tab: every study starts from the case in the editor (a copy taken when its
+// The Studies tab's wiring: one worker pool, progress bar, Cancel and status for its three studies.
+// The studies are the parameter sweep, the sliding drilling limit with its buckling check, and the
+// oscillator design search (studies/sweep.js, studies/limit.js, studies/design.js). Every study starts from the case in the editor (a copy taken when its
 // button is pressed) and spreads its runs over one pool of solver workers (as many as the machine
 // has cores, 2 to 8) with one progress bar and one Cancel. Charts are drawn on the main thread
 // (plotters measures text through window()). Text from the case is only ever set with textContent.
@@ -11,9 +11,6 @@ import { DesignStudy } from './studies/design.js';
 import { StudyInputs } from './studies/inputs.js';
 import { LimitStudy } from './studies/limit.js';
 import { SweepStudy } from './studies/sweep.js';
-
-export { ALL_CRITERIA, CRITERIA, DEFAULT_CRITERIA } from './studies/limit.js';
-export { FORMS, linspace, OUTPUTS, SWEEP_PARAMS } from './studies/sweep.js';
 
 export class Studies {
   /**
