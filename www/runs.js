@@ -126,7 +126,8 @@ export async function runCase() {
       }
     } else {
       console.error('SlideLab run failed:', err.message);
-      page.showMessage(err.message);
+      // The solver's messages start in lower case, to follow a colon; this one stands alone.
+      page.showMessage(err.message.charAt(0).toUpperCase() + err.message.slice(1));
       if (err.fields?.length) page.editor().showErrors(err.fields);
       page.setStatus('The run failed; the page is still usable.');
       document.body.dataset.runState = 'failed';
