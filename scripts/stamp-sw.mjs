@@ -34,7 +34,12 @@ const hash = crypto.createHash('sha256');
 // The service worker's own source (before stamping) counts too: a change to it is a new build.
 for (const f of all) {
   hash.update(`${f}\0`);
-  hash.update(crypto.createHash('sha256').update(fs.readFileSync(path.join(dir, f))).digest());
+  hash.update(
+    crypto
+      .createHash('sha256')
+      .update(fs.readFileSync(path.join(dir, f)))
+      .digest(),
+  );
 }
 const version = hash.digest('hex').slice(0, 16);
 const src = fs.readFileSync(swPath, 'utf8');

@@ -2,11 +2,12 @@
 // driven by puppeteer-core over WebDriver BiDi: the page loads without console errors, the
 // paper case runs and draws its charts, a share link round-trips, a corrupted link gets its
 // message. Without a Firefox the tests fail and say so, unless SLIDELAB_SKIP_FIREFOX=1.
-import { test, before, after } from 'node:test';
+
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
+import { after, before, test } from 'node:test';
 import { fileURLToPath } from 'node:url';
 import puppeteer from 'puppeteer-core';
 import { startServer } from '../../scripts/serve.mjs';
@@ -20,7 +21,7 @@ function firefoxPath() {
   const state = path.join(ROOT, 'target', 'slidelab-setup.env');
   if (fs.existsSync(state)) {
     const m = fs.readFileSync(state, 'utf8').match(/^SLIDELAB_FIREFOX=(.+)$/m);
-    if (m && m[1].trim()) return m[1].trim();
+    if (m?.[1].trim()) return m[1].trim();
   }
   return ['/usr/bin/firefox-esr', '/usr/bin/firefox'].find((p) => fs.existsSync(p)) ?? null;
 }

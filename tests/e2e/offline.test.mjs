@@ -2,16 +2,17 @@
 // workers and the wasm come from a cache of one build; offline, a reload still runs the paper
 // case and draws it and the page says it is offline; a new build waits, is announced, and
 // replaces the old cache whole.
-import { test, before, after } from 'node:test';
+
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
+import { after, before, test } from 'node:test';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
-import { launch, waitForRun, inkedPixels, clearUnits, chromePath, CHROME_FLAGS } from './helpers.mjs';
 import { startServer } from '../../scripts/serve.mjs';
+import { CHROME_FLAGS, chromePath, clearUnits, inkedPixels, launch, waitForRun } from './helpers.mjs';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..', '..');
 const DIST = path.join(ROOT, 'dist');
