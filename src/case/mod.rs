@@ -17,6 +17,7 @@ use serde::{Deserialize, Serialize};
 /// The schema version written into every case. Bump it with a migration in `migrate`.
 pub const SCHEMA_VERSION: u32 = 1;
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Case {
@@ -47,6 +48,7 @@ pub struct Case {
     pub numerics: Numerics,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Well {
@@ -56,6 +58,7 @@ pub struct Well {
     pub trajectory: Trajectory,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Trajectory {
@@ -78,6 +81,7 @@ pub enum Trajectory {
     },
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Serialize, Deserialize, JsonSchema, Clone, Copy, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SurveyStation {
@@ -103,6 +107,7 @@ impl SurveyStation {
     }
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct HoleSection {
@@ -125,6 +130,7 @@ pub struct HoleSection {
     pub mu_dynamic: Option<f64>,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct StringSection {
@@ -145,6 +151,7 @@ pub struct StringSection {
     pub length_m: f64,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Fluid {
@@ -158,6 +165,7 @@ pub struct Fluid {
     pub flow_rate_m3_per_s: f64,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Friction {
@@ -180,6 +188,7 @@ pub struct Friction {
     pub buckling_contact: bool,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Serialize, Deserialize, JsonSchema, Clone, Copy, Debug, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum FrictionTransition {
@@ -208,6 +217,7 @@ impl FrictionTransition {
     }
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Serialize, Deserialize, JsonSchema, Clone, Copy, Debug, PartialEq, Eq, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum NormalForceModel {
@@ -218,6 +228,7 @@ pub enum NormalForceModel {
     Paper,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Operation {
@@ -227,6 +238,7 @@ pub struct Operation {
     pub wob: WobSchedule,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum HookMotion {
@@ -244,6 +256,7 @@ pub enum HookMotion {
     },
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum WobSchedule {
@@ -261,6 +274,7 @@ pub enum WobSchedule {
     },
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Oscillator {
@@ -280,6 +294,7 @@ pub struct Oscillator {
     pub waveform: Waveform,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Waveform {
@@ -301,6 +316,7 @@ pub enum Waveform {
     },
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Numerics {
@@ -338,6 +354,7 @@ pub struct Numerics {
 /// over the window the bit moves at the hook's speed (least-squares speeds, within 10 % of the
 /// hook's, or 0.1 mm/s when the hook is still). Until then the run goes on by half a window at
 /// a time, the window moving with it, up to `max_duration_s`.
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Serialize, Deserialize, JsonSchema, Clone, Copy, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Settle {
@@ -378,13 +395,18 @@ fn default_dt_safety() -> f64 {
 }
 
 /// A time step in seconds, or the word "auto" for the stability limit times `dt_safety`.
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(untagged)]
 pub enum TimeStep {
     /// A time step, s.
     Seconds(f64),
     /// The word "auto".
-    Keyword(#[schemars(schema_with = "auto_keyword")] String),
+    Keyword(
+        #[schemars(schema_with = "auto_keyword")]
+        #[cfg_attr(target_arch = "wasm32", tsify(type = "\"auto\""))]
+        String,
+    ),
 }
 
 impl Case {

@@ -54,6 +54,7 @@ pub struct WindowSums {
 
 /// The scalar results of a run: what a summary and its warnings need, small enough to pass
 /// between workers.
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Debug, Default, Serialize, serde::Deserialize, PartialEq)]
 pub struct RunDigest {
     pub dt_s: f64,
@@ -159,6 +160,7 @@ impl SpeedFit {
 }
 
 /// Helical load minus compression (N; negative when buckled) at the node where it is least.
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Copy, Debug, Serialize, serde::Deserialize, PartialEq)]
 pub struct BucklingMargin {
     pub margin_n: f64,

@@ -112,6 +112,7 @@ impl Criterion {
 
 /// A criterion's margin at one depth: positive while it holds. Hook load and buckling in N,
 /// sliding to bottom as the bit's share of the hook's advance minus the required share.
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Copy, Debug, Serialize, PartialEq, Deserialize)]
 pub struct Margin {
     pub margin: f64,

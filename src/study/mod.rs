@@ -14,6 +14,7 @@ use crate::validate;
 use serde::Serialize;
 
 /// The numbers the page and the command line report for a case and its twin.
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
 pub struct Summary {
     pub friction_reduction: f64,
@@ -69,6 +70,7 @@ pub struct Summary {
 }
 
 /// The margins of `limit::margins` by name (None where a criterion does not apply).
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
 pub struct CriteriaMargins {
     pub hook_load: Option<limit::Margin>,

@@ -16,6 +16,59 @@ use js_sys::{Float64Array, Reflect};
 use serde::de::DeserializeOwned;
 use wasm_bindgen::prelude::*;
 
+// The shapes that the exports' declarations name and that no Rust type describes: the thrown
+// error and a run's result object (series as Float64Arrays). The case, summary and digest types
+// are declared from their Rust types (tsify).
+#[wasm_bindgen(typescript_custom_section)]
+const TS_SHAPES: &str = r#"
+/** What every export throws. */
+export interface SolverError {
+    kind: "invalid" | "diverged" | "internal";
+    message: string;
+    fields: FieldError[];
+    td_m?: number;
+}
+
+/** A recorded probe of a run: time series at one measured depth. */
+export interface RunProbe {
+    md_m: number;
+    displacement_m: Float64Array;
+    velocity_m_s: Float64Array;
+    friction_coefficient: Float64Array;
+    axial_force_n: Float64Array;
+}
+
+/** The state along the string at one time. */
+export interface RunSnapshot {
+    time_s: number;
+    axial_force_n: Float64Array;
+    contact_force_n_per_m: Float64Array;
+    displacement_m: Float64Array;
+    velocity_m_s: Float64Array;
+    friction_coefficient: Float64Array;
+}
+
+/** The results of a completed run (`Run.result()`), SI throughout. */
+export interface RunResult {
+    digest: RunDigest;
+    time_s: Float64Array;
+    hook_load_n: Float64Array;
+    wob_n: Float64Array;
+    md_m: Float64Array;
+    mean_friction_n_per_m: Float64Array;
+    mean_contact_n_per_m: Float64Array;
+    avg_friction_coefficient: Float64Array;
+    axial_force_min_n: Float64Array;
+    axial_force_max_n: Float64Array;
+    axial_force_mean_n: Float64Array;
+    axial_force_cycle_amplitude_n: Float64Array;
+    static_axial_force_n: Float64Array;
+    static_contact_n_per_m: Float64Array;
+    probes: RunProbe[];
+    snapshots: RunSnapshot[];
+}
+"#;
+
 /// Report panics to the console, so a page never goes silent (the worker turns the trap that
 /// follows into a "crash" message).
 #[wasm_bindgen(start)]

@@ -12,7 +12,7 @@ use wasm_bindgen::prelude::*;
 
 /// Survey stations from CSV text as `[{md_m, inclination_deg, azimuth_deg}]`; throws an
 /// "invalid" error whose fields name each bad row and column.
-#[wasm_bindgen(js_name = parseSurveyCsv)]
+#[wasm_bindgen(js_name = parseSurveyCsv, unchecked_return_type = "SurveyStation[]")]
 pub fn parse_survey_csv(text: &str) -> Result<JsValue, JsValue> {
     case::parse_survey_csv(text)
         .map(|s| to_js(&s))
@@ -20,7 +20,7 @@ pub fn parse_survey_csv(text: &str) -> Result<JsValue, JsValue> {
 }
 
 /// A preset case by name ("paper", "no_oscillators", "one_tool_near_bit", "long_lateral").
-#[wasm_bindgen(js_name = presetCase)]
+#[wasm_bindgen(js_name = presetCase, unchecked_return_type = "Case")]
 pub fn preset_case(name: &str) -> Result<JsValue, JsValue> {
     case::preset(name)
         .map(|c| to_js(&c))
@@ -28,15 +28,15 @@ pub fn preset_case(name: &str) -> Result<JsValue, JsValue> {
 }
 
 /// The presets as `[[id, label], …]`.
-#[wasm_bindgen(js_name = presetList)]
+#[wasm_bindgen(js_name = presetList, unchecked_return_type = "[string, string][]")]
 pub fn preset_list() -> JsValue {
     to_js(&case::preset_names())
 }
 
 /// Every problem of a case as `[{field, message, value?, limit?, unit?}]` (returned, not
 /// thrown); empty when the case will run in the page.
-#[wasm_bindgen(js_name = validateCase)]
-pub fn validate_case(value: JsValue) -> JsValue {
+#[wasm_bindgen(js_name = validateCase, unchecked_return_type = "FieldError[]")]
+pub fn validate_case(#[wasm_bindgen(unchecked_param_type = "Case")] value: JsValue) -> JsValue {
     let errors = match case_from_js(value) {
         Ok(c) => crate::validate_with_limits(&c, &crate::PAGE_LIMITS),
         Err(thrown) => return Reflect::get(&thrown, &"fields".into()).unwrap_or(thrown),
@@ -47,14 +47,18 @@ pub fn validate_case(value: JsValue) -> JsValue {
 /// The case decoded (older schema versions migrated, defaults filled in) and written back in the
 /// current schema, for the editor to show; throws an "invalid" error when the object is not a
 /// case at all (missing or unknown fields, wrong types).
-#[wasm_bindgen(js_name = normalizeCase)]
-pub fn normalize_case(value: JsValue) -> Result<JsValue, JsValue> {
+#[wasm_bindgen(js_name = normalizeCase, unchecked_return_type = "Case")]
+pub fn normalize_case(
+    #[wasm_bindgen(unchecked_param_type = "Case")] value: JsValue,
+) -> Result<JsValue, JsValue> {
     case_from_js(value).map(|c| to_js(&c))
 }
 
 /// The case with every oscillator's amplitude set to zero: the twin each run is compared with.
-#[wasm_bindgen(js_name = twinCase)]
-pub fn twin_case(value: JsValue) -> Result<JsValue, JsValue> {
+#[wasm_bindgen(js_name = twinCase, unchecked_return_type = "Case")]
+pub fn twin_case(
+    #[wasm_bindgen(unchecked_param_type = "Case")] value: JsValue,
+) -> Result<JsValue, JsValue> {
     Ok(to_js(&case_from_js(value)?.without_oscillators()))
 }
 
@@ -69,7 +73,9 @@ pub struct Run {
 impl Run {
     /// Set up a run; throws an "invalid" error naming every problem if the case will not run.
     #[wasm_bindgen(constructor)]
-    pub fn new(value: JsValue) -> Result<Run, JsValue> {
+    pub fn new(
+        #[wasm_bindgen(unchecked_param_type = "Case")] value: JsValue,
+    ) -> Result<Run, JsValue> {
         let c = case_from_js(value)?;
         let errors = crate::validate_with_limits(&c, &crate::PAGE_LIMITS);
         if !errors.is_empty() {
@@ -111,6 +117,7 @@ impl Run {
     /// The results of a completed run: `{digest, md_m, time_s, hook_load_n, …}` with every
     /// series as a fresh Float64Array (transferable), probes and snapshots as arrays of such
     /// objects. `axial_force_mean_n` is the window mean along the string (for the buckling chart).
+    #[wasm_bindgen(unchecked_return_type = "RunResult")]
     pub fn result(&self) -> Result<JsValue, JsValue> {
         let out = self
             .output
@@ -179,8 +186,12 @@ impl Run {
 }
 
 /// The summary of a case from the digests of its run and its zero-amplitude twin.
-#[wasm_bindgen]
-pub fn summarise(case_value: JsValue, with: JsValue, without: JsValue) -> Result<JsValue, JsValue> {
+#[wasm_bindgen(unchecked_return_type = "Summary")]
+pub fn summarise(
+    #[wasm_bindgen(unchecked_param_type = "Case")] case_value: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "RunDigest")] with: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "RunDigest")] without: JsValue,
+) -> Result<JsValue, JsValue> {
     let c = case_from_js(case_value)?;
     let with: RunDigest = decode(with, "a run digest")?;
     let without: RunDigest = decode(without, "a run digest")?;
@@ -188,8 +199,10 @@ pub fn summarise(case_value: JsValue, with: JsValue, without: JsValue) -> Result
 }
 
 /// The case on the grid check's refined grid: Δs and Δt halved (`study::grid_check`).
-#[wasm_bindgen(js_name = refinedCase)]
-pub fn refined_case(case_value: JsValue) -> Result<JsValue, JsValue> {
+#[wasm_bindgen(js_name = refinedCase, unchecked_return_type = "Case")]
+pub fn refined_case(
+    #[wasm_bindgen(unchecked_param_type = "Case")] case_value: JsValue,
+) -> Result<JsValue, JsValue> {
     let c = case_from_js(case_value)?;
     Ok(to_js(&crate::study::grid_check::refined(&c)))
 }
@@ -199,7 +212,10 @@ pub fn refined_case(case_value: JsValue) -> Result<JsValue, JsValue> {
 /// relative_change, flagged, extreme}], flagged, converged, ds_m, refined_ds_m, dt_s,
 /// refined_dt_s}`.
 #[wasm_bindgen(js_name = compareGrids)]
-pub fn compare_grids(summary: JsValue, refined_summary: JsValue) -> Result<JsValue, JsValue> {
+pub fn compare_grids(
+    #[wasm_bindgen(unchecked_param_type = "Summary")] summary: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Summary")] refined_summary: JsValue,
+) -> Result<JsValue, JsValue> {
     let summary: Summary = decode(summary, "a summary")?;
     let refined: Summary = decode(refined_summary, "a summary")?;
     Ok(to_js(&crate::study::grid_check::compare(
@@ -209,7 +225,10 @@ pub fn compare_grids(summary: JsValue, refined_summary: JsValue) -> Result<JsVal
 
 /// Trajectory for the vertical-section chart: `{md_m, departure_m, tvd_m}` every `step_m`.
 #[wasm_bindgen(js_name = wellProfile)]
-pub fn well_profile(case_value: JsValue, step_m: f64) -> Result<JsValue, JsValue> {
+pub fn well_profile(
+    #[wasm_bindgen(unchecked_param_type = "Case")] case_value: JsValue,
+    step_m: f64,
+) -> Result<JsValue, JsValue> {
     let c = case_from_js(case_value)?;
     let path = crate::well::WellPath::from_well(&c.well);
     let step = if step_m > 0.0 { step_m } else { 10.0 };
@@ -283,7 +302,10 @@ fn run_output_from_js(result: &JsValue) -> Result<RunOutput, JsValue> {
 /// The time series of a run and its twin as CSV text, in the command line's layout
 /// (`export::time_series_csv`).
 #[wasm_bindgen(js_name = timeSeriesCsv)]
-pub fn time_series_csv(with: JsValue, without: JsValue) -> Result<String, JsValue> {
+pub fn time_series_csv(
+    #[wasm_bindgen(unchecked_param_type = "RunResult")] with: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "RunResult")] without: JsValue,
+) -> Result<String, JsValue> {
     let (a, b) = (run_output_from_js(&with)?, run_output_from_js(&without)?);
     Ok(crate::export::time_series_csv(&a, &b))
 }
@@ -291,7 +313,10 @@ pub fn time_series_csv(with: JsValue, without: JsValue) -> Result<String, JsValu
 /// The results along the string of a run and its twin as CSV text
 /// (`export::along_string_csv`).
 #[wasm_bindgen(js_name = alongStringCsv)]
-pub fn along_string_csv(with: JsValue, without: JsValue) -> Result<String, JsValue> {
+pub fn along_string_csv(
+    #[wasm_bindgen(unchecked_param_type = "RunResult")] with: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "RunResult")] without: JsValue,
+) -> Result<String, JsValue> {
     let (a, b) = (run_output_from_js(&with)?, run_output_from_js(&without)?);
     Ok(crate::export::along_string_csv(&a, &b))
 }
