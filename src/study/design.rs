@@ -12,11 +12,13 @@ use crate::dynamics::{RunDigest, Simulation};
 use crate::validate;
 use serde::{Deserialize, Serialize};
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Design {
     pub schema_version: u32,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(target_arch = "wasm32", tsify(type = "Case"))]
     pub case: Option<serde_json::Value>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub preset: Option<String>,
@@ -53,6 +55,7 @@ fn default_lowest() -> f64 {
     300.0
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Candidate {
     pub count: usize,
@@ -75,6 +78,7 @@ impl Candidate {
     }
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Debug, Serialize)]
 pub struct DesignResult {
     /// The best feasible design, if any is.
@@ -238,6 +242,7 @@ pub fn fatigue_utilisation(env: Envelope, d: &Design) -> (f64, f64) {
 }
 
 /// One design to run: its tool count, spacing and the case with the tools placed.
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Debug, Serialize)]
 pub struct DesignCase {
     pub count: usize,
@@ -352,6 +357,7 @@ pub fn select(d: &Design, candidates: Vec<Candidate>) -> DesignResult {
 
 /// The runs a design search needs, planned once for every caller: the base case's twin
 /// without oscillators (the reference every design is judged against) and each design.
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Debug, Serialize)]
 pub struct DesignPlan {
     pub base: Case,
@@ -362,6 +368,7 @@ pub struct DesignPlan {
 }
 
 /// One design to run: `{count, spacing_m, case, run}`, `run` its index in `DesignPlan::runs`.
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Debug, Serialize)]
 pub struct PlannedDesign {
     #[serde(flatten)]

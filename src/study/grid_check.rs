@@ -38,6 +38,7 @@ const EXTREMES: [&str; 5] = [
     "peak_alternating_md_m",
 ];
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct GridRow {
     /// The summary field, as a dotted path (`margins.lockup.margin`).
@@ -51,6 +52,7 @@ pub struct GridRow {
     pub extreme: bool,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct GridCheck {
     pub ds_m: f64,

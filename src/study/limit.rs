@@ -28,6 +28,7 @@ use crate::validate;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LimitSettings {
@@ -48,6 +49,7 @@ pub struct LimitSettings {
 }
 
 /// Which forces the criteria are applied to.
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Basis {
@@ -74,6 +76,7 @@ impl Default for LimitSettings {
 }
 
 /// What stops the string sliding.
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq, PartialOrd, Ord, Hash)]
 #[serde(rename_all = "snake_case")]
 pub enum Criterion {
@@ -121,6 +124,7 @@ pub struct Margin {
 }
 
 /// How one depth fares.
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Debug, Serialize, PartialEq, Deserialize)]
 pub struct Evaluation {
     pub td_m: f64,
@@ -311,6 +315,7 @@ fn locked_up(case: &Case, td_m: f64, settings: &LimitSettings) -> Evaluation {
 }
 
 /// One criterion's result in one search.
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Copy, Debug, Serialize, PartialEq, Deserialize)]
 pub struct CriterionSearch {
     /// Deepest TD found to hold (None: it fails even at the shallowest depth searched, or it
@@ -327,6 +332,7 @@ pub struct CriterionSearch {
 }
 
 /// Which end of the search a criterion reached without being bracketed.
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Copy, Debug, Serialize, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Bound {
@@ -339,6 +345,7 @@ pub enum Bound {
 }
 
 /// One search (with or without the oscillators).
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Debug, Serialize, PartialEq, Deserialize)]
 pub struct Search {
     /// Deepest TD at which every selected criterion holds; None if one fails at the
@@ -789,6 +796,7 @@ fn summarise_search(
 }
 
 /// One criterion with and without the oscillators.
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
 pub struct CriterionLimit {
     pub limit_md_m: Option<f64>,
@@ -805,6 +813,7 @@ pub struct CriterionLimit {
     pub selected: bool,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct LimitResult {
     /// Deepest TD at which every selected criterion holds, or None if even the shallowest

@@ -11,12 +11,14 @@ use crate::dynamics::{RunDigest, Simulation};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Study {
     pub schema_version: u32,
     /// The base case, or the name of a preset.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(target_arch = "wasm32", tsify(type = "Case"))]
     pub case: Option<Value>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub preset: Option<String>,
@@ -24,6 +26,7 @@ pub struct Study {
     pub parameters: Vec<Parameter>,
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Parameter {
@@ -45,6 +48,7 @@ pub enum Parameter {
     },
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Form {
@@ -80,6 +84,7 @@ impl Parameter {
 }
 
 /// One point of a sweep: its coordinates and the case to run there.
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Debug, Serialize)]
 pub struct StudyCase {
     pub coordinates: Vec<f64>,
@@ -88,6 +93,7 @@ pub struct StudyCase {
 }
 
 /// The outputs of one point (Figs. 16–21).
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct StudyPoint {
     pub coordinates: Vec<f64>,
@@ -126,6 +132,7 @@ impl StudyPoint {
     }
 }
 
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Debug, Serialize)]
 pub struct StudyResult {
     pub parameters: Vec<String>,
@@ -413,6 +420,7 @@ fn set_steps(v: &mut Value, steps: &[Step], x: &Value) -> usize {
 /// cores, the page spreads them over workers): each point's case and its zero-amplitude twin,
 /// every distinct case once (an amplitude sweep runs its twin once; a point of zero amplitude
 /// is its own twin).
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Debug, Serialize)]
 pub struct SweepPlan {
     /// The parameters' labels, the coordinates' column names.
@@ -423,6 +431,7 @@ pub struct SweepPlan {
 }
 
 /// One point of a sweep: its case and the indices of its run and its twin's in `runs`.
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Debug, Serialize)]
 pub struct PlannedPoint {
     pub coordinates: Vec<f64>,

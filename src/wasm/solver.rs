@@ -211,7 +211,7 @@ pub fn refined_case(
 /// number side by side with its relative change: `{rows: [{name, value, refined,
 /// relative_change, flagged, extreme}], flagged, converged, ds_m, refined_ds_m, dt_s,
 /// refined_dt_s}`.
-#[wasm_bindgen(js_name = compareGrids)]
+#[wasm_bindgen(js_name = compareGrids, unchecked_return_type = "GridCheck")]
 pub fn compare_grids(
     #[wasm_bindgen(unchecked_param_type = "Summary")] summary: JsValue,
     #[wasm_bindgen(unchecked_param_type = "Summary")] refined_summary: JsValue,
@@ -224,7 +224,10 @@ pub fn compare_grids(
 }
 
 /// Trajectory for the vertical-section chart: `{md_m, departure_m, tvd_m}` every `step_m`.
-#[wasm_bindgen(js_name = wellProfile)]
+#[wasm_bindgen(
+    js_name = wellProfile,
+    unchecked_return_type = "{ md_m: Float64Array; departure_m: Float64Array; tvd_m: Float64Array }"
+)]
 pub fn well_profile(
     #[wasm_bindgen(unchecked_param_type = "Case")] case_value: JsValue,
     step_m: f64,

@@ -14,20 +14,22 @@ use wasm_bindgen::prelude::*;
 /// The runs of a sweep study: `{parameters, points: [{coordinates, label, case, run,
 /// twin_run}], runs: [case]}`; `runs` holds each distinct case once, `run` and `twin_run`
 /// index it. Throws an "invalid" error naming the study's problems.
-#[wasm_bindgen(js_name = planSweep)]
-pub fn plan_sweep(study: JsValue) -> Result<JsValue, JsValue> {
+#[wasm_bindgen(js_name = planSweep, unchecked_return_type = "SweepPlan")]
+pub fn plan_sweep(
+    #[wasm_bindgen(unchecked_param_type = "Study")] study: JsValue,
+) -> Result<JsValue, JsValue> {
     let study: Study = decode_input(study, "study")?;
     sweep::plan(&study).map(|p| to_js(&p)).map_err(throw)
 }
 
 /// One sweep point's outputs from the digests of its run and its zero-amplitude twin.
-#[wasm_bindgen(js_name = studyPoint)]
+#[wasm_bindgen(js_name = studyPoint, unchecked_return_type = "StudyPoint")]
 pub fn study_point(
     coordinates: Vec<f64>,
     label: String,
-    case_value: JsValue,
-    with: JsValue,
-    without: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Case")] case_value: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "RunDigest")] with: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "RunDigest")] without: JsValue,
 ) -> Result<JsValue, JsValue> {
     let c = case_from_js(case_value)?;
     let with: RunDigest = decode(with, "a run digest")?;
@@ -46,15 +48,20 @@ pub fn study_point(
 /// The sweep's table as CSV text (`export::sweep_csv`): `parameters` as `planSweep` gives
 /// them, `rows` the `studyPoint` results of the points that finished.
 #[wasm_bindgen(js_name = sweepCsv)]
-pub fn sweep_csv(parameters: Vec<String>, rows: JsValue) -> Result<String, JsValue> {
+pub fn sweep_csv(
+    parameters: Vec<String>,
+    #[wasm_bindgen(unchecked_param_type = "StudyPoint[]")] rows: JsValue,
+) -> Result<String, JsValue> {
     let rows: Vec<StudyPoint> = decode(rows, "study points")?;
     Ok(crate::export::sweep_csv(&parameters, &rows))
 }
 
 /// The two searches of a sliding limit: `{runs: [case, twin]}`, the case as it is and without
 /// oscillators, each for `searchSlidingLimit` in its own worker.
-#[wasm_bindgen(js_name = planLimit)]
-pub fn plan_limit(case_value: JsValue) -> Result<JsValue, JsValue> {
+#[wasm_bindgen(js_name = planLimit, unchecked_return_type = "{ runs: [Case, Case] }")]
+pub fn plan_limit(
+    #[wasm_bindgen(unchecked_param_type = "Case")] case_value: JsValue,
+) -> Result<JsValue, JsValue> {
     let c = case_from_js(case_value)?;
     #[derive(serde::Serialize)]
     struct LimitPlan {
@@ -70,8 +77,11 @@ pub fn plan_limit(case_value: JsValue) -> Result<JsValue, JsValue> {
 /// criteria}`, all optional. Every depth is checked against the page's run-size limits. Blocks
 /// the worker for the whole search. Throws "invalid" for bad inputs (with `td_m` for a depth
 /// that does not validate) and "diverged" with `td_m` for a depth whose run diverged.
-#[wasm_bindgen(js_name = searchSlidingLimit)]
-pub fn search_sliding_limit(case_value: JsValue, settings: JsValue) -> Result<JsValue, JsValue> {
+#[wasm_bindgen(js_name = searchSlidingLimit, unchecked_return_type = "Search")]
+pub fn search_sliding_limit(
+    #[wasm_bindgen(unchecked_param_type = "Case")] case_value: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "LimitSettings | null | undefined")] settings: JsValue,
+) -> Result<JsValue, JsValue> {
     let c = case_from_js(case_value)?;
     let settings = limit_settings_from_js(settings)?;
     let mut errors = crate::validate_with_limits(&c, &crate::PAGE_LIMITS);
@@ -95,11 +105,11 @@ fn limit_settings_from_js(settings: JsValue) -> Result<limit::LimitSettings, JsV
 /// The two searches of `searchSlidingLimit` (with and without oscillators) as one result: the
 /// limits, what governs, and every criterion with and without the tools, as the command line
 /// prints them.
-#[wasm_bindgen(js_name = combineSlidingLimit)]
+#[wasm_bindgen(js_name = combineSlidingLimit, unchecked_return_type = "LimitResult")]
 pub fn combine_sliding_limit(
-    with: JsValue,
-    without: JsValue,
-    settings: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Search")] with: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Search")] without: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "LimitSettings | null | undefined")] settings: JsValue,
 ) -> Result<JsValue, JsValue> {
     let settings = limit_settings_from_js(settings)?;
     let with: limit::Search = decode(with, "a limit search")?;
@@ -109,7 +119,9 @@ pub fn combine_sliding_limit(
 
 /// The sliding limit's table as CSV text (`export::limit_csv`), from `combineSlidingLimit`.
 #[wasm_bindgen(js_name = limitCsv)]
-pub fn limit_csv(result: JsValue) -> Result<String, JsValue> {
+pub fn limit_csv(
+    #[wasm_bindgen(unchecked_param_type = "LimitResult")] result: JsValue,
+) -> Result<String, JsValue> {
     let r: limit::LimitResult = decode(result, "a sliding-limit result")?;
     Ok(crate::export::limit_csv(&r))
 }
@@ -117,20 +129,22 @@ pub fn limit_csv(result: JsValue) -> Result<String, JsValue> {
 /// The runs of a design search: `{base, runs: [case], twin_run, designs: [{count, spacing_m,
 /// case, run}]}`; `runs[twin_run]` is the base case without oscillators. Throws an "invalid"
 /// error naming the design file's problems.
-#[wasm_bindgen(js_name = planDesign)]
-pub fn plan_design(design: JsValue) -> Result<JsValue, JsValue> {
+#[wasm_bindgen(js_name = planDesign, unchecked_return_type = "DesignPlan")]
+pub fn plan_design(
+    #[wasm_bindgen(unchecked_param_type = "Design")] design: JsValue,
+) -> Result<JsValue, JsValue> {
     let d: Design = decode_input(design, "design")?;
     design::plan(&d).map(|p| to_js(&p)).map_err(throw)
 }
 
 /// Judge one design from its run's result object (as `Run.result()` gives it) and the twin's
 /// digest: friction reduction, pressure and Goodman fatigue utilisation.
-#[wasm_bindgen(js_name = evaluateDesign)]
+#[wasm_bindgen(js_name = evaluateDesign, unchecked_return_type = "Candidate")]
 pub fn evaluate_design(
-    design: JsValue,
-    design_case: JsValue,
-    result: JsValue,
-    twin_digest: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Design")] design: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "PlannedDesign")] design_case: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "RunResult")] result: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "RunDigest")] twin_digest: JsValue,
 ) -> Result<JsValue, JsValue> {
     let d: Design = decode_input(design, "design")?;
     let count = Reflect::get(&design_case, &"count".into())?
@@ -174,8 +188,11 @@ pub fn evaluate_design(
 }
 
 /// The best feasible design and the trade-off curve from evaluated candidates.
-#[wasm_bindgen(js_name = selectDesign)]
-pub fn select_design(design: JsValue, candidates: JsValue) -> Result<JsValue, JsValue> {
+#[wasm_bindgen(js_name = selectDesign, unchecked_return_type = "DesignResult")]
+pub fn select_design(
+    #[wasm_bindgen(unchecked_param_type = "Design")] design: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Candidate[]")] candidates: JsValue,
+) -> Result<JsValue, JsValue> {
     let d: Design = decode_input(design, "design")?;
     let candidates: Vec<Candidate> = decode(candidates, "design candidates")?;
     Ok(to_js(&crate::study::design::select(&d, candidates)))
@@ -183,15 +200,22 @@ pub fn select_design(design: JsValue, candidates: JsValue) -> Result<JsValue, Js
 
 /// Every evaluated design as CSV text (`export::design_csv`).
 #[wasm_bindgen(js_name = designCsv)]
-pub fn design_csv(candidates: JsValue) -> Result<String, JsValue> {
+pub fn design_csv(
+    #[wasm_bindgen(unchecked_param_type = "Candidate[]")] candidates: JsValue,
+) -> Result<String, JsValue> {
     let candidates: Vec<Candidate> = decode(candidates, "design candidates")?;
     Ok(crate::export::design_csv(&candidates))
 }
 
 /// Sinusoidal and helical buckling loads along the string: `{md_m, sinusoidal_n, helical_n}`
 /// (compressive force, positive).
-#[wasm_bindgen(js_name = bucklingLimits)]
-pub fn buckling_limits(case_value: JsValue) -> Result<JsValue, JsValue> {
+#[wasm_bindgen(
+    js_name = bucklingLimits,
+    unchecked_return_type = "{ md_m: Float64Array; sinusoidal_n: Float64Array; helical_n: Float64Array }"
+)]
+pub fn buckling_limits(
+    #[wasm_bindgen(unchecked_param_type = "Case")] case_value: JsValue,
+) -> Result<JsValue, JsValue> {
     let c = case_from_js(case_value)?;
     let errors = crate::validate_with_limits(&c, &crate::PAGE_LIMITS);
     if !errors.is_empty() {

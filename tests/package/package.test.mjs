@@ -34,6 +34,28 @@ process.stdout.write(JSON.stringify({ summary, ms, series: withTools.hook_load_n
   seriesIsFloat64: withTools.hook_load_n instanceof Float64Array, thrown, bad }));
 `;
 
+// A TypeScript user of the package: strict type checking against the package's declarations,
+// including one mistake each that the types must catch.
+const USER_TS = `
+import { initSync, presetCase, twinCase, Run, summarise, planSweep, type Case, type Summary, type SolverError, type RunResult } from 'slidelab';
+declare const bytes: Uint8Array;
+initSync({ module: bytes });
+const paper: Case = presetCase('paper');
+paper.numerics.dt = 'auto';
+paper.well.trajectory = { kind: 'survey', stations: [{ md_m: 0, inclination_deg: 0, azimuth_deg: 0 }] };
+const run = (c: Case): RunResult => { const r = new Run(c); while (!r.advance(100_000)); return r.result(); };
+const s: Summary = summarise(paper, run(paper).digest, run(twinCase(paper)).digest);
+const plan = planSweep({ schema_version: 1, preset: 'paper', parameters: [{ kind: 'field', path: 'wob', values: [1] }] });
+const n: number = plan.points.length + s.friction_reduction + run(paper).hook_load_n[0];
+try { new Run(paper); } catch (e) { const err = e as SolverError; console.log(err.kind, err.fields[0]?.field, n); }
+// @ts-expect-error: a time step is seconds or "auto"
+paper.numerics.dt = 'fast';
+// @ts-expect-error: an unknown trajectory kind
+paper.well.trajectory = { kind: 'spiral' };
+// @ts-expect-error: a summary has no such figure
+s.friction_reductoin;
+`;
+
 function sh(cmd, args, opts = {}) {
   return execFileSync(cmd, args, { cwd: ROOT, encoding: 'utf8', maxBuffer: 64 << 20, ...opts });
 }
@@ -114,6 +136,31 @@ test('the package installs, declares its types, runs the paper case and its twin
     fs.writeFileSync(path.join(project, 'package.json'), JSON.stringify({ name: 'user', private: true, type: 'module' }));
     sh('npm', ['install', '--silent', '--no-audit', '--no-fund', '--offline', path.join(work, tgz)], { cwd: project });
     fs.writeFileSync(path.join(project, 'user.mjs'), USER_SCRIPT);
+    fs.writeFileSync(path.join(project, 'user.ts'), USER_TS);
+    const tsc = path.join(ROOT, 'node_modules', 'typescript', 'bin', 'tsc');
+    // Type-checks, or fails with tsc's messages.
+    try {
+      sh(
+        process.execPath,
+        [
+          tsc,
+          '--noEmit',
+          '--strict',
+          '--target',
+          'es2022',
+          '--module',
+          'esnext',
+          '--moduleResolution',
+          'bundler',
+          '--lib',
+          'esnext,dom',
+          'user.ts',
+        ],
+        { cwd: project },
+      );
+    } catch (e) {
+      assert.fail(`the TypeScript user does not type-check:\n${e.stdout}${e.stderr}`);
+    }
     const out = JSON.parse(sh(process.execPath, ['user.mjs'], { cwd: project }));
 
     // The command line's summary of the same case.
