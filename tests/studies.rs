@@ -235,3 +235,28 @@ fn a_design_plan_runs_the_twin_and_each_design() {
         assert_eq!(d.design.case.oscillators.len(), d.design.count);
     }
 }
+
+#[test]
+fn every_warning_comes_with_its_numbers_apart() {
+    let mut case = preset("long_lateral").unwrap();
+    case.numerics.duration_s = 4.0;
+    case.numerics.snapshot_times_s.clear();
+    let pair = slidelab::study::run_pair(&case).unwrap();
+    let s = &pair.summary;
+    assert!(s.warnings.len() >= 2, "{:?}", s.warnings);
+    assert_eq!(s.warnings.len(), s.warning_parts.len());
+    let mut quantities = 0;
+    for (text, w) in s.warnings.iter().zip(&s.warning_parts) {
+        assert_eq!(*text, w.message);
+        assert!(!w.message.contains('{'), "{}", w.message);
+        for (k, q) in w.quantities.iter().enumerate() {
+            assert!(w.template.contains(&format!("{{{k}}}")), "{}", w.template);
+            // The SI text is the value in its display unit.
+            let shown: f64 = q.si_text.split(' ').next().unwrap().parse().unwrap();
+            let scale = if q.unit == "N" { 1e3 } else { 1.0 };
+            assert!((shown - q.value / scale).abs() <= 0.5, "{q:?}");
+            quantities += 1;
+        }
+    }
+    assert!(quantities > 0, "{:?}", s.warnings);
+}

@@ -66,6 +66,68 @@ pub struct Summary {
     pub margins: CriteriaMargins,
     pub margins_no_osc: CriteriaMargins,
     pub warnings: Vec<String>,
+    /// The same warnings with their numbers apart, for a page to show in its own units.
+    #[serde(default)]
+    pub warning_parts: Vec<Warning>,
+}
+
+/// A warning as words with `{0}`, `{1}`, … where its quantities go, and the quantities in SI.
+/// `message` is the warning with the quantities written in SI, as `Summary::warnings` has it.
+#[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
+pub struct Warning {
+    pub template: String,
+    pub quantities: Vec<Quantity>,
+    pub message: String,
+}
+
+/// A number in a warning: its SI value and unit, and how the SI message writes it.
+#[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
+pub struct Quantity {
+    pub value: f64,
+    pub unit: String,
+    pub si_text: String,
+}
+
+impl Quantity {
+    /// A force, written in kN with `decimals` decimals.
+    fn force_n(value: f64, decimals: usize) -> Quantity {
+        Quantity {
+            value,
+            unit: "N".into(),
+            si_text: format!("{:.decimals$} kN", value / 1e3),
+        }
+    }
+    /// A measured depth, written in whole metres.
+    fn md_m(value: f64) -> Quantity {
+        Quantity {
+            value,
+            unit: "m".into(),
+            si_text: format!("{value:.0} m"),
+        }
+    }
+    /// A time, written in whole seconds.
+    fn time_s(value: f64) -> Quantity {
+        Quantity {
+            value,
+            unit: "s".into(),
+            si_text: format!("{value:.0} s"),
+        }
+    }
+}
+
+impl Warning {
+    fn new(template: impl Into<String>, quantities: Vec<Quantity>) -> Warning {
+        let template = template.into();
+        let mut message = template.clone();
+        for (k, q) in quantities.iter().enumerate() {
+            message = message.replace(&format!("{{{k}}}"), &q.si_text);
+        }
+        Warning {
+            template,
+            quantities,
+            message,
+        }
+    }
 }
 
 /// The margins of `limit::margins` by name (None where a criterion does not apply).
@@ -174,6 +236,7 @@ pub fn friction_reduction(with_n: f64, without_n: f64) -> f64 {
 /// The summary of a case run (`with`) against its zero-amplitude twin (`without`).
 pub fn summarise(case: &Case, with: &RunDigest, without: &RunDigest) -> Summary {
     let reduction = friction_reduction(with.string_friction_n, without.string_friction_n);
+    let parts = warnings(case, with, without);
     Summary {
         friction_reduction: reduction,
         mean_hook_load_n: with.mean_hook_load_n,
@@ -216,7 +279,8 @@ pub fn summarise(case: &Case, with: &RunDigest, without: &RunDigest) -> Summary 
         ratchet: is_ratchet(case, with, without),
         margins: CriteriaMargins::of(with),
         margins_no_osc: CriteriaMargins::of(without),
-        warnings: warnings(case, with, without),
+        warnings: parts.iter().map(|w| w.message.clone()).collect(),
+        warning_parts: parts,
     }
 }
 
@@ -232,31 +296,32 @@ pub fn is_ratchet(case: &Case, with: &RunDigest, without: &RunDigest) -> bool {
 }
 
 /// Plain-words warnings for an engineer.
-pub fn warnings(case: &Case, with: &RunDigest, without: &RunDigest) -> Vec<String> {
+pub fn warnings(case: &Case, with: &RunDigest, without: &RunDigest) -> Vec<Warning> {
     let mut w = Vec::new();
-    let wob_kn = case.operation.wob.force_n(0.0) / 1e3;
+    let wob_n = case.operation.wob.force_n(0.0);
+    let force = Quantity::force_n;
     if with.static_hook_load_n < 0.0 {
-        w.push(format!(
-            "The string cannot slide at {wob_kn:.0} kN WOB without oscillators: the static hook load would be {:.0} kN (negative), beyond the sliding limit.",
-            with.static_hook_load_n / 1e3
+        w.push(Warning::new(
+            "The string cannot slide at {0} WOB without oscillators: the static hook load would be {1} (negative), beyond the sliding limit.",
+            vec![force(wob_n, 0), force(with.static_hook_load_n, 0)],
         ));
     }
     if without.min_hook_load_n < 0.0 {
-        w.push(format!(
-            "Without oscillators the hook load goes negative (down to {:.0} kN): the hook would have to push the string.",
-            without.min_hook_load_n / 1e3
+        w.push(Warning::new(
+            "Without oscillators the hook load goes negative (down to {0}): the hook would have to push the string.",
+            vec![force(without.min_hook_load_n, 0)],
         ));
     }
     if with.min_hook_load_n < 0.0 && !case.oscillators.is_empty() {
-        w.push(format!(
-            "With oscillators the hook load still dips below zero (to {:.0} kN).",
-            with.min_hook_load_n / 1e3
+        w.push(Warning::new(
+            "With oscillators the hook load still dips below zero (to {0}).",
+            vec![force(with.min_hook_load_n, 0)],
         ));
     }
     if let Some((md, f)) = with.build_compression {
-        w.push(format!(
-            "The string is in compression in the curved hole (up to {:.0} kN at {md:.0} m MD): the push presses it into the low side and adds contact force.",
-            -f / 1e3
+        w.push(Warning::new(
+            "The string is in compression in the curved hole (up to {0} at {1} MD): the push presses it into the low side and adds contact force.",
+            vec![force(-f, 0), Quantity::md_m(md)],
         ));
     }
     for (label, d) in [("with", with), ("without", without)] {
@@ -264,15 +329,14 @@ pub fn warnings(case: &Case, with: &RunDigest, without: &RunDigest) -> Vec<Strin
             continue;
         }
         if !d.settled {
-            w.push(format!(
-                "The run {label} oscillators has not settled by {:.0} s: its mean hook load changed by {:.1} kN between the two halves of the analysis window, or the bit did not keep the hook's pace. Its means are not yet the steady sliding values: simulate longer (numerics.duration_s) or let the run go on until it settles (numerics.settle).",
-                d.duration_s,
-                d.hook_load_drift_n / 1e3
+            w.push(Warning::new(
+                format!("The run {label} oscillators has not settled by {{0}}: its mean hook load changed by {{1}} between the two halves of the analysis window, or the bit did not keep the hook's pace. Its means are not yet the steady sliding values: simulate longer (numerics.duration_s) or let the run go on until it settles (numerics.settle)."),
+                vec![Quantity::time_s(d.duration_s), force(d.hook_load_drift_n, 1)],
             ));
         }
     }
     if is_ratchet(case, with, without) {
-        w.push("Net friction pushes the string down (the friction reduction is above 100 % or the average friction coefficient is negative): the tools ratchet the string along the hole like a Coulomb ratchet, so the friction reduction is not a reduction and the hook load gains more than friction can explain. The model allows this; treat the figure as a sign that the pulses are too strong for the string, not as a result.".into());
+        w.push(Warning::new("Net friction pushes the string down (the friction reduction is above 100 % or the average friction coefficient is negative): the tools ratchet the string along the hole like a Coulomb ratchet, so the friction reduction is not a reduction and the hook load gains more than friction can explain. The model allows this; treat the figure as a sign that the pulses are too strong for the string, not as a result.", vec![]));
     }
     // The sliding-limit criteria at this TD, so that the calculator and the limit study agree.
     let defaults = limit::LimitSettings::default();
@@ -288,28 +352,33 @@ pub fn warnings(case: &Case, with: &RunDigest, without: &RunDigest) -> Vec<Strin
                 continue;
             }
             if let Some(x) = m[c as usize].filter(|x| x.margin < 0.0) {
-                let at = if x.md_m > 0.0 {
-                    format!(" at {:.0} m MD", x.md_m)
-                } else {
-                    String::new()
-                };
-                w.push(format!(
-                    "This TD is past the sliding limit {label} oscillators: {}{at}.",
+                let words = format!(
+                    "This TD is past the sliding limit {label} oscillators: {}",
                     c.words()
-                ));
+                );
+                w.push(if x.md_m > 0.0 {
+                    Warning::new(
+                        format!("{words} at {{0}} MD."),
+                        vec![Quantity::md_m(x.md_m)],
+                    )
+                } else {
+                    Warning::new(format!("{words}."), vec![])
+                });
             }
         }
         if let Some(x) = m[limit::Criterion::VerticalBuckling as usize].filter(|x| x.margin < 0.0) {
-            w.push(format!(
-                "{} oscillators the pipe in the near-vertical hole is helically buckled at {:.0} m MD ({:.0} kN past the helical load). It does not stop sliding (the helix adds little wall contact there), but it wears the pipe: heavier pipe above the kick-off point or less WOB avoids it.",
-                if label == "with" { "With" } else { "Without" },
-                x.md_m,
-                -x.margin / 1e3
+            w.push(Warning::new(
+                format!("{} oscillators the pipe in the near-vertical hole is helically buckled at {{0}} MD ({{1}} past the helical load). It does not stop sliding (the helix adds little wall contact there), but it wears the pipe: heavier pipe above the kick-off point or less WOB avoids it.",
+                    if label == "with" { "With" } else { "Without" }),
+                vec![Quantity::md_m(x.md_m), force(-x.margin, 0)],
             ));
         }
     }
     if case.oscillators.is_empty() {
-        w.push("This case has no oscillators: both runs are the same.".into());
+        w.push(Warning::new(
+            "This case has no oscillators: both runs are the same.",
+            vec![],
+        ));
     }
     w
 }
