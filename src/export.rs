@@ -67,6 +67,65 @@ pub fn time_series_csv(with: &RunOutput, without: &RunOutput) -> String {
     columns(&header, &cols)
 }
 
+/// The space-time map of a run and its twin (`dynamics::space_time`): one row per time sample,
+/// one column per MD bin and run, named by the bin's middle MD (`with_osc_at_<md>m`), holding
+/// `what` of the cells: the state (0 stuck, 1 sliding down, −1 sliding up) or the mean
+/// velocity in m/s.
+pub fn space_time_csv(with: &RunOutput, without: &RunOutput, what: SpaceTimeField) -> String {
+    let mut header = vec!["time_s".to_string()];
+    for (run, tag) in [with, without].into_iter().zip(TAGS) {
+        for md in &run.space_time.md_m {
+            header.push(format!("{tag}_at_{md:.1}m"));
+        }
+    }
+    let names: Vec<String> = header.iter().map(|h| quoted(h)).collect();
+    let mut s = names.join(",");
+    s.push('\n');
+    let rows = with
+        .space_time
+        .time_s
+        .len()
+        .max(without.space_time.time_s.len());
+    for r in 0..rows {
+        let time = with
+            .space_time
+            .time_s
+            .get(r)
+            .or(without.space_time.time_s.get(r));
+        if let Some(t) = time {
+            let _ = write!(s, "{t}");
+        }
+        for run in [with, without] {
+            let m = &run.space_time;
+            let bins = m.md_m.len();
+            for b in 0..bins {
+                s.push(',');
+                match what {
+                    SpaceTimeField::State => {
+                        if let Some(x) = m.state.get(r * bins + b) {
+                            let _ = write!(s, "{x}");
+                        }
+                    }
+                    SpaceTimeField::Velocity => {
+                        if let Some(x) = m.velocity_m_s.get(r * bins + b) {
+                            let _ = write!(s, "{x}");
+                        }
+                    }
+                }
+            }
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// Which of a space-time map's two fields a CSV holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SpaceTimeField {
+    State,
+    Velocity,
+}
+
 /// Results along the string of a run and its twin: window means and extremes, the static
 /// state, and every snapshot, against MD.
 pub fn along_string_csv(with: &RunOutput, without: &RunOutput) -> String {

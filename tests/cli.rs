@@ -42,6 +42,11 @@ fn preset_then_run_from_stdin_prints_the_summary() {
         series.lines().next().unwrap_or("")
     );
     assert!(series.lines().count() > 1000);
+    let map = std::fs::read_to_string(dir.join("space_time.csv")).unwrap();
+    let header = map.lines().next().unwrap();
+    assert!(header.starts_with("time_s,with_osc_at_"), "{header}");
+    assert!(header.contains(",no_osc_at_"), "{header}");
+    assert!(dir.join("space_time_velocity.csv").exists());
     let along = std::fs::read_to_string(dir.join("along_string.csv")).unwrap();
     assert!(along
         .lines()

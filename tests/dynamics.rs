@@ -318,3 +318,39 @@ fn at_the_verge_of_sliding_velocity_weakening_friction_lets_go() {
     let swing = out.digest.max_hook_load_n - out.digest.min_hook_load_n;
     assert!(swing > 1.0, "hook load swing {swing} N");
 }
+
+/// The space-time map shows what the paper is about: without the tools most of the string is
+/// stuck (static friction holds it between slips), with them most of it slides, up and down
+/// in turn. On the paper case, the second half of the run: 72 % of the cells stuck without
+/// tools and 31 % with them (the vertical top sixth, without wall contact, counts as sliding
+/// whenever it moves); the bounds leave room for grid and timing changes.
+#[test]
+fn the_space_time_map_shows_the_tools_unsticking_the_string() {
+    use slidelab::dynamics::space_time::{MAX_BINS, MAX_SAMPLES, SLIDING_DOWN, SLIDING_UP, STUCK};
+    let pair = run_pair(&paper_case()).unwrap();
+    let stuck_share = |out: &slidelab::dynamics::RunOutput| {
+        let m = &out.space_time;
+        let bins = m.md_m.len();
+        assert_eq!(bins, MAX_BINS.min(out.md_m.len()));
+        assert!(m.time_s.len() <= MAX_SAMPLES && m.time_s.len() > 100);
+        assert_eq!(m.state.len(), bins * m.time_s.len());
+        assert!(m
+            .state
+            .iter()
+            .all(|s| [STUCK, SLIDING_DOWN, SLIDING_UP].contains(s)));
+        let late: Vec<i8> = (0..m.time_s.len())
+            .filter(|&k| m.time_s[k] >= 15.0)
+            .flat_map(|k| m.state[k * bins..(k + 1) * bins].to_vec())
+            .collect();
+        let up = late.iter().filter(|s| **s == SLIDING_UP).count() as f64 / late.len() as f64;
+        let stuck = late.iter().filter(|s| **s == STUCK).count() as f64 / late.len() as f64;
+        (stuck, up)
+    };
+    let (stuck_with, up_with) = stuck_share(&pair.with);
+    let (stuck_without, up_without) = stuck_share(&pair.without);
+    eprintln!("stuck share {stuck_with:.3} with tools, {stuck_without:.3} without; sliding up {up_with:.3} / {up_without:.3}");
+    assert!(stuck_without > 0.6, "{stuck_without}");
+    assert!(stuck_with < 0.45, "{stuck_with}");
+    // The tools make the string slide both ways; without them it hardly ever moves up.
+    assert!(up_with > 0.2 && up_without < 0.05, "{up_with} {up_without}");
+}

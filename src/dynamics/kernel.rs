@@ -61,6 +61,12 @@ impl Simulation {
             a.velocity_before.clear();
             a.velocity_before.extend_from_slice(&self.velocity_m_s);
         }
+        let space_time_step = recording && self.recorder.is_series_step(self.step);
+        if space_time_step && self.space_time.wants_next() {
+            self.velocity_before_m_s.clear();
+            self.velocity_before_m_s
+                .extend_from_slice(&self.velocity_m_s);
+        }
 
         // Interior nodes, then the bit: Iwan friction (Eq. 7) and the velocity/position update,
         // from u^j into the second displacement buffer (so every node reads u^j of its
@@ -91,6 +97,9 @@ impl Simulation {
                 wob,
             );
         }
+        if space_time_step {
+            self.offer_space_time::<L>(law, t, wob);
+        }
         if ACCUMULATE {
             self.recorder.window.steps += 1;
             let w = &mut self.recorder.window;
@@ -106,6 +115,23 @@ impl Simulation {
             self.recorder.final_state(&self.displacement_m);
             self.settle_or_extend();
         }
+    }
+
+    /// Offer the step to the space-time map: each node stuck or sliding by its friction
+    /// element against the limit μ(v)·N this step used (v before the step, N from u^j).
+    fn offer_space_time<L: TransitionLaw>(&mut self, law: L, t: f64, wob: f64) {
+        let m = &self.model;
+        let (seg, f, v_before) = (
+            &self.segment_force_n,
+            &self.friction_n,
+            &self.velocity_before_m_s,
+        );
+        self.space_time.offer(t, &self.velocity_m_s, |i| {
+            let tn = super::recorder::node_force(seg, i, wob);
+            let normal = m.normal_force_n(i, tn);
+            let limit = law.mu(m.mu_static[i], m.mu_dynamic[i], v_before[i].abs()) * normal;
+            super::space_time::node_state(f[i], limit, v_before[i])
+        });
     }
 
     /// The hook node (Eq. 12) at time `t`: node 0 follows the hook, its friction element is

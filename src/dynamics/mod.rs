@@ -16,8 +16,10 @@ pub mod friction;
 mod kernel;
 mod recorder;
 mod setup;
+pub mod space_time;
 
 pub use audit::EnergyAudit;
+pub use space_time::SpaceTime;
 
 use setup::spring_normal_n;
 
@@ -88,6 +90,10 @@ pub struct Simulation {
     /// The widest vectors of the CPU: the sweep is compiled for each (same results).
     simd: VectorPath,
     recorder: Recorder,
+    space_time: space_time::SpaceTimeRecorder,
+    /// The velocities before the step, kept on the space-time map's sample steps (its states
+    /// judge each friction element with the velocity the step used).
+    velocity_before_m_s: Vec<f64>,
     audit: Option<Box<EnergyAudit>>,
     initial: StaticState,
     diverged_at_s: Option<f64>,
@@ -215,6 +221,11 @@ impl Simulation {
             helix,
             simd: VectorPath::detect(),
             recorder,
+            space_time: space_time::SpaceTimeRecorder::new(
+                &model.md_m,
+                choice.n_steps / record_every + 1,
+            ),
+            velocity_before_m_s: Vec::new(),
             audit: None,
             diverged_at_s: None,
             initial,
@@ -305,6 +316,7 @@ impl Simulation {
             return Err(e);
         }
         let (settled, hook_advance_m) = self.settled();
+        let space_time = self.space_time.finish();
         let mut out = self.recorder.finish(
             &self.model,
             &self.initial,
@@ -319,6 +331,7 @@ impl Simulation {
         let margin = |axial: &[f64], pick: &dyn Fn(usize) -> bool| {
             recorder::buckling_margin(&m.helical_n, axial, &m.md_m, pick)
         };
+        out.space_time = space_time;
         let d = &mut out.digest;
         d.lockup = margin(&out.axial_force_mean_n, &inclined);
         d.lockup_envelope = margin(&out.axial_force_min_n, &inclined);

@@ -212,6 +212,8 @@ pub struct RunOutput {
     pub axial_force_cycle_amplitude_n: Vec<f64>,
     pub static_axial_force_n: Vec<f64>,
     pub static_contact_n_per_m: Vec<f64>,
+    /// Where the string sticks: each MD bin's state and velocity over time.
+    pub space_time: super::SpaceTime,
 }
 
 pub struct Recorder {
@@ -444,6 +446,11 @@ impl Recorder {
     }
 
     #[inline]
+    /// Whether step `step` adds to the time series (every `record_every` steps).
+    pub fn is_series_step(&self, step: u64) -> bool {
+        step.is_multiple_of(self.record_every)
+    }
+
     pub fn wants(&self, step: u64) -> bool {
         step.is_multiple_of(self.record_every)
             || self.snapshot_steps.get(self.next_snapshot) == Some(&step)
@@ -743,6 +750,7 @@ impl Recorder {
                 .zip(&model.tributary_m)
                 .map(|(nf, l)| nf / l)
                 .collect(),
+            space_time: Default::default(),
         }
     }
 }

@@ -174,6 +174,17 @@ impl Run {
             snaps.push(&so);
         }
         set(&o, "snapshots", &snaps)?;
+        let st = &out.space_time;
+        let map = Object::new();
+        set(&map, "md_m", &arr(&st.md_m))?;
+        set(&map, "time_s", &arr(&st.time_s))?;
+        set(
+            &map,
+            "state",
+            &js_sys::Int8Array::from(&st.state[..]).into(),
+        )?;
+        set(&map, "velocity_m_s", &arr(&st.velocity_m_s))?;
+        set(&o, "space_time", &map)?;
         Ok(o.into())
     }
 }
@@ -260,6 +271,19 @@ fn run_output_from_js(result: &JsValue) -> Result<RunOutput, JsValue> {
             })
         })
         .collect::<Result<_, JsValue>>()?;
+    let space_time = {
+        let map = Reflect::get(result, &"space_time".into())?;
+        if map.is_undefined() {
+            Default::default()
+        } else {
+            crate::dynamics::SpaceTime {
+                md_m: f64_field(&map, "md_m")?,
+                time_s: f64_field(&map, "time_s")?,
+                state: js_sys::Int8Array::new(&Reflect::get(&map, &"state".into())?).to_vec(),
+                velocity_m_s: f64_field(&map, "velocity_m_s")?,
+            }
+        }
+    };
     Ok(RunOutput {
         digest: RunDigest::default(),
         time_s: f64_field(result, "time_s")?,
@@ -277,6 +301,7 @@ fn run_output_from_js(result: &JsValue) -> Result<RunOutput, JsValue> {
         axial_force_cycle_amplitude_n: f64_field(result, "axial_force_cycle_amplitude_n")?,
         static_axial_force_n: f64_field(result, "static_axial_force_n")?,
         static_contact_n_per_m: f64_field(result, "static_contact_n_per_m")?,
+        space_time,
     })
 }
 
@@ -286,6 +311,23 @@ fn run_output_from_js(result: &JsValue) -> Result<RunOutput, JsValue> {
 pub fn time_series_csv(with: JsValue, without: JsValue) -> Result<String, JsValue> {
     let (a, b) = (run_output_from_js(&with)?, run_output_from_js(&without)?);
     Ok(crate::export::time_series_csv(&a, &b))
+}
+
+/// The space-time maps of a run and its twin as CSV text (`export::space_time_csv`): `what`
+/// is "state" (0 stuck, 1 sliding down, −1 sliding up) or "velocity" (m/s).
+#[wasm_bindgen(js_name = spaceTimeCsv)]
+pub fn space_time_csv(with: JsValue, without: JsValue, what: &str) -> Result<String, JsValue> {
+    let field = match what {
+        "state" => crate::export::SpaceTimeField::State,
+        "velocity" => crate::export::SpaceTimeField::Velocity,
+        _ => {
+            return Err(throw(Error::internal(format!(
+                "spaceTimeCsv: \"{what}\" is neither \"state\" nor \"velocity\""
+            ))))
+        }
+    };
+    let (a, b) = (run_output_from_js(&with)?, run_output_from_js(&without)?);
+    Ok(crate::export::space_time_csv(&a, &b, field))
 }
 
 /// The results along the string of a run and its twin as CSV text

@@ -14,6 +14,14 @@ pub fn write_csv_dir(dir: &Path, pair: &PairOutput) -> std::io::Result<()> {
         export::along_string_csv(&pair.with, &pair.without),
     )?;
     std::fs::write(
+        dir.join("space_time.csv"),
+        export::space_time_csv(&pair.with, &pair.without, export::SpaceTimeField::State),
+    )?;
+    std::fs::write(
+        dir.join("space_time_velocity.csv"),
+        export::space_time_csv(&pair.with, &pair.without, export::SpaceTimeField::Velocity),
+    )?;
+    std::fs::write(
         dir.join("summary.json"),
         serde_json::to_string_pretty(&pair.summary).unwrap_or_default(),
     )
