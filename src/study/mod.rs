@@ -74,6 +74,7 @@ pub struct Summary {
 
 /// A warning as words with `{0}`, `{1}`, … where its quantities go, and the quantities in SI.
 /// `message` is the warning with the quantities written in SI, as `Summary::warnings` has it.
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
 pub struct Warning {
     pub template: String,
@@ -82,6 +83,7 @@ pub struct Warning {
 }
 
 /// A number in a warning: its SI value and unit, and how the SI message writes it.
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
 pub struct Quantity {
     pub value: f64,

@@ -66,6 +66,14 @@ export interface RunResult {
     static_contact_n_per_m: Float64Array;
     probes: RunProbe[];
     snapshots: RunSnapshot[];
+    /** Where the string sticks: `state[i * md_m.length + j]` at time i and MD bin j is 0 stuck,
+     * 1 sliding down, -1 sliding up; `velocity_m_s` the bin's mean velocity alike. */
+    space_time: {
+        md_m: Float64Array;
+        time_s: Float64Array;
+        state: Int8Array;
+        velocity_m_s: Float64Array;
+    };
 }
 "#;
 

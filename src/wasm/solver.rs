@@ -341,7 +341,11 @@ pub fn time_series_csv(
 /// The space-time maps of a run and its twin as CSV text (`export::space_time_csv`): `what`
 /// is "state" (0 stuck, 1 sliding down, −1 sliding up) or "velocity" (m/s).
 #[wasm_bindgen(js_name = spaceTimeCsv)]
-pub fn space_time_csv(with: JsValue, without: JsValue, what: &str) -> Result<String, JsValue> {
+pub fn space_time_csv(
+    #[wasm_bindgen(unchecked_param_type = "RunResult")] with: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "RunResult")] without: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "\"state\" | \"velocity\"")] what: &str,
+) -> Result<String, JsValue> {
     let field = match what {
         "state" => crate::export::SpaceTimeField::State,
         "velocity" => crate::export::SpaceTimeField::Velocity,
