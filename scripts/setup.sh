@@ -10,6 +10,7 @@
 #                                              rust-web-src lld-22
 #   3. wasm-bindgen-cli, exactly the version pinned in Cargo.toml  - `cargo install`
 #   4. rustfmt and clippy (for npm test)     - `rustup component add`
+#      and wasm-pack (builds the npm package) - `cargo install`
 #   5. the Node packages of package.json     - `npm install` (playwright-core, Biome)
 #   6. a Chromium for the browser tests       - $SLIDELAB_CHROME, /usr/bin/chromium, or apt-get
 #   7. a Firefox for the Firefox smoke set    - $SLIDELAB_FIREFOX, /usr/bin/firefox-esr, or apt-get
@@ -159,6 +160,15 @@ for tool in fmt clippy; do
         fail "cargo $tool is missing and there is no rustup to install it: install Rust's $tool for your cargo."
     fi
 done
+
+# ---------------------------------------------------------------- 4b. wasm-pack
+# The npm package of the solver (npm run package, and its test in npm test) is built with it.
+if command -v wasm-pack >/dev/null 2>&1 || [ -x "$HOME/.cargo/bin/wasm-pack" ]; then
+    say "wasm-pack: present"
+else
+    say "installing wasm-pack with cargo install (builds the solver's npm package; takes about 4 minutes)"
+    cargo install wasm-pack || fail "cargo install wasm-pack failed (see the messages above)."
+fi
 
 # ---------------------------------------------------------------- 5. Node packages
 command -v node >/dev/null 2>&1 || fail "Node.js is not installed (version 18 or later is needed)."
