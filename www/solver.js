@@ -183,6 +183,10 @@ export class Plot {
     this.markers = [];
     this.yReversed = false;
     this.equalAspect = false;
+    /** The x axis counts things (tools): whole-number ticks. */
+    this.xInteger = false;
+    /** @type {[number, number] | null} show only this x range (a zoom) */
+    this.xWindow = null;
   }
 
   addSeries(name, x, y, color, dashed = false) {
@@ -200,6 +204,10 @@ export class Plot {
   setEqualAspect(on) {
     this.equalAspect = !!on;
   }
+
+  setXInteger(on) {
+    this.xInteger = !!on;
+  }
 }
 
 const f64 = (a) => (a instanceof Float64Array ? a : Float64Array.from(a));
@@ -212,6 +220,8 @@ function withLineChart(plot, use) {
     for (const m of plot.markers) chart.addMarker(m.x, m.label);
     if (plot.yReversed) chart.setYReversed(true);
     if (plot.equalAspect) chart.setEqualAspect(true);
+    if (plot.xInteger) chart.setXInteger(true);
+    if (plot.xWindow) chart.setXWindow(plot.xWindow[0], plot.xWindow[1]);
     return use(chart);
   } finally {
     chart.free();
@@ -253,6 +263,7 @@ export function drawHeatMap(canvas, m) {
   call(() => {
     const map = new wasm.HeatMap(m.title, m.xName, m.yName, m.zName, f64(m.xs), f64(m.ys), f64(m.z));
     try {
+      if (m.xInteger || m.yInteger) map.setIntegerAxes(!!m.xInteger, !!m.yInteger);
       map.draw(canvas).free();
     } finally {
       map.free();

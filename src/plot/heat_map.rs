@@ -3,7 +3,10 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{finite_range, svg_document, tick, ChartView, DrawError};
+use super::{
+    draw_title, finite_range, fit_title, integer_ticks, measure, svg_document, text_width, tick,
+    ChartView, DrawError,
+};
 
 /// A two-parameter sweep drawn as coloured cells with a colour bar.
 #[derive(Clone, Debug, Default)]
@@ -16,6 +19,11 @@ pub struct HeatMap {
     pub ys: Vec<f64>,
     /// Row-major: z[iy * xs.len() + ix].
     pub z: Vec<f64>,
+    /// Device pixels per CSS pixel (0 means 1).
+    pub scale: f64,
+    /// The axes count things (tools): ticks at whole numbers only.
+    pub x_integer: bool,
+    pub y_integer: bool,
 }
 
 /// Cell edges around sorted centres: midpoints between neighbours, half a gap beyond the ends.
@@ -68,29 +76,92 @@ impl HeatMap {
         let err =
             |e: DrawingAreaErrorKind<DB::ErrorType>| DrawError(format!("drawing failed: {e:?}"));
         root.fill(&WHITE).map_err(err)?;
-        let (w, _) = root.dim_in_pixel();
-        let (main, bar) = root.split_horizontally(w.saturating_sub(90).max(10));
+        let s = if self.scale.is_finite() && self.scale > 0.0 {
+            self.scale
+        } else {
+            1.0
+        };
+        let px = |v: f64| v.round() as i32;
+        let (w, h) = root.dim_in_pixel();
+        let margin = 10.0 * s;
+        let (title_size, lines) = fit_title(
+            &self.title,
+            w as f64 - 2.0 * margin,
+            17.0 * s,
+            11.0 * s,
+            &|t, size| measure(root, t, size),
+        );
+        draw_title(root, &lines, title_size, margin).map_err(err)?;
+        let title_h = lines.len() as f64 * title_size * 1.2 + 6.0 * s;
+        let body = root.margin(px(margin + title_h), 0, 0, 0);
+        let bar_w = 96.0 * s;
+        let (main, bar) = body.split_horizontally(px((w as f64 - bar_w).max(10.0)));
         let xe = edges(&self.xs);
         let ye = edges(&self.ys);
         let (x0, x1) = (xe[0], xe[xe.len() - 1]);
         let (y0, y1) = (ye[0], ye[ye.len() - 1]);
         let (zmin, zmax) = finite_range(self.z.iter()).unwrap_or((0.0, 1.0));
         let span = if zmax > zmin { zmax - zmin } else { 1.0 };
+        let tick_font = 12.0 * s;
+        let widest = |a: f64, b: f64| {
+            [a, b, 0.5 * (a + b)]
+                .iter()
+                .map(|v| text_width(&tick(*v), tick_font))
+                .fold(0.0, f64::max)
+        };
+        let x_tick_w = widest(x0, x1);
+        let y_area = (widest(y0, y1) + 12.0 * s + 13.0 * s * 1.6).max(40.0 * s);
+        let x_area = tick_font * 1.7 + 13.0 * s * 1.6 + 4.0 * s;
+        let plot_w = w as f64 - bar_w - margin - y_area - 0.5 * x_tick_w;
+        let plot_h = h as f64 - margin - title_h - x_area - margin;
+        let shrink = |text: &str, avail: f64| {
+            let mut size = 13.0 * s;
+            while size > 8.0 * s && measure(root, text, size) > avail {
+                size -= 0.5 * s;
+            }
+            size
+        };
+        let desc_size = shrink(&self.x_label, plot_w).min(shrink(&self.y_label, plot_h));
+        let x_n = ((plot_w / (x_tick_w + 18.0 * s)).floor() as usize).clamp(2, 10);
+        let y_n = ((plot_h / (tick_font * 2.6)).floor() as usize).clamp(2, 10);
         let mut chart = ChartBuilder::on(&main)
-            .caption(&self.title, ("sans-serif", 17))
-            .margin(10)
-            .x_label_area_size(40)
-            .y_label_area_size(72)
+            .margin_left(px(margin))
+            .margin_right(px((0.5 * x_tick_w + 4.0 * s).max(margin)))
+            .margin_bottom(px(margin))
+            .x_label_area_size(px(x_area))
+            .y_label_area_size(px(y_area))
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(err)?;
+        let xt = integer_ticks((x0, x1), x_n);
+        let yt = integer_ticks((y0, y1), y_n);
+        let fmt_on = |ints: &[f64], on: bool, v: f64| {
+            if !on || ints.iter().any(|t| (t - v).abs() < 1e-6) {
+                tick(v)
+            } else {
+                String::new()
+            }
+        };
+        let x_fmt = |v: &f64| fmt_on(&xt, self.x_integer, *v);
+        let y_fmt = |v: &f64| fmt_on(&yt, self.y_integer, *v);
+        let count = |on: bool, a: f64, b: f64, n: usize| {
+            if on {
+                ((b - a).ceil() as usize + 1).min(40)
+            } else {
+                n
+            }
+        };
         chart
             .configure_mesh()
             .disable_mesh()
             .x_desc(&self.x_label)
             .y_desc(&self.y_label)
-            .label_style(("sans-serif", 12))
-            .x_label_formatter(&|v| tick(*v))
-            .y_label_formatter(&|v| tick(*v))
+            .x_labels(count(self.x_integer, x0, x1, x_n))
+            .y_labels(count(self.y_integer, y0, y1, y_n))
+            .label_style(("sans-serif", tick_font))
+            .axis_desc_style(("sans-serif", desc_size))
+            .set_all_tick_mark_size(px(4.0 * s))
+            .x_label_formatter(&x_fmt)
+            .y_label_formatter(&y_fmt)
             .draw()
             .map_err(err)?;
         let nx = self.xs.len();
@@ -112,20 +183,22 @@ impl HeatMap {
                     .map_err(err)?;
             }
         }
-        let (px, py) = chart.plotting_area().get_pixel_range();
+        let (pxr, pyr) = chart.plotting_area().get_pixel_range();
         // Colour bar.
         let mut cb = ChartBuilder::on(&bar)
-            .margin_top(40)
-            .margin_bottom(50)
-            .margin_right(8)
-            .y_label_area_size(52)
+            .margin_top(px(8.0 * s))
+            .margin_bottom(px(margin + x_area))
+            .margin_right(px(8.0 * s))
+            .y_label_area_size(px(60.0 * s))
             .build_cartesian_2d(0.0..1.0, zmin..(zmin + span))
             .map_err(err)?;
         cb.configure_mesh()
             .disable_mesh()
             .disable_x_axis()
             .y_desc(&self.z_label)
-            .label_style(("sans-serif", 11))
+            .label_style(("sans-serif", 11.0 * s))
+            .axis_desc_style(("sans-serif", 12.0 * s))
+            .y_labels(((plot_h / (11.0 * s * 2.6)).floor() as usize).clamp(2, 8))
             .y_label_formatter(&|v| tick(*v))
             .draw()
             .map_err(err)?;
@@ -140,7 +213,7 @@ impl HeatMap {
             .map_err(err)?;
         }
         root.present().map_err(err)?;
-        Ok(ChartView::new((px, py), (x0, x1), (y0, y1), false))
+        Ok(ChartView::new((pxr, pyr), (x0, x1), (y0, y1), false))
     }
 
     pub fn to_svg(&self, width: u32, height: u32) -> Result<String, DrawError> {

@@ -9,10 +9,12 @@
 //! decimation, ranges, ticks, SVG output); `line_chart.rs` and `heat_map.rs` draw.
 
 mod heat_map;
+#[cfg(test)]
+mod layout_tests;
 mod line_chart;
 
 pub use heat_map::HeatMap;
-pub use line_chart::{LineChart, Marker, Series};
+pub use line_chart::{LegendPlace, LineChart, Marker, Series};
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -193,6 +195,179 @@ pub(crate) fn svg_document(
     Ok(out)
 }
 
+/// A conservative width of a line of sans-serif text (a little wider than the average glyph),
+/// so that layouts measured with it leave room on any backend.
+pub(crate) fn text_width(text: &str, size: f64) -> f64 {
+    0.56 * size * text.chars().count() as f64
+}
+
+/// The width of a line of text: the backend's measurement (the browser's, on a canvas) or the
+/// conservative estimate, whichever is wider.
+pub(crate) fn measure<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    text: &str,
+    size: f64,
+) -> f64 {
+    let font = TextStyle::from(("sans-serif", size).into_font());
+    let backend = root
+        .estimate_text_size(text, &font)
+        .map(|(w, _)| w as f64)
+        .unwrap_or(0.0);
+    backend.max(text_width(text, size))
+}
+
+/// A title that fits a width: the largest size from `max` down to `min` that fits on one line,
+/// else two (or more) lines broken at spaces at the size that fits; never cut.
+pub(crate) fn fit_title(
+    title: &str,
+    avail: f64,
+    max: f64,
+    min: f64,
+    width: &dyn Fn(&str, f64) -> f64,
+) -> (f64, Vec<String>) {
+    if title.trim().is_empty() {
+        return (max, Vec::new());
+    }
+    let mut size = max;
+    while size > min {
+        if width(title, size) <= avail {
+            return (size, vec![title.to_string()]);
+        }
+        size -= 0.5 * (max / 17.0).max(0.1);
+    }
+    // Wrap at spaces at the smallest size; shrink further if one word is still too wide.
+    let mut size = min;
+    loop {
+        let mut lines: Vec<String> = Vec::new();
+        for word in title.split_whitespace() {
+            match lines.last_mut() {
+                Some(line) if width(&format!("{line} {word}"), size) <= avail => {
+                    line.push(' ');
+                    line.push_str(word);
+                }
+                _ => lines.push(word.to_string()),
+            }
+        }
+        if lines.iter().all(|l| width(l, size) <= avail) || size <= 4.0 {
+            return (size, lines);
+        }
+        size *= 0.9;
+    }
+}
+
+/// Draw title lines centred at the top of an area, from pixel row `top`.
+pub(crate) fn draw_title<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    lines: &[String],
+    size: f64,
+    top: f64,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    use plotters::style::text_anchor::{HPos, Pos, VPos};
+    let (w, _) = root.dim_in_pixel();
+    for (k, line) in lines.iter().enumerate() {
+        root.draw(&Text::new(
+            line.clone(),
+            ((w / 2) as i32, (top + k as f64 * size * 1.2).round() as i32),
+            ("sans-serif", size)
+                .into_font()
+                .color(&BLACK)
+                .pos(Pos::new(HPos::Center, VPos::Top)),
+        ))?;
+    }
+    Ok(())
+}
+
+/// Tick positions for a count axis: whole numbers only, at a step of 1, 2, 5, 10… so that at
+/// most `max_labels` fit.
+pub(crate) fn integer_ticks((lo, hi): (f64, f64), max_labels: usize) -> Vec<f64> {
+    let (a, b) = (lo.ceil(), hi.floor());
+    if !(a.is_finite() && b.is_finite()) || b < a {
+        return Vec::new();
+    }
+    let span = b - a;
+    let mut step = 1.0;
+    'outer: loop {
+        for m in [1.0, 2.0, 5.0] {
+            if span / (m * step) + 1.0 <= max_labels.max(1) as f64 {
+                step *= m;
+                break 'outer;
+            }
+        }
+        step *= 10.0;
+    }
+    let first = (a / step).ceil() * step;
+    let mut out = Vec::new();
+    let mut v = first;
+    while v <= b + 1e-9 {
+        out.push(v);
+        v += step;
+    }
+    out
+}
+
+/// Does the segment p–q cross the rectangle [x0, x1] × [y0, y1] (pixels)? Liang–Barsky.
+pub(crate) fn segment_hits_rect(p: (f64, f64), q: (f64, f64), r: (f64, f64, f64, f64)) -> bool {
+    let (x0, y0, x1, y1) = r;
+    let (dx, dy) = (q.0 - p.0, q.1 - p.1);
+    let mut t0: f64 = 0.0;
+    let mut t1: f64 = 1.0;
+    for (pk, qk) in [
+        (-dx, p.0 - x0),
+        (dx, x1 - p.0),
+        (-dy, p.1 - y0),
+        (dy, y1 - p.1),
+    ] {
+        if pk == 0.0 {
+            if qk < 0.0 {
+                return false;
+            }
+        } else {
+            let t = qk / pk;
+            if pk < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// The part of a series inside an x window, cut at the window's edges by linear interpolation
+/// (x non-decreasing); series with x out of order keep the points inside the window.
+pub(crate) fn window(x: &[f64], y: &[f64], (a, b): (f64, f64)) -> (Vec<f64>, Vec<f64>) {
+    let n = x.len().min(y.len());
+    if !x[..n].windows(2).all(|w| w[0] <= w[1]) {
+        return x[..n]
+            .iter()
+            .zip(&y[..n])
+            .filter(|(v, _)| (a..=b).contains(*v))
+            .map(|(v, w)| (*v, *w))
+            .unzip();
+    }
+    let lo = x[..n].partition_point(|v| *v < a);
+    let hi = x[..n].partition_point(|v| *v <= b);
+    let lerp = |i: usize, at: f64| {
+        let t = (at - x[i - 1]) / (x[i] - x[i - 1]);
+        y[i - 1] + t * (y[i] - y[i - 1])
+    };
+    let (mut ox, mut oy) = (Vec::new(), Vec::new());
+    if lo > 0 && lo < n && x[lo] > a {
+        ox.push(a);
+        oy.push(lerp(lo, a));
+    }
+    ox.extend_from_slice(&x[lo..hi]);
+    oy.extend_from_slice(&y[lo..hi]);
+    if hi > 0 && hi < n && x[hi - 1] < b {
+        ox.push(b);
+        oy.push(lerp(hi, b));
+    }
+    (ox, oy)
+}
+
 /// Compact tick labels: 1.2e5 reads worse than 120000 on a hook-load axis, so keep plain
 /// numbers up to a million and trim trailing zeros.
 pub(crate) fn tick(v: f64) -> String {
@@ -273,6 +448,7 @@ mod tests {
             xs: vec![10.0, 20.0, 30.0],
             ys: vec![1.0, 2.0],
             z: vec![0.1, 0.2, 0.3, 0.4, 0.5, 0.9],
+            ..Default::default()
         };
         let svg = h.to_svg(640, 400).unwrap();
         assert!(svg.contains("Friction reduction"));
@@ -283,28 +459,6 @@ mod tests {
             "highest cell colour missing"
         );
         assert_eq!(edges(&[10.0, 20.0, 30.0]), vec![5.0, 15.0, 25.0, 35.0]);
-    }
-
-    #[test]
-    fn the_legend_goes_where_the_curves_are_not() {
-        // A hook load rising to a plateau fills the upper right: the legend leaves it.
-        let mut c = LineChart::new("t", "x", "y");
-        let x: Vec<f64> = (0..100).map(|k| k as f64).collect();
-        let y: Vec<f64> = x.iter().map(|v| 30.0 * (1.0 - (-v / 10.0).exp())).collect();
-        c.add_series("a", x.clone(), y.clone(), PALETTE[0], false);
-        let pos = c.emptiest_corner((0.0, 99.0), (0.0, 31.5));
-        assert!(matches!(pos, SeriesLabelPosition::LowerRight), "{pos:?}");
-        // A falling curve (friction dropping along the string) leaves the upper right free.
-        let mut c = LineChart::new("t", "x", "y");
-        c.add_series(
-            "b",
-            x.clone(),
-            x.iter().map(|v| 30.0 * (-v / 10.0).exp()).collect(),
-            PALETTE[0],
-            false,
-        );
-        let pos = c.emptiest_corner((0.0, 99.0), (0.0, 31.5));
-        assert!(matches!(pos, SeriesLabelPosition::UpperRight), "{pos:?}");
     }
 
     #[test]

@@ -51,8 +51,22 @@ impl HeatMapJs {
                 xs: xs.to_vec(),
                 ys: ys.to_vec(),
                 z: z.to_vec(),
+                ..Default::default()
             },
         }
+    }
+
+    /// Device pixels per CSS pixel of the canvas (fonts, lines and margins grow by it).
+    #[wasm_bindgen(js_name = setScale)]
+    pub fn set_scale(&mut self, scale: f64) {
+        self.map.scale = scale;
+    }
+
+    /// Axes that count things (tools): ticks at whole numbers only.
+    #[wasm_bindgen(js_name = setIntegerAxes)]
+    pub fn set_integer_axes(&mut self, x: bool, y: bool) {
+        self.map.x_integer = x;
+        self.map.y_integer = y;
     }
 
     pub fn draw(&self, canvas: web_sys::HtmlCanvasElement) -> Result<ChartViewJs, JsValue> {
@@ -106,6 +120,24 @@ impl LineChartJs {
     #[wasm_bindgen(js_name = setEqualAspect)]
     pub fn set_equal_aspect(&mut self, equal: bool) {
         self.chart.equal_aspect = equal;
+    }
+
+    /// An x axis that counts things (tools): ticks at whole numbers only.
+    #[wasm_bindgen(js_name = setXInteger)]
+    pub fn set_x_integer(&mut self, integer: bool) {
+        self.chart.x_integer = integer;
+    }
+
+    /// Device pixels per CSS pixel of the canvas (fonts, lines and margins grow by it).
+    #[wasm_bindgen(js_name = setScale)]
+    pub fn set_scale(&mut self, scale: f64) {
+        self.chart.scale = scale;
+    }
+
+    /// Show only x in [x0, x1] (a zoom); x1 <= x0 shows everything.
+    #[wasm_bindgen(js_name = setXWindow)]
+    pub fn set_x_window(&mut self, x0: f64, x1: f64) {
+        self.chart.x_window = (x1 > x0 && x0.is_finite() && x1.is_finite()).then_some((x0, x1));
     }
 
     /// Draw on a canvas element; returns the view for hover read-outs.

@@ -248,6 +248,7 @@ export class DesignStudy {
       'number of tools (best spacing of each)',
       'percent',
     );
+    plot.setXInteger(true);
     if (xs.length) {
       plot.addSeries('friction reduction (%)', xs, new Float64Array(curve.map((c) => c.friction_reduction * 100)), PALETTE.with, false);
       plot.addSeries(

@@ -359,6 +359,7 @@ export class SweepStudy {
       const plot = new Plot(`${o.label} against ${d.label.toLowerCase()}`, xName, withUnits(o.label, o.kind, sys));
       try {
         const ys = new Float64Array(pts.map((p) => show(o.kind, sys, p.row[o.key])));
+        plot.setXInteger(d.kind === 'count');
         if (xs.length) plot.addSeries('with oscillators', xs, ys, PALETTE.with, false);
         drawPlot(plot, canvas);
         canvas.closest('figure').dataset.drawn = String(xs.length);
@@ -389,6 +390,8 @@ export class SweepStudy {
         xs: xs.map((x) => this.coordShown(dx, x)),
         ys: ys.map((y) => this.coordShown(dy, y)),
         z,
+        xInteger: dx.kind === 'count',
+        yInteger: dy.kind === 'count',
       });
       canvas.closest('figure').dataset.drawn = String(done.length);
     } catch (e) {
