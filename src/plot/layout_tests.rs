@@ -152,6 +152,19 @@ fn a_phone_at_twice_the_pixel_density_shows_fewer_labels_but_none_overlap() {
     let lay = c.layout(720.0, 680.0, &text_width);
     assert!(lay.title_size >= 2.0 * 11.0 && lay.title_size <= 2.0 * 17.0);
     assert!(boxes.iter().any(|b| b.text.starts_with("Oscillator")));
+    // Every tool is named, in full or by its number when the full name finds no room.
+    assert_eq!(lay.labels.len(), 4, "{:?}", lay.labels);
+    // A label's line down to the plot crosses no label in a row nearer the plot.
+    for a in &lay.labels {
+        for b in &lay.labels {
+            if b.top > a.top {
+                assert!(
+                    a.line_px < b.left - 1.0 || a.line_px > b.left + b.width + 1.0,
+                    "the line of {a:?} crosses {b:?}"
+                );
+            }
+        }
+    }
 }
 
 #[test]

@@ -217,8 +217,6 @@ impl LineChart {
         // Marker labels: above the plot in rows; a label that fits no row is left out.
         let max_rows = if w / s < 520.0 { 2 } else { 3 };
         let line_h = label_size * 1.3;
-        let mut rows: Vec<f64> = Vec::new(); // right end of the last label in each row
-        let mut placed: Vec<(String, f64, f64, usize, f64)> = Vec::new();
         let mut markers: Vec<&Marker> = self
             .markers
             .iter()
@@ -226,30 +224,68 @@ impl LineChart {
             .collect();
         markers.sort_by(|a, b| a.x.total_cmp(&b.x));
         let gap = 6.0 * s;
-        for m in markers {
-            let px = left + (m.x - x0) / (x1 - x0) * plot_w;
-            let lw = width(&m.label, label_size);
-            let mut l = px + 3.0 * s;
-            if l + lw > w - margin * 0.5 {
-                l = px - 3.0 * s - lw;
-            }
-            let l = l.max(margin * 0.5);
-            let mut row = None;
-            for (k, end) in rows.iter_mut().enumerate() {
-                if l >= *end + gap {
-                    *end = l + lw;
-                    row = Some(k);
-                    break;
+        // A label's connector runs from its row down to the plot: it must not cross a label in
+        // a row nearer the plot (a higher row number), and a label must not cover the connector
+        // of one farther out.
+        let covers = |l: f64, lw: f64, x: f64| x >= l - 0.5 * gap && x <= l + lw + 0.5 * gap;
+        type Placed = Vec<(String, f64, f64, usize, f64)>;
+        let place = |texts: &[String]| -> (Placed, Vec<f64>) {
+            let mut rows: Vec<f64> = Vec::new(); // right end of the last label in each row
+            let mut placed: Placed = Vec::new();
+            for (m, text) in markers.iter().zip(texts) {
+                let px = left + (m.x - x0) / (x1 - x0) * plot_w;
+                let lw = width(text, label_size);
+                let mut l = px + 3.0 * s;
+                if l + lw > w - margin * 0.5 {
+                    l = px - 3.0 * s - lw;
+                }
+                let l = l.max(margin * 0.5);
+                for r in 0..max_rows.min(rows.len() + 1) {
+                    let free = rows.get(r).is_none_or(|end| l >= *end + gap);
+                    let clear = placed.iter().all(|(_, ppx, pl, pr, plw)| {
+                        (ppx - px).abs() < 2.0 * s
+                            || !(*pr > r && covers(*pl, *plw, px))
+                                && !(*pr < r && covers(l, lw, *ppx))
+                    });
+                    if free && clear {
+                        if r == rows.len() {
+                            rows.push(l + lw);
+                        } else {
+                            rows[r] = l + lw;
+                        }
+                        placed.push((text.clone(), px, l, r, lw));
+                        break;
+                    }
                 }
             }
-            if row.is_none() && rows.len() < max_rows {
-                rows.push(l + lw);
-                row = Some(rows.len() - 1);
+            (placed, rows)
+        };
+        // Full names; else the first in full and the others by their last word ("Oscillator 1",
+        // "2", "3"); else all by their last word; else as many as fit.
+        let short = |m: &Marker| {
+            m.label
+                .trim()
+                .rsplit_once(' ')
+                .map_or(m.label.clone(), |(_, last)| last.to_string())
+        };
+        let full: Vec<String> = markers.iter().map(|m| m.label.clone()).collect();
+        let mixed: Vec<String> = markers
+            .iter()
+            .enumerate()
+            .map(|(k, m)| if k == 0 { m.label.clone() } else { short(m) })
+            .collect();
+        let shortest: Vec<String> = markers.iter().map(|m| short(m)).collect();
+        let mut best = place(&full);
+        for texts in [mixed, shortest] {
+            if best.0.len() == markers.len() {
+                break;
             }
-            if let Some(r) = row {
-                placed.push((m.label.clone(), px, l, r, lw));
+            let next = place(&texts);
+            if next.0.len() > best.0.len() {
+                best = next;
             }
         }
+        let (placed, rows) = best;
         let band_h = if rows.is_empty() {
             0.0
         } else {
@@ -263,8 +299,8 @@ impl LineChart {
                 text,
                 line_px,
                 left: l,
-                // Row 0 sits next to the plot.
-                top: band_top + (rows.len() - 1 - r) as f64 * line_h,
+                // Row 0 is the top one; the rows below sit nearer the plot.
+                top: band_top + r as f64 * line_h,
                 width: lw,
             })
             .collect();
