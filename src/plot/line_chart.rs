@@ -244,8 +244,7 @@ impl LineChart {
                     let free = rows.get(r).is_none_or(|end| l >= *end + gap);
                     let clear = placed.iter().all(|(_, ppx, pl, pr, plw)| {
                         (ppx - px).abs() < 2.0 * s
-                            || !(*pr > r && covers(*pl, *plw, px))
-                                && !(*pr < r && covers(l, lw, *ppx))
+                            || !(*pr > r && covers(*pl, *plw, px) || *pr < r && covers(l, lw, *ppx))
                     });
                     if free && clear {
                         if r == rows.len() {
