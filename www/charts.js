@@ -187,16 +187,23 @@ export function buildChart(id, ctx) {
   return { plot, series, spec };
 }
 
+
 export function available(id, ctx) {
   const spec = CHART_SPECS[id];
   return !!ctx.withRun && (!spec.needs || spec.needs(ctx));
 }
 
-/** Size the canvas's bitmap to its box on screen, so text is drawn at 1:1. */
+/** Device pixels per CSS pixel of the screen (2 on most phones), at least 1, at most 4. */
+export const pixelRatio = () => Math.min(4, Math.max(1, globalThis.devicePixelRatio || 1));
+
+/** Size the canvas's bitmap to its box on screen times the device pixel ratio, so text and
+ * lines are drawn at the screen's own resolution (the chart scales fonts and lines by the same
+ * ratio: see drawPlot). */
 export function fitCanvas(canvas) {
   const rect = canvas.getBoundingClientRect();
-  const w = Math.max(200, Math.round(rect.width));
-  const h = Math.max(150, Math.round(rect.height));
+  const dpr = pixelRatio();
+  const w = Math.round(Math.max(200, rect.width) * dpr);
+  const h = Math.round(Math.max(150, rect.height) * dpr);
   if (canvas.width !== w) canvas.width = w;
   if (canvas.height !== h) canvas.height = h;
 }

@@ -212,10 +212,17 @@ export class Plot {
 
 const f64 = (a) => (a instanceof Float64Array ? a : Float64Array.from(a));
 
+/** Device pixels per CSS pixel of a canvas's bitmap (its width over its width on screen). */
+function canvasScale(canvas) {
+  const css = canvas?.clientWidth;
+  return css > 0 ? Math.min(4, Math.max(1, canvas.width / css)) : 1;
+}
+
 /** Build the wasm chart of a plot, hand it to `use`, free it. */
-function withLineChart(plot, use) {
+function withLineChart(plot, use, scale = 1) {
   const chart = new wasm.LineChart(plot.title, plot.xName, plot.yName);
   try {
+    if (scale !== 1) chart.setScale(scale);
     for (const s of plot.series) chart.addSeries(s.name, f64(s.x), f64(s.y), s.color, s.dashed);
     for (const m of plot.markers) chart.addMarker(m.x, m.label);
     if (plot.yReversed) chart.setYReversed(true);
@@ -240,7 +247,7 @@ export function releasePlot(canvas) {
 /** Draw a plot on a canvas; its view is kept for plotAt. @param {Plot} plot @param {HTMLCanvasElement} canvas */
 export function drawPlot(plot, canvas) {
   releasePlot(canvas);
-  const view = call(() => withLineChart(plot, (chart) => chart.draw(canvas)));
+  const view = call(() => withLineChart(plot, (chart) => chart.draw(canvas), canvasScale(canvas)));
   views.set(canvas, view);
 }
 
@@ -264,6 +271,7 @@ export function drawHeatMap(canvas, m) {
     const map = new wasm.HeatMap(m.title, m.xName, m.yName, m.zName, f64(m.xs), f64(m.ys), f64(m.z));
     try {
       if (m.xInteger || m.yInteger) map.setIntegerAxes(!!m.xInteger, !!m.yInteger);
+      map.setScale(canvasScale(canvas));
       map.draw(canvas).free();
     } finally {
       map.free();
