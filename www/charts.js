@@ -2,7 +2,7 @@
 // drawn on the main thread (plotters measures text through window()). Each chart is described
 // once (CHART_SPECS): what it plots from the results, in which units. The same description gives
 // the canvas drawing, the SVG export and the hover read-out.
-import { drawPlot, Plot, plotAt, plotSvg, releasePlot } from './solver.js';
+import { drawPlot, Plot, plotArea, plotAt, plotRange, plotSvg, releasePlot } from './solver.js';
 import { formatReadout, seriesToDisplay, toDisplay, unitLabel } from './units.js';
 
 /** The palette of every chart (colour-blind safe, Okabe–Ito). */
@@ -184,9 +184,146 @@ export function buildChart(id, ctx) {
   const spec = CHART_SPECS[id];
   const plot = new Plot(spec.title(ctx), label(spec.x[0], spec.x[1], ctx.system), label(spec.y[0], spec.y[1], ctx.system));
   const series = spec.build(plot, ctx);
+  if (isTimeChart(id)) plot.xWindow = timeWindow(ctx);
   return { plot, series, spec };
 }
 
+// ------------------------------------------------------------------ time window (zoom)
+
+/** The time charts share one time window: the whole run, the last N cycles, or a dragged range. */
+const zoom = { mode: 'full', cycles: 3, range: /** @type {[number, number] | null} */ (null) };
+
+export const isTimeChart = (id) => CHART_SPECS[id]?.x[1] === 'time';
+
+/** The frequency of the first oscillator that works (amplitude and frequency above zero), or 0. */
+export function workingFrequency(c) {
+  const o = (c?.oscillators || []).find((o) => o.amplitude_n > 0 && o.frequency_hz > 0);
+  return o ? o.frequency_hz : 0;
+}
+
+/** The time window [t0, t1] (s) the time charts show, or null for the whole run. */
+export function timeWindow(ctx) {
+  const t = ctx.withRun?.time_s;
+  if (!t?.length) return null;
+  if (zoom.mode === 'range' && zoom.range) {
+    // A range left from a longer run shows the whole of this one.
+    const [a, b] = zoom.range;
+    return b > t[0] && a < t[t.length - 1] ? [Math.max(a, t[0]), Math.min(b, t[t.length - 1])] : null;
+  }
+  if (zoom.mode === 'cycles') {
+    const f = workingFrequency(ctx.case);
+    if (!f) return null;
+    const end = t[t.length - 1];
+    return [Math.max(t[0], end - zoom.cycles / f), end];
+  }
+  return null;
+}
+
+/** Show the whole run ('full'), the last `cycles` cycles ('cycles'), or a range [t0, t1] ('range'). */
+export function setTimeWindow(mode, arg) {
+  zoom.mode = mode;
+  if (mode === 'cycles') zoom.cycles = arg || 3;
+  zoom.range = mode === 'range' ? arg : null;
+  const value = mode === 'cycles' ? `cycles${zoom.cycles}` : mode;
+  for (const sel of document.querySelectorAll('select[data-zoom]')) sel.value = value;
+}
+
+/** The time-window control of a time chart: a window selector and a reset button. */
+export function zoomControls(id, redraw) {
+  const wrap = document.createElement('span');
+  wrap.className = 'chart-zoom';
+  const sel = document.createElement('select');
+  sel.dataset.zoom = id;
+  sel.id = `zoom-${id}`;
+  sel.setAttribute('aria-label', `Time window of the ${CHART_TITLES[id].toLowerCase()} chart`);
+  for (const [value, text] of [
+    ['full', 'whole run'],
+    ['cycles3', 'last 3 cycles'],
+    ['cycles10', 'last 10 cycles'],
+    ['range', 'dragged range'],
+  ]) {
+    const o = document.createElement('option');
+    o.value = value;
+    o.textContent = text;
+    if (value === 'range') o.disabled = true;
+    sel.append(o);
+  }
+  sel.value = zoom.mode === 'cycles' ? `cycles${zoom.cycles}` : zoom.mode;
+  sel.addEventListener('change', () => {
+    const m = sel.value.match(/^cycles(\d+)$/);
+    if (m) setTimeWindow('cycles', Number(m[1]));
+    else setTimeWindow('full');
+    redraw();
+  });
+  const reset = document.createElement('button');
+  reset.type = 'button';
+  reset.className = 'mini';
+  reset.textContent = 'Reset zoom';
+  reset.id = `zoom-reset-${id}`;
+  reset.addEventListener('click', () => {
+    setTimeWindow('full');
+    redraw();
+  });
+  wrap.append(sel, reset);
+  return wrap;
+}
+
+/**
+ * Mouse handling of a chart's canvas: the read-out under the cursor and, on a time chart,
+ * drag along x to zoom (double-click shows the whole run again).
+ * `hoverOf()` gives the chart's hover state (drawChart), `redraw()` draws the charts again.
+ */
+export function attachChart(id, canvas, read, hoverOf, redraw) {
+  const toCanvas = (ev) => [(ev.offsetX * canvas.width) / canvas.clientWidth, (ev.offsetY * canvas.height) / canvas.clientHeight];
+  let drag = null;
+  canvas.addEventListener('mousemove', (ev) => {
+    const h = hoverOf();
+    if (!h) return;
+    const [px, py] = toCanvas(ev);
+    if (drag) drag.to = px;
+    read.textContent = readout(h, px, py);
+  });
+  canvas.addEventListener('mouseleave', () => {
+    read.textContent = '';
+    drag = null;
+  });
+  if (!isTimeChart(id)) return;
+  canvas.addEventListener('mousedown', (ev) => {
+    const h = hoverOf();
+    if (ev.button !== 0 || !h) return;
+    const [px, py] = toCanvas(ev);
+    if (plotAt(canvas, px, py)) drag = { from: px, to: px, py };
+    ev.preventDefault();
+  });
+  canvas.addEventListener('mouseup', (ev) => {
+    if (!drag) return;
+    const [px] = toCanvas(ev);
+    const d = drag;
+    drag = null;
+    if (Math.abs(px - d.from) < 6 * (canvas.width / canvas.clientWidth)) return;
+    const [l, r] = [Math.min(px, d.from), Math.max(px, d.from)];
+    const a = plotEdgeX(canvas, l, d.py);
+    const b = plotEdgeX(canvas, r, d.py);
+    if (a == null || b == null || !(b > a)) return;
+    setTimeWindow('range', [a, b]);
+    redraw();
+  });
+  canvas.addEventListener('dblclick', () => {
+    setTimeWindow('full');
+    redraw();
+  });
+}
+
+/** The data x at canvas column px, clamped to the plot's x range. */
+function plotEdgeX(canvas, px, py) {
+  const xy = plotAt(canvas, px, py);
+  if (xy) return xy[0];
+  const area = plotArea(canvas);
+  if (!area) return null;
+  const [left, , width] = area;
+  const clamped = Math.min(left + width, Math.max(left, px));
+  return plotAt(canvas, clamped, py)?.[0] ?? null;
+}
 
 export function available(id, ctx) {
   const spec = CHART_SPECS[id];
@@ -213,6 +350,9 @@ export function drawChart(id, canvas, ctx) {
   fitCanvas(canvas);
   const { plot, series, spec } = buildChart(id, ctx);
   drawPlot(plot, canvas);
+  // The x range shown (the tests and the keyboard read-out use it).
+  const range = plotRange(canvas);
+  if (range) canvas.dataset.xRange = `${range[0]},${range[1]}`;
   return { canvas, series, spec, ctx };
 }
 

@@ -1,7 +1,7 @@
 // The Calculator tab's results: chart frames and drawing, summary, margins and the grid-check table.
 // It draws from the page state handed to initResults.
 
-import { available, CHART_TITLES, chartSvg, clearChart, drawChart, readout } from './charts.js';
+import { attachChart, available, CHART_TITLES, chartSvg, clearChart, drawChart, isTimeChart, zoomControls } from './charts.js';
 import { el } from './dom.js';
 import { download, fileStem } from './exporter.js';
 import { MODE } from './mode.js';
@@ -66,18 +66,10 @@ export function buildChartFrames() {
       }
       cap.append(tools);
     }
+    if (isTimeChart(id)) cap.append(zoomControls(id, drawCharts));
     fig.append(canvas, cap);
     box.append(fig);
-    canvas.addEventListener('mousemove', (ev) => {
-      const h = state.hover[id];
-      if (!h) return;
-      const px = (ev.offsetX * canvas.width) / canvas.clientWidth;
-      const py = (ev.offsetY * canvas.height) / canvas.clientHeight;
-      read.textContent = readout(h, px, py);
-    });
-    canvas.addEventListener('mouseleave', () => {
-      read.textContent = '';
-    });
+    attachChart(id, canvas, read, () => state.hover[id], drawCharts);
   }
   box.addEventListener('click', (ev) => {
     const b = ev.target.closest('button[data-export]');

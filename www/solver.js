@@ -257,6 +257,18 @@ export function plotAt(canvas, px, py) {
   return view ? (view.toData(px, py) ?? null) : null;
 }
 
+/** `[left, top, width, height]` of the plot area of a canvas's last chart (canvas pixels), or null. */
+export function plotArea(canvas) {
+  const view = views.get(canvas);
+  return view ? Array.from(view.plotArea()) : null;
+}
+
+/** `[x_min, x_max, y_min, y_max]` of the axes of a canvas's last chart, or null. */
+export function plotRange(canvas) {
+  const view = views.get(canvas);
+  return view ? Array.from(view.dataRange()) : null;
+}
+
 /** The plot as an SVG document. @param {Plot} plot */
 export const plotSvg = (plot, width, height) => call(() => withLineChart(plot, (chart) => chart.toSvg(width, height)));
 

@@ -83,3 +83,57 @@ test('at a device pixel ratio of 2 the canvases have twice the pixels and hover 
   assert.deepEqual(page.errors, []);
   await page.close();
 });
+
+const xRange = (page, id) => page.$eval(`#chart-${id}`, (c) => c.dataset.xRange.split(',').map(Number));
+
+test('the time charts zoom: last 3 cycles of the first working tool, a dragged range, and reset', async () => {
+  const page = await pageAt(1);
+  const full = await xRange(page, 'velocity');
+  assert.ok(full[0] <= 0.01 && full[1] > 29.9, `whole run ${full}`);
+  const inkFull = await page.$eval('#chart-velocity', inkOf);
+  // The paper case's tools run at 5 Hz: 3 cycles are the last 0.6 s, on every time chart.
+  await page.selectOption('#zoom-velocity', 'cycles3');
+  for (const id of ['velocity', 'hook', 'displacement', 'probefriction']) {
+    const [a, z] = await xRange(page, id);
+    assert.ok(Math.abs(z - full[1]) < 1e-9 && Math.abs(z - a - 0.6) < 1e-6, `${id}: ${a}–${z}`);
+    assert.equal(await page.inputValue(`#zoom-${id}`), 'cycles3');
+  }
+  // A solid block of 150 cycles becomes three readable waves: far less ink.
+  const inkZoom = await page.$eval('#chart-velocity', inkOf);
+  assert.ok(inkZoom < 0.6 * inkFull, `ink ${inkZoom} zoomed against ${inkFull} whole`);
+  // The along-string charts keep their MD axis.
+  const [m0, m1] = await xRange(page, 'axial');
+  assert.ok(m0 <= 0 && m1 >= 2999, `axial ${m0}–${m1}`);
+  await page.click('#zoom-reset-velocity');
+  assert.deepEqual(await xRange(page, 'velocity'), full);
+  // Drag across the hook-load chart from a quarter to a half of its width.
+  await page.locator('#chart-hook').scrollIntoViewIfNeeded();
+  const box = await page.locator('#chart-hook').boundingBox();
+  const y = box.y + box.height * 0.5;
+  const timeAt = async (f) => {
+    await page.mouse.move(box.x + box.width * f, y);
+    return values(await page.textContent('#readout-hook')).time;
+  };
+  const [t0, t1] = [await timeAt(0.25), await timeAt(0.5)];
+  await page.mouse.move(box.x + box.width * 0.25, y);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width * 0.4, y, { steps: 4 });
+  await page.mouse.move(box.x + box.width * 0.5, y, { steps: 4 });
+  await page.mouse.up();
+  const [a, z] = await xRange(page, 'hook');
+  assert.ok(Math.abs(a - t0) < 0.05 * (t1 - t0) && Math.abs(z - t1) < 0.05 * (t1 - t0), `dragged ${t0}–${t1}, shows ${a}–${z}`);
+  assert.equal(await page.inputValue('#zoom-hook'), 'range');
+  await page.dblclick('#chart-hook');
+  assert.deepEqual(await xRange(page, 'hook'), await xRange(page, 'velocity'));
+  assert.ok((await xRange(page, 'hook'))[1] > 29.9);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+/** Pixels of a canvas that are not white (runs in the page). */
+function inkOf(canvas) {
+  const { data } = canvas.getContext('2d').getImageData(0, 0, canvas.width, canvas.height);
+  let n = 0;
+  for (let i = 0; i < data.length; i += 4) if (data[i] < 240 || data[i + 1] < 240 || data[i + 2] < 240) n++;
+  return n;
+}
