@@ -2,7 +2,7 @@
 // drawn on the main thread (plotters measures text through window()). Each chart is described
 // once (CHART_SPECS): what it plots from the results, in which units. The same description gives
 // the canvas drawing, the SVG export and the hover read-out.
-import { drawPlot, Plot, plotArea, plotAt, plotRange, plotSvg, releasePlot } from './solver.js';
+import { drawHover, drawPlot, Plot, plotArea, plotAt, plotPixel, plotRange, plotSvg, releasePlot } from './solver.js';
 import { formatReadout, seriesToDisplay, toDisplay, unitLabel } from './units.js';
 
 /** The palette of every chart (colour-blind safe, Okabe–Ito). */
@@ -54,7 +54,7 @@ function pair(chart, ctx, pick, xKind, yKind) {
     const x = xKind ? seriesToDisplay(xKind, ctx.system, xy[0]) : xy[0];
     const y = seriesToDisplay(yKind, ctx.system, xy[1]);
     chart.addSeries(name, x, y, color, dashed);
-    out.push({ name, x, y });
+    out.push({ name, x, y, color });
   }
   return out;
 }
@@ -65,12 +65,14 @@ const snapOf = (run, ctx) => run.snapshots[Math.min(ctx.snapshot, run.snapshots.
 /** id → {title, xName, xKind, yName, yKind, build(chart, ctx) → series, needs(ctx)} */
 export const CHART_SPECS = {
   hook: {
+    how: 'How to read this: surface hook load over time with the tools (solid) and without (dashed); the gap between the two means is the drag the tools take off.',
     title: () => 'Hook load',
     x: ['time', 'time'],
     y: ['hook load', 'force'],
     build: (c, ctx) => pair(c, ctx, (r) => [r.time_s, r.hook_load_n], null, 'force'),
   },
   displacement: {
+    how: 'How to read this: how far the pipe at the probe depth has moved (down is positive); a rising line slides, a flat one is stuck.',
     title: (ctx) => `Displacement at ${probeName(ctx)}`,
     x: ['time', 'time'],
     y: ['displacement (down)', 'displacement'],
@@ -78,6 +80,7 @@ export const CHART_SPECS = {
     build: (c, ctx) => pair(c, ctx, (r) => probeOf(r, ctx) && [r.time_s, probeOf(r, ctx).displacement_m], null, 'displacement'),
   },
   velocity: {
+    how: 'How to read this: pipe speed at the probe depth (down is positive); pick “last 3 cycles” or drag across the chart to see single tool cycles.',
     title: (ctx) => `Velocity at ${probeName(ctx)}`,
     x: ['time', 'time'],
     y: ['velocity (down)', 'velocity'],
@@ -85,6 +88,7 @@ export const CHART_SPECS = {
     build: (c, ctx) => pair(c, ctx, (r) => probeOf(r, ctx) && [r.time_s, probeOf(r, ctx).velocity_m_s], null, 'velocity'),
   },
   probefriction: {
+    how: 'How to read this: signed friction coefficient at the probe; at ±μ the pipe slides, in between it sticks; with the tools it switches every cycle.',
     title: (ctx) => `Friction coefficient at ${probeName(ctx)}`,
     x: ['time', 'time'],
     y: ['friction coefficient', 'ratio'],
@@ -92,6 +96,7 @@ export const CHART_SPECS = {
     build: (c, ctx) => pair(c, ctx, (r) => probeOf(r, ctx) && [r.time_s, probeOf(r, ctx).friction_coefficient], null, 'ratio'),
   },
   axial: {
+    how: 'How to read this: axial force along the string at the snapshot time (tension positive, compression negative); grey lines mark the tools.',
     title: (ctx) => `Axial force along the string at t = ${snapTime(ctx)} s`,
     x: ['MD', 'depth'],
     y: ['axial force (tension +)', 'force'],
@@ -102,6 +107,7 @@ export const CHART_SPECS = {
     },
   },
   contact: {
+    how: 'How to read this: side force per length between pipe and hole at the snapshot time; friction grows with it; grey lines mark the tools.',
     title: (ctx) => `Contact force along the string at t = ${snapTime(ctx)} s`,
     x: ['MD', 'depth'],
     y: ['contact force', 'force_per_length'],
@@ -112,6 +118,7 @@ export const CHART_SPECS = {
     },
   },
   friction: {
+    how: 'How to read this: friction coefficient averaged over the run at each depth; lower with the tools means less drag there; grey lines mark the tools.',
     title: () => 'Average friction coefficient along the string',
     x: ['MD', 'depth'],
     y: ['average friction coefficient', 'ratio'],
@@ -121,6 +128,7 @@ export const CHART_SPECS = {
     },
   },
   section: {
+    how: 'How to read this: the well to scale, horizontal departure against true vertical depth; the coloured diamonds are the tools.',
     title: () => 'Well: vertical section',
     x: ['departure', 'depth'],
     y: ['TVD', 'depth'],
@@ -132,7 +140,7 @@ export const CHART_SPECS = {
       c.setYReversed(true);
       c.setEqualAspect(true);
       c.addSeries('well', x, y, PALETTE.well, false);
-      const series = [{ name: 'well', x, y, md: p.md_m }];
+      const series = [{ name: 'well', x, y, md: p.md_m, color: PALETTE.well }];
       const span = Math.max(x[x.length - 1] - x[0], y[y.length - 1] - y[0], 1) * 0.012;
       ctx.case.oscillators.forEach((o, i) => {
         const [dx, dy] = [interp(p.md_m, x, o.md_m), interp(p.md_m, y, o.md_m)];
@@ -268,25 +276,75 @@ export function zoomControls(id, redraw) {
   return wrap;
 }
 
+/** The one-line "how to read this" under a chart. */
+export function howLine(id) {
+  const p = document.createElement('p');
+  p.className = 'chart-how readout';
+  p.id = `how-${id}`;
+  p.textContent = CHART_SPECS[id].how;
+  return p;
+}
+
 /**
- * Mouse handling of a chart's canvas: the read-out under the cursor and, on a time chart,
+ * Mouse and keyboard handling of a chart's canvas: a crosshair with a dot on each curve and the
+ * values of every series in the read-out; the canvas takes focus and the arrow keys move the
+ * read-out along x (Shift: in bigger steps; Home / End: the ends; Escape: off). On a time chart,
  * drag along x to zoom (double-click shows the whole run again).
  * `hoverOf()` gives the chart's hover state (drawChart), `redraw()` draws the charts again.
  */
 export function attachChart(id, canvas, read, hoverOf, redraw) {
   const toCanvas = (ev) => [(ev.offsetX * canvas.width) / canvas.clientWidth, (ev.offsetY * canvas.height) / canvas.clientHeight];
   let drag = null;
-  canvas.addEventListener('mousemove', (ev) => {
+  let key = null; // the canvas column the keyboard read-out is at
+  canvas.tabIndex = 0;
+  canvas.setAttribute('aria-describedby', `how-${id} readout-${id}`);
+  const show = (px, py, band) => {
     const h = hoverOf();
     if (!h) return;
+    const r = hoverAt(h, px, py);
+    read.textContent = r.text;
+    drawHover(canvas, r.text ? { px: r.px, points: r.points, band } : { band });
+  };
+  const off = () => {
+    read.textContent = '';
+    drawHover(canvas);
+  };
+  canvas.addEventListener('mousemove', (ev) => {
     const [px, py] = toCanvas(ev);
     if (drag) drag.to = px;
-    read.textContent = readout(h, px, py);
+    read.setAttribute('aria-live', 'off');
+    show(px, py, drag ? [drag.from, drag.to] : undefined);
   });
   canvas.addEventListener('mouseleave', () => {
-    read.textContent = '';
     drag = null;
+    off();
   });
+  canvas.addEventListener('keydown', (ev) => {
+    const area = plotArea(canvas);
+    if (!area || !hoverOf()) return;
+    const [left, top, width, height] = area;
+    const step = width / (ev.shiftKey ? 10 : 100);
+    const at = key ?? left + width / 2;
+    const moves = { ArrowLeft: at - step, ArrowRight: at + step, Home: left, End: left + width };
+    if (ev.key === 'Escape') {
+      key = null;
+      off();
+      return;
+    }
+    if (!(ev.key in moves)) return;
+    ev.preventDefault();
+    key = Math.min(left + width, Math.max(left, moves[ev.key]));
+    read.setAttribute('aria-live', 'polite');
+    show(key, top + height / 2);
+  });
+  canvas.addEventListener('focus', () => {
+    const area = plotArea(canvas);
+    if (!area || !hoverOf()) return;
+    const [left, top, width, height] = area;
+    key ??= left + width / 2;
+    show(key, top + height / 2);
+  });
+  canvas.addEventListener('blur', off);
   if (!isTimeChart(id)) return;
   canvas.addEventListener('mousedown', (ev) => {
     const h = hoverOf();
@@ -364,15 +422,21 @@ export function chartSvg(id, ctx, width, height) {
   return plotSvg(buildChart(id, ctx).plot, width, height);
 }
 
-/** Text for the hover read-out at canvas pixel (px, py), or '' outside the plot. */
-export function readout(hover, px, py) {
+/**
+ * The hover read-out at canvas pixel (px, py): {text, points} with the x under the cursor and the
+ * value of every series there (in the page's units), and the dots to draw on the curves; text
+ * '' outside the plot. On the vertical section: the cursor's position and the nearest MD.
+ */
+export function hoverAt(hover, px, py) {
   const xy = plotAt(hover.canvas, px, py);
-  if (!xy) return '';
+  if (!xy) return { text: '', points: [] };
   const [x, y] = xy;
   const { spec, ctx, series } = hover;
   const xu = unitLabel(spec.x[1], ctx.system);
   const yu = unitLabel(spec.y[1], ctx.system);
-  const parts = [`${spec.x[0]} ${formatReadout(x)}${xu ? ` ${xu}` : ''}`];
+  const withU = (v, u) => `${formatReadout(v)}${u ? ` ${u}` : ''}`;
+  const parts = [`${spec.x[0]} ${withU(x, xu)}`];
+  const points = [];
   if (series.length && series[0].md) {
     // Vertical section: the well's MD nearest the cursor.
     const s = series[0];
@@ -386,12 +450,23 @@ export function readout(hover, px, py) {
       }
     }
     parts.push(
-      `${spec.y[0]} ${formatReadout(y)} ${yu}`,
+      `${spec.y[0]} ${withU(y, yu)}`,
       `nearest MD ${formatReadout(toDisplay('depth', ctx.system, s.md[best]))} ${unitLabel('depth', ctx.system)}`,
     );
-  } else {
-    parts.push(`cursor ${formatReadout(y)}${yu ? ` ${yu}` : ''}`);
-    for (const s of series) parts.push(`${s.name}: ${formatReadout(interp(s.x, s.y, x))}${yu ? ` ${yu}` : ''}`);
+    const p = plotPixel(hover.canvas, s.x[best], s.y[best]);
+    if (p) points.push({ px: p[0], py: p[1], color: s.color });
+    return { text: parts.join(' · '), points, px: p ? p[0] : px };
   }
-  return parts.join(' · ');
+  for (const s of series) {
+    const n = s.x.length;
+    if (!n || x < s.x[0] || x > s.x[n - 1]) continue;
+    const v = interp(s.x, s.y, x);
+    parts.push(`${s.name}: ${withU(v, yu)}`);
+    const p = plotPixel(hover.canvas, x, v);
+    if (p) points.push({ px, py: p[1], color: s.color });
+  }
+  return { text: parts.join(' · '), points, px };
 }
+
+/** Text for the hover read-out at canvas pixel (px, py), or '' outside the plot. */
+export const readout = (hover, px, py) => hoverAt(hover, px, py).text;

@@ -1,7 +1,7 @@
 // The Calculator tab's results: chart frames and drawing, summary, margins and the grid-check table.
 // It draws from the page state handed to initResults.
 
-import { attachChart, available, CHART_TITLES, chartSvg, clearChart, drawChart, isTimeChart, zoomControls } from './charts.js';
+import { attachChart, available, CHART_TITLES, chartSvg, clearChart, drawChart, howLine, isTimeChart, zoomControls } from './charts.js';
 import { el } from './dom.js';
 import { download, fileStem } from './exporter.js';
 import { MODE } from './mode.js';
@@ -67,7 +67,7 @@ export function buildChartFrames() {
       cap.append(tools);
     }
     if (isTimeChart(id)) cap.append(zoomControls(id, drawCharts));
-    fig.append(canvas, cap);
+    fig.append(canvas, cap, howLine(id));
     box.append(fig);
     attachChart(id, canvas, read, () => state.hover[id], drawCharts);
   }

@@ -249,6 +249,76 @@ export function drawPlot(plot, canvas) {
   releasePlot(canvas);
   const view = call(() => withLineChart(plot, (chart) => chart.draw(canvas), canvasScale(canvas)));
   views.set(canvas, view);
+  keepPicture(canvas);
+}
+
+// The picture of each canvas's last chart, to draw the hover crosshair over and take it off.
+const pictures = new WeakMap();
+
+function keepPicture(canvas) {
+  if (typeof OffscreenCanvas === 'undefined' || !canvas.width || !canvas.height) return;
+  const copy = new OffscreenCanvas(canvas.width, canvas.height);
+  copy.getContext('2d').drawImage(canvas, 0, 0);
+  pictures.set(canvas, copy);
+}
+
+/** The canvas pixel [px, py] of a data point of a canvas's last chart, or null. */
+export function plotPixel(canvas, x, y) {
+  const view = views.get(canvas);
+  if (!view) return null;
+  const [left, top, width, height] = view.plotArea();
+  const [x0, x1, y0, y1] = view.dataRange();
+  // The section's TVD axis grows downward: the top of the plot reads the smaller value.
+  const atTop = view.toData(left, top);
+  const reversed = atTop ? atTop[1] < 0.5 * (y0 + y1) : false;
+  const fy = (y - y0) / (y1 - y0);
+  return [left + ((x - x0) / (x1 - x0)) * width, reversed ? top + fy * height : top + (1 - fy) * height];
+}
+
+/**
+ * Draw the hover over a canvas's last chart: a crosshair at canvas column `px`, a dot on each
+ * series at its value there ({px, py, color}), and a shaded band [from, to] while dragging to zoom.
+ * Called with no column, it takes the hover off.
+ * @param {HTMLCanvasElement} canvas
+ * @param {{px?: number, points?: {px: number, py: number, color: string}[], band?: [number, number]}} [h]
+ */
+export function drawHover(canvas, h = {}) {
+  const picture = pictures.get(canvas);
+  const view = views.get(canvas);
+  if (!picture || !view) return;
+  const g = canvas.getContext('2d');
+  g.save();
+  g.setTransform(1, 0, 0, 1, 0, 0);
+  g.clearRect(0, 0, canvas.width, canvas.height);
+  g.drawImage(picture, 0, 0);
+  const [left, top, width, height] = view.plotArea();
+  const s = canvasScale(canvas);
+  if (h.band) {
+    const [a, b] = [Math.max(left, Math.min(...h.band)), Math.min(left + width, Math.max(...h.band))];
+    g.fillStyle = 'rgba(0, 114, 178, 0.15)';
+    g.fillRect(a, top, b - a, height);
+  }
+  if (Number.isFinite(h.px) && h.px >= left && h.px <= left + width) {
+    g.strokeStyle = 'rgba(40, 40, 40, 0.7)';
+    g.lineWidth = Math.max(1, Math.round(s));
+    g.setLineDash([4 * s, 3 * s]);
+    g.beginPath();
+    g.moveTo(Math.round(h.px) + 0.5, top);
+    g.lineTo(Math.round(h.px) + 0.5, top + height);
+    g.stroke();
+    g.setLineDash([]);
+    for (const p of h.points || []) {
+      if (!(Number.isFinite(p.py) && p.py >= top - 1 && p.py <= top + height + 1)) continue;
+      g.beginPath();
+      g.arc(p.px, p.py, 4.5 * s, 0, 2 * Math.PI);
+      g.fillStyle = p.color;
+      g.fill();
+      g.lineWidth = 1.5 * s;
+      g.strokeStyle = '#ffffff';
+      g.stroke();
+    }
+  }
+  g.restore();
 }
 
 /** The data point at canvas pixel (px, py) of the last chart drawn there, or null outside it. */

@@ -137,3 +137,78 @@ function inkOf(canvas) {
   for (let i = 0; i < data.length; i += 4) if (data[i] < 240 || data[i + 1] < 240 || data[i + 2] < 240) n++;
   return n;
 }
+
+/** The colour [r, g, b] of a canvas pixel and how many pixels of column px in [y0, y1] are dark grey. */
+function probe(canvas, [px, py, y0, y1]) {
+  const g = canvas.getContext('2d');
+  const dot = Array.from(g.getImageData(Math.round(px), Math.round(py), 1, 1).data.slice(0, 3));
+  const col = g.getImageData(Math.round(px), Math.round(y0), 1, Math.round(y1 - y0)).data;
+  let dark = 0;
+  for (let i = 0; i < col.length; i += 4) {
+    const [r, gg, b] = [col[i], col[i + 1], col[i + 2]];
+    if (Math.abs(r - gg) < 30 && Math.abs(gg - b) < 30 && r < 140) dark++;
+  }
+  return { dot, dark };
+}
+
+test('hover draws a crosshair and a dot on each curve, reads every series in the chosen units, and works from the keyboard', async () => {
+  const page = await pageAt(2);
+  await page.locator('#chart-hook').scrollIntoViewIfNeeded();
+  const box = await page.locator('#chart-hook').boundingBox();
+  await page.mouse.move(box.x + box.width * 0.6, box.y + box.height * 0.5);
+  const text = await page.textContent('#readout-hook');
+  const v = values(text);
+  assert.ok(Number.isFinite(v.time) && Number.isFinite(v['with oscillators']) && Number.isFinite(v['without oscillators']), text);
+  assert.match(text, /with oscillators: [\d.,-]+ kN/);
+  // The crosshair is at the cursor's column and the dot of "with oscillators" sits on its value.
+  const geo = await page.evaluate(
+    async ([t, y]) => {
+      const m = await import('./solver.js');
+      const c = document.getElementById('chart-hook');
+      const [left, top, width, height] = m.plotArea(c);
+      return { dot: m.plotPixel(c, t, y), left, top, width, height, scale: c.width / c.clientWidth };
+    },
+    [v.time, v['with oscillators']],
+  );
+  const cursorPx = (box.width * 0.6 * geo.scale) | 0;
+  const seen = await page.$eval('#chart-hook', probe, [cursorPx, geo.dot[1], geo.top, geo.top + geo.height]);
+  assert.ok(seen.dark > 0.3 * geo.height, `crosshair: ${seen.dark} dark pixels of ${geo.height} in the column`);
+  const [r, g, bl] = seen.dot;
+  assert.ok(Math.abs(r - 0) + Math.abs(g - 114) + Math.abs(bl - 178) < 60, `dot colour ${seen.dot}`);
+  // Leaving the chart takes the crosshair off.
+  await page.mouse.move(5, 5);
+  assert.equal(await page.textContent('#readout-hook'), '');
+  const gone = await page.$eval('#chart-hook', probe, [cursorPx, geo.dot[1], geo.top, geo.top + geo.height]);
+  assert.ok(gone.dark < 0.1 * geo.height, `crosshair left behind: ${gone.dark}`);
+  // Keyboard: the canvas takes focus, the arrows move along x, Home and End go to the ends.
+  await page.focus('#chart-hook');
+  const t0 = values(await page.textContent('#readout-hook')).time;
+  assert.ok(t0 > 12 && t0 < 18, `focus reads the middle: ${t0}`);
+  for (let k = 0; k < 10; k++) await page.keyboard.press('ArrowRight');
+  const t1 = values(await page.textContent('#readout-hook')).time;
+  assert.ok(Math.abs(t1 - t0 - 3) < 0.3, `10 steps right: ${t0} → ${t1}`);
+  await page.keyboard.press('Shift+ArrowLeft');
+  const t2 = values(await page.textContent('#readout-hook')).time;
+  assert.ok(Math.abs(t1 - t2 - 3) < 0.3, `a big step left: ${t1} → ${t2}`);
+  await page.keyboard.press('End');
+  assert.ok(values(await page.textContent('#readout-hook')).time > 29.9);
+  await page.keyboard.press('Home');
+  assert.ok(values(await page.textContent('#readout-hook')).time < 0.1);
+  await page.keyboard.press('Escape');
+  assert.equal(await page.textContent('#readout-hook'), '');
+  // Every chart says how to read it.
+  for (const id of ['hook', 'velocity', 'axial', 'section']) {
+    assert.match(await page.textContent(`#how-${id}`), /^How to read this: .{30,}/);
+  }
+  // In oilfield units the read-out is in klbf.
+  await page.check('input[name="units"][value="oilfield"]');
+  await page.waitForFunction(() => {
+    const c = document.getElementById('chart-hook');
+    c.blur();
+    c.focus();
+    return /klbf/.test(document.getElementById('readout-hook').textContent);
+  });
+  assert.match(await page.textContent('#readout-hook'), /with oscillators: [\d.,-]+ klbf/);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
