@@ -417,9 +417,31 @@ export function drawChart(id, canvas, ctx) {
 /** Forget what was drawn on a canvas (its hover read-out). */
 export const clearChart = (canvas) => releasePlot(canvas);
 
-/** The chart as an SVG document. */
-export function chartSvg(id, ctx, width, height) {
-  return plotSvg(buildChart(id, ctx).plot, width, height);
+/** The chart titled for a picture on its own: the case's name after the chart's title. */
+function exportPlot(id, ctx, caseName) {
+  const { plot } = buildChart(id, ctx);
+  if (caseName) plot.title = `${plot.title} — ${caseName}`;
+  return plot;
+}
+
+/** The chart as an SVG document, with the case's name in the title. */
+export function chartSvg(id, ctx, width, height, caseName = '') {
+  return plotSvg(exportPlot(id, ctx, caseName), width, height);
+}
+
+/**
+ * The chart as a PNG `width` pixels wide, laid out as on a `cssWidth` × `cssHeight` screen
+ * (fonts and lines scaled by width / cssWidth), with the case's name in the title; the units
+ * are in the axis names. Calls `done(blob)`.
+ */
+export function chartPng(id, ctx, { cssWidth, cssHeight, width, caseName = '' }, done) {
+  const scale = width / cssWidth;
+  const canvas = document.createElement('canvas');
+  canvas.width = Math.round(width);
+  canvas.height = Math.round(cssHeight * scale);
+  drawPlot(exportPlot(id, ctx, caseName), canvas, scale);
+  releasePlot(canvas);
+  canvas.toBlob(done, 'image/png');
 }
 
 /**

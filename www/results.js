@@ -1,7 +1,18 @@
 // The Calculator tab's results: chart frames and drawing, summary, margins and the grid-check table.
 // It draws from the page state handed to initResults.
 
-import { attachChart, available, CHART_TITLES, chartSvg, clearChart, drawChart, howLine, isTimeChart, zoomControls } from './charts.js';
+import {
+  attachChart,
+  available,
+  CHART_TITLES,
+  chartPng,
+  chartSvg,
+  clearChart,
+  drawChart,
+  howLine,
+  isTimeChart,
+  zoomControls,
+} from './charts.js';
 import { el } from './dom.js';
 import { download, fileStem } from './exporter.js';
 import { MODE } from './mode.js';
@@ -52,7 +63,8 @@ export function buildChartFrames() {
       const tools = document.createElement('span');
       tools.className = 'chart-tools';
       for (const [fmt, label] of [
-        ['png', 'PNG'],
+        ['png', 'PNG 2×'],
+        ['png1920', 'PNG 1920 px'],
         ['svg', 'SVG'],
       ]) {
         const b = document.createElement('button');
@@ -500,10 +512,16 @@ export function renderResults() {
 function exportChart(id, fmt) {
   if (!state.results) return;
   const stem = `${fileStem(state.results.case.name)}-${id}`;
-  if (fmt === 'png') {
-    $(`chart-${id}`).toBlob((blob) => blob && download(blob, `${stem}.png`), 'image/png');
+  const name = state.results.case.name || '';
+  if (fmt === 'png' || fmt === 'png1920') {
+    // Twice the chart's size on screen, or 1920 px wide, laid out as on screen.
+    const c = $(`chart-${id}`);
+    const [cssWidth, cssHeight] = [c.clientWidth || 640, c.clientHeight || 360];
+    const width = fmt === 'png' ? 2 * cssWidth : 1920;
+    const file = fmt === 'png' ? `${stem}.png` : `${stem}-1920px.png`;
+    chartPng(id, chartContext(), { cssWidth, cssHeight, width, caseName: name }, (blob) => blob && download(blob, file));
   } else {
-    const svg = chartSvg(id, chartContext(), 960, 540);
+    const svg = chartSvg(id, chartContext(), 960, 540, name);
     download(new Blob([svg], { type: 'image/svg+xml' }), `${stem}.svg`);
   }
 }

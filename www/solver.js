@@ -244,10 +244,14 @@ export function releasePlot(canvas) {
   views.delete(canvas);
 }
 
-/** Draw a plot on a canvas; its view is kept for plotAt. @param {Plot} plot @param {HTMLCanvasElement} canvas */
-export function drawPlot(plot, canvas) {
+/**
+ * Draw a plot on a canvas; its view is kept for plotAt. `scale` (device pixels per CSS pixel:
+ * fonts and lines grow by it) defaults to the canvas's bitmap over its size on screen.
+ * @param {Plot} plot @param {HTMLCanvasElement} canvas @param {number} [scale]
+ */
+export function drawPlot(plot, canvas, scale = canvasScale(canvas)) {
   releasePlot(canvas);
-  const view = call(() => withLineChart(plot, (chart) => chart.draw(canvas), canvasScale(canvas)));
+  const view = call(() => withLineChart(plot, (chart) => chart.draw(canvas), scale));
   views.set(canvas, view);
   keepPicture(canvas);
 }

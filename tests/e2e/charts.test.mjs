@@ -3,6 +3,7 @@
 // charts, the crosshair read-out by mouse and keyboard, and the PNG export.
 
 import assert from 'node:assert/strict';
+import fs from 'node:fs';
 import { after, before, test } from 'node:test';
 import { clearUnits, launch, waitForRun } from './helpers.mjs';
 
@@ -209,6 +210,31 @@ test('hover draws a crosshair and a dot on each curve, reads every series in the
     return /klbf/.test(document.getElementById('readout-hook').textContent);
   });
   assert.match(await page.textContent('#readout-hook'), /with oscillators: [\d.,-]+ klbf/);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('PNG export at twice the screen size or 1920 px wide, with the case name in the title', async () => {
+  const page = await pageAt(1);
+  const save = async (selector) => {
+    const [dl] = await Promise.all([page.waitForEvent('download'), page.click(selector)]);
+    return { name: dl.suggestedFilename(), data: fs.readFileSync(await dl.path()) };
+  };
+  const [cw, ch] = await page.$eval('#chart-hook', (c) => [c.clientWidth, c.clientHeight]);
+  // PNG: width and height are the big-endian words at bytes 16 and 20 of the IHDR chunk.
+  const size = (png) => [png.data.readUInt32BE(16), png.data.readUInt32BE(20)];
+  const twice = await save('figure[data-chart="hook"] button[data-export="png"]');
+  assert.match(twice.name, /hook\.png$/);
+  assert.deepEqual(size(twice), [2 * cw, 2 * ch]);
+  const wide = await save('figure[data-chart="hook"] button[data-export="png1920"]');
+  assert.match(wide.name, /hook-1920px\.png$/);
+  assert.deepEqual(size(wide), [1920, Math.round((ch * 1920) / cw)]);
+  // The same picture as SVG names the case and the units.
+  const svg = (await save('figure[data-chart="hook"] button[data-export="svg"]')).data.toString();
+  const name = await page.evaluate(() => window.slidelab.case().name);
+  assert.ok(svg.includes(name.replace(/&/g, '&amp;').slice(0, 20)), `no case name "${name}" in the SVG`);
+  assert.match(svg, /hook load \(kN\)/);
+  assert.match(svg, /time \(s\)/);
   assert.deepEqual(page.errors, []);
   await page.close();
 });
