@@ -361,3 +361,32 @@ fn integer_ticks_step_by_whole_numbers() {
     assert_eq!(integer_ticks((0.5, 20.5), 6), vec![5.0, 10.0, 15.0, 20.0]);
     assert!(integer_ticks((0.2, 0.8), 5).is_empty());
 }
+
+#[test]
+fn a_section_to_scale_starts_at_the_surface() {
+    // A build to horizontal: 1080 m TVD, 2200 m departure, drawn with equal scales on a tall
+    // phone canvas, where the depth span has to grow.
+    let mut c = LineChart::new("Well: vertical section", "departure (m)", "TVD (m)");
+    c.scale = 2.0;
+    c.y_reversed = true;
+    c.equal_aspect = true;
+    let md: Vec<f64> = (0..=300).map(|k| k as f64 * 10.0).collect();
+    let dep: Vec<f64> = md.iter().map(|m| (m - 1080.0).max(0.0)).collect();
+    let tvd: Vec<f64> = md.iter().map(|m| m.min(1080.0)).collect();
+    c.add_series("well", dep, tvd, PALETTE[0], false);
+    let lay = c.layout(720.0, 680.0, &text_width);
+    let span = 1080.0;
+    assert!(
+        lay.y_range.0 >= -0.06 * span,
+        "the section starts {} m above the surface",
+        -lay.y_range.0
+    );
+    let (l, t, r, b) = lay.plot;
+    let per_x = (lay.x_range.1 - lay.x_range.0) / (r - l);
+    let per_y = (lay.y_range.1 - lay.y_range.0) / (b - t);
+    assert!(
+        (per_x - per_y).abs() < 1e-6 * per_x,
+        "{per_x} m/px across, {per_y} m/px down"
+    );
+    assert_clean(&c.to_svg(720, 680).unwrap(), 720.0, 680.0);
+}

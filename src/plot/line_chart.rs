@@ -319,12 +319,11 @@ impl LineChart {
         let equalise = |x0: &mut f64, x1: &mut f64, y0: &mut f64, y1: &mut f64, bottom: f64| {
             if self.equal_aspect {
                 let plot_h = (bottom - top).max(10.0);
+                // Grow the shorter span away from the start (the rig at departure 0, TVD 0),
+                // so the picture never shows a negative depth above the surface.
                 let per_px = ((*x1 - *x0) / plot_w).max((*y1 - *y0) / plot_h);
-                let (cx, cy) = (0.5 * (*x0 + *x1), 0.5 * (*y0 + *y1));
-                *x0 = cx - 0.5 * per_px * plot_w;
-                *x1 = cx + 0.5 * per_px * plot_w;
-                *y0 = cy - 0.5 * per_px * plot_h;
-                *y1 = cy + 0.5 * per_px * plot_h;
+                *x1 = *x0 + per_px * plot_w;
+                *y1 = *y0 + per_px * plot_h;
             }
         };
         equalise(&mut x0, &mut x1, &mut y0, &mut y1, bottom);

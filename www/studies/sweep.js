@@ -360,7 +360,8 @@ export class SweepStudy {
       try {
         const ys = new Float64Array(pts.map((p) => show(o.kind, sys, p.row[o.key])));
         plot.setXInteger(d.kind === 'count');
-        if (xs.length) plot.addSeries('with oscillators', xs, ys, PALETTE.with, false);
+        // One curve: the title names it, no legend needed.
+        if (xs.length) plot.addSeries('', xs, ys, PALETTE.with, false);
         drawPlot(plot, canvas);
         canvas.closest('figure').dataset.drawn = String(xs.length);
       } catch (e) {
