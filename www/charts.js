@@ -276,6 +276,19 @@ export function zoomControls(id, redraw) {
   return wrap;
 }
 
+/** Put (or replace) the one-line "how to read this" under a study chart's canvas. */
+export function explain(canvas, text) {
+  const fig = canvas.closest('figure');
+  if (!fig) return;
+  let p = fig.querySelector('p.chart-how');
+  if (!p) {
+    p = document.createElement('p');
+    p.className = 'chart-how readout';
+    fig.append(p);
+  }
+  p.textContent = `How to read this: ${text}`;
+}
+
 /** The one-line "how to read this" under a chart. */
 export function howLine(id) {
   const p = document.createElement('p');

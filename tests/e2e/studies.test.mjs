@@ -115,6 +115,7 @@ test('a two-parameter sweep draws a heat map', async () => {
 test('the sliding limit shows both limits, the extension, what governs and a table by criterion; the buckling chart is drawn', async () => {
   const page = await studiesPage(4);
   assert.ok((await inkedPixels(page, '#chart-buckling')) > 3000, 'no buckling chart');
+  assert.match(await page.textContent('figure:has(#chart-buckling) p.chart-how'), /^How to read this: .{30,}/);
   // The criteria that govern: the first three by default; none selected turns the button off.
   const checked = () => page.$$eval('#study-limit-criteria input[type="checkbox"]', (cs) => cs.map((c) => `${c.value}=${c.checked}`));
   assert.deepEqual(await checked(), ['hook_load=true', 'sliding_to_bottom=true', 'lockup=true', 'vertical_buckling=false']);
@@ -238,6 +239,7 @@ test('the design search names a best design and draws the trade-off curve', asyn
   assert.match(words, /3 tools would need 7\.5 MPa, over the pressure budget/);
   assert.equal(await page.$$eval('#design-table tbody tr', (r) => r.length), 3);
   assert.ok((await inkedPixels(page, '#chart-design')) > 3000);
+  assert.match(await page.textContent('figure:has(#chart-design) p.chart-how'), /^How to read this: .{30,}/);
   // Every design evaluated as CSV, written by the solver in the command line's layout.
   const [dl] = await Promise.all([page.waitForEvent('download'), page.click('#design-csv')]);
   const csv = fs

@@ -1,5 +1,5 @@
 // The Studies tab's oscillator design search: setup, runs on the pool, best design, table, chart.
-import { fitCanvas, PALETTE } from '../charts.js';
+import { explain, fitCanvas, PALETTE } from '../charts.js';
 import { el } from '../dom.js';
 import { download, fileStem } from '../exporter.js';
 import { withUnits } from '../numbers.js';
@@ -265,6 +265,10 @@ export class DesignStudy {
     if (D.result.best) plot.addMarker(D.result.best.count, 'best');
     try {
       drawPlot(plot, canvas);
+      explain(
+        canvas,
+        'for each number of tools (each at its best spacing), the friction reduction and the fatigue use; the best design reduces most within the pressure budget and below the fatigue limit (100 %).',
+      );
       canvas.closest('figure').dataset.drawn = 'true';
     } catch (e) {
       console.error('design chart failed:', e);

@@ -1,7 +1,7 @@
 // The Studies tab's sliding-limit search: criteria, settings, the two searches, result, buckling.
 // The search runs with and without oscillators in two workers; the result is shown in words and a
 // table, with the buckling check along the string.
-import { fitCanvas, PALETTE } from '../charts.js';
+import { explain, fitCanvas, PALETTE } from '../charts.js';
 import { el } from '../dom.js';
 import { download, fileStem } from '../exporter.js';
 import { withUnits } from '../numbers.js';
@@ -405,6 +405,10 @@ export class LimitStudy {
     for (const [i, o] of (c.oscillators || []).entries()) plot.addMarker(toDisplay('depth', sys, o.md_m), o.name || `Osc ${i + 1}`);
     try {
       drawPlot(plot, canvas);
+      explain(
+        canvas,
+        'compression in the string against the loads at which it buckles (dashed); where a solid curve crosses a dashed one the pipe buckles there.',
+      );
       canvas.closest('figure').dataset.drawn = 'true';
     } catch (e) {
       console.error('buckling chart failed:', e);

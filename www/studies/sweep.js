@@ -1,5 +1,5 @@
 // The Studies tab's parameter sweep: what can be swept, setup, runs on the pool, table, charts, CSV.
-import { fitCanvas, PALETTE } from '../charts.js';
+import { explain, fitCanvas, PALETTE } from '../charts.js';
 import { el } from '../dom.js';
 import { download, fileStem } from '../exporter.js';
 import { show, withUnits } from '../numbers.js';
@@ -363,6 +363,7 @@ export class SweepStudy {
         // One curve: the title names it, no legend needed.
         if (xs.length) plot.addSeries('', xs, ys, PALETTE.with, false);
         drawPlot(plot, canvas);
+        explain(canvas, `${o.label.toLowerCase()} of each finished sweep point (one run each), joined by straight lines.`);
         canvas.closest('figure').dataset.drawn = String(xs.length);
       } catch (e) {
         console.error(`sweep chart ${o.key} failed:`, e);
@@ -394,6 +395,7 @@ export class SweepStudy {
         xInteger: dx.kind === 'count',
         yInteger: dy.kind === 'count',
       });
+      explain(canvas, `each cell is one run; its colour is the ${o.label.toLowerCase()} on the scale at the right (grey: not run yet).`);
       canvas.closest('figure').dataset.drawn = String(done.length);
     } catch (e) {
       console.error('heat map failed:', e);
