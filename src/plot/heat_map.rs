@@ -2,6 +2,7 @@
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::{
     draw_title, finite_range, fit_title, integer_ticks, measure, svg_document, text_width, tick,
@@ -143,6 +144,9 @@ impl HeatMap {
         };
         let x_fmt = |v: &f64| fmt_on(&xt, self.x_integer, *v);
         let y_fmt = |v: &f64| fmt_on(&yt, self.y_integer, *v);
+        // A few cells: one tick at each swept value (the cell centres), not at round numbers
+        // between them (a sweep over 1 and 3 tools has no cell at 0 or 4).
+        let (centred_x, centred_y) = (self.xs.len() <= 12, self.ys.len() <= 12);
         let count = |on: bool, a: f64, b: f64, n: usize| {
             if on {
                 ((b - a).ceil() as usize + 1).min(40)
@@ -155,8 +159,16 @@ impl HeatMap {
             .disable_mesh()
             .x_desc(&self.x_label)
             .y_desc(&self.y_label)
-            .x_labels(count(self.x_integer, x0, x1, x_n))
-            .y_labels(count(self.y_integer, y0, y1, y_n))
+            .x_labels(if centred_x {
+                0
+            } else {
+                count(self.x_integer, x0, x1, x_n)
+            })
+            .y_labels(if centred_y {
+                0
+            } else {
+                count(self.y_integer, y0, y1, y_n)
+            })
             .label_style(("sans-serif", tick_font))
             .axis_desc_style(("sans-serif", desc_size))
             .set_all_tick_mark_size(px(4.0 * s))
@@ -164,6 +176,52 @@ impl HeatMap {
             .y_label_formatter(&y_fmt)
             .draw()
             .map_err(err)?;
+        let font = ("sans-serif", tick_font).into_font().color(&BLACK);
+        let mark = ShapeStyle::from(BLACK).stroke_width(px(s).max(1) as u32);
+        if centred_x {
+            let mut last_right = f64::MIN;
+            for &c in &self.xs {
+                let (bx, by) = chart.backend_coord(&(c, y0));
+                let label = tick(c);
+                let lw = text_width(&label, tick_font);
+                root.draw(&PathElement::new(
+                    vec![(bx, by), (bx, by + px(4.0 * s))],
+                    mark,
+                ))
+                .map_err(err)?;
+                if bx as f64 - 0.5 * lw < last_right + 6.0 * s {
+                    continue; // thinned: it would touch the previous label
+                }
+                last_right = bx as f64 + 0.5 * lw;
+                root.draw(&Text::new(
+                    label,
+                    (bx, by + px(6.0 * s)),
+                    font.pos(Pos::new(HPos::Center, VPos::Top)),
+                ))
+                .map_err(err)?;
+            }
+        }
+        if centred_y {
+            let mut last_top = f64::MAX;
+            for &c in &self.ys {
+                let (bx, by) = chart.backend_coord(&(x0, c));
+                root.draw(&PathElement::new(
+                    vec![(bx - px(4.0 * s), by), (bx, by)],
+                    mark,
+                ))
+                .map_err(err)?;
+                if by as f64 + 0.6 * tick_font > last_top {
+                    continue;
+                }
+                last_top = by as f64 - 0.6 * tick_font;
+                root.draw(&Text::new(
+                    tick(c),
+                    (bx - px(6.0 * s), by),
+                    font.pos(Pos::new(HPos::Right, VPos::Center)),
+                ))
+                .map_err(err)?;
+            }
+        }
         let nx = self.xs.len();
         for (iy, _) in self.ys.iter().enumerate() {
             for ix in 0..nx {

@@ -338,18 +338,16 @@ fn heat_maps_fit_their_title_and_count_tools_in_whole_numbers() {
     };
     let svg = h.to_svg(720, 840).unwrap();
     let boxes = assert_clean(&svg, 720.0, 840.0);
-    let ticks: Vec<&TextBox> = boxes
+    // The tool-count axis is labelled at the counts swept (1 and 3), not at 0, 1.5 or 4.
+    let mut ticks: Vec<String> = boxes
         .iter()
         .filter(|b| b.x1 < 140.0 && b.text.len() < 4)
+        .map(|b| b.text.clone())
         .collect();
-    assert!(!ticks.is_empty());
-    for t in ticks {
-        assert!(
-            t.text.parse::<i64>().is_ok(),
-            "tool-count tick {:?}",
-            t.text
-        );
-    }
+    ticks.sort();
+    assert_eq!(ticks, ["1", "3"]);
+    // And the amplitude axis at the amplitudes swept.
+    assert!(boxes.iter().any(|b| b.text == "10") && boxes.iter().any(|b| b.text == "40"));
 }
 
 #[test]

@@ -69,6 +69,8 @@ pub struct PlacedLabel {
     pub left: f64,
     pub top: f64,
     pub width: f64,
+    /// Set on a label left of its line (near the right edge): drawn right-aligned at the line.
+    pub right_aligned: bool,
 }
 
 /// Every position the chart's drawing uses, in pixels of the drawing area.
@@ -301,6 +303,7 @@ impl LineChart {
                 // Row 0 is the top one; the rows below sit nearer the plot.
                 top: band_top + r as f64 * line_h,
                 width: lw,
+                right_aligned: l + lw <= line_px,
             })
             .collect();
 
@@ -522,13 +525,20 @@ impl LineChart {
                 ShapeStyle::from(RGBColor(190, 190, 190)).stroke_width(thin),
             ))
             .map_err(err)?;
+            // Measured text can be narrower than the room kept for it: a label left of its line
+            // is anchored at its right end so that it stays next to the line.
+            let (x, h) = if l.right_aligned {
+                (l.left + l.width, HPos::Right)
+            } else {
+                (l.left, HPos::Left)
+            };
             root.draw(&Text::new(
                 l.text.clone(),
-                (px(l.left), px(l.top)),
+                (px(x), px(l.top)),
                 ("sans-serif", lay.label_size)
                     .into_font()
                     .color(&RGBColor(70, 70, 70))
-                    .pos(Pos::new(HPos::Left, VPos::Top)),
+                    .pos(Pos::new(h, VPos::Top)),
             ))
             .map_err(err)?;
         }
