@@ -183,6 +183,10 @@ export class Plot {
     this.markers = [];
     this.yReversed = false;
     this.equalAspect = false;
+    /** The x axis counts things (tools): whole-number ticks. */
+    this.xInteger = false;
+    /** @type {[number, number] | null} show only this x range (a zoom) */
+    this.xWindow = null;
   }
 
   addSeries(name, x, y, color, dashed = false) {
@@ -200,18 +204,31 @@ export class Plot {
   setEqualAspect(on) {
     this.equalAspect = !!on;
   }
+
+  setXInteger(on) {
+    this.xInteger = !!on;
+  }
 }
 
 const f64 = (a) => (a instanceof Float64Array ? a : Float64Array.from(a));
 
+/** Device pixels per CSS pixel of a canvas's bitmap (its width over its width on screen). */
+function canvasScale(canvas) {
+  const css = canvas?.clientWidth;
+  return css > 0 ? Math.min(4, Math.max(1, canvas.width / css)) : 1;
+}
+
 /** Build the wasm chart of a plot, hand it to `use`, free it. */
-function withLineChart(plot, use) {
+function withLineChart(plot, use, scale = 1) {
   const chart = new wasm.LineChart(plot.title, plot.xName, plot.yName);
   try {
+    if (scale !== 1) chart.setScale(scale);
     for (const s of plot.series) chart.addSeries(s.name, f64(s.x), f64(s.y), s.color, s.dashed);
     for (const m of plot.markers) chart.addMarker(m.x, m.label);
     if (plot.yReversed) chart.setYReversed(true);
     if (plot.equalAspect) chart.setEqualAspect(true);
+    if (plot.xInteger) chart.setXInteger(true);
+    if (plot.xWindow) chart.setXWindow(plot.xWindow[0], plot.xWindow[1]);
     return use(chart);
   } finally {
     chart.free();
@@ -227,17 +244,103 @@ export function releasePlot(canvas) {
   views.delete(canvas);
 }
 
-/** Draw a plot on a canvas; its view is kept for plotAt. @param {Plot} plot @param {HTMLCanvasElement} canvas */
-export function drawPlot(plot, canvas) {
+/**
+ * Draw a plot on a canvas; its view is kept for plotAt. `scale` (device pixels per CSS pixel:
+ * fonts and lines grow by it) defaults to the canvas's bitmap over its size on screen.
+ * @param {Plot} plot @param {HTMLCanvasElement} canvas @param {number} [scale]
+ */
+export function drawPlot(plot, canvas, scale = canvasScale(canvas)) {
   releasePlot(canvas);
-  const view = call(() => withLineChart(plot, (chart) => chart.draw(canvas)));
+  const view = call(() => withLineChart(plot, (chart) => chart.draw(canvas), scale));
   views.set(canvas, view);
+  keepPicture(canvas);
+}
+
+// The picture of each canvas's last chart, to draw the hover crosshair over and take it off.
+const pictures = new WeakMap();
+
+function keepPicture(canvas) {
+  if (typeof OffscreenCanvas === 'undefined' || !canvas.width || !canvas.height) return;
+  const copy = new OffscreenCanvas(canvas.width, canvas.height);
+  copy.getContext('2d').drawImage(canvas, 0, 0);
+  pictures.set(canvas, copy);
+}
+
+/** The canvas pixel [px, py] of a data point of a canvas's last chart, or null. */
+export function plotPixel(canvas, x, y) {
+  const view = views.get(canvas);
+  if (!view) return null;
+  const [left, top, width, height] = view.plotArea();
+  const [x0, x1, y0, y1] = view.dataRange();
+  // The section's TVD axis grows downward: the top of the plot reads the smaller value.
+  const atTop = view.toData(left, top);
+  const reversed = atTop ? atTop[1] < 0.5 * (y0 + y1) : false;
+  const fy = (y - y0) / (y1 - y0);
+  return [left + ((x - x0) / (x1 - x0)) * width, reversed ? top + fy * height : top + (1 - fy) * height];
+}
+
+/**
+ * Draw the hover over a canvas's last chart: a crosshair at canvas column `px`, a dot on each
+ * series at its value there ({px, py, color}), and a shaded band [from, to] while dragging to zoom.
+ * Called with no column, it takes the hover off.
+ * @param {HTMLCanvasElement} canvas
+ * @param {{px?: number, points?: {px: number, py: number, color: string}[], band?: [number, number]}} [h]
+ */
+export function drawHover(canvas, h = {}) {
+  const picture = pictures.get(canvas);
+  const view = views.get(canvas);
+  if (!picture || !view) return;
+  const g = canvas.getContext('2d');
+  g.save();
+  g.setTransform(1, 0, 0, 1, 0, 0);
+  g.clearRect(0, 0, canvas.width, canvas.height);
+  g.drawImage(picture, 0, 0);
+  const [left, top, width, height] = view.plotArea();
+  const s = canvasScale(canvas);
+  if (h.band) {
+    const [a, b] = [Math.max(left, Math.min(...h.band)), Math.min(left + width, Math.max(...h.band))];
+    g.fillStyle = 'rgba(0, 114, 178, 0.15)';
+    g.fillRect(a, top, b - a, height);
+  }
+  if (Number.isFinite(h.px) && h.px >= left && h.px <= left + width) {
+    g.strokeStyle = 'rgba(40, 40, 40, 0.7)';
+    g.lineWidth = Math.max(1, Math.round(s));
+    g.setLineDash([4 * s, 3 * s]);
+    g.beginPath();
+    g.moveTo(Math.round(h.px) + 0.5, top);
+    g.lineTo(Math.round(h.px) + 0.5, top + height);
+    g.stroke();
+    g.setLineDash([]);
+    for (const p of h.points || []) {
+      if (!(Number.isFinite(p.py) && p.py >= top - 1 && p.py <= top + height + 1)) continue;
+      g.beginPath();
+      g.arc(p.px, p.py, 4.5 * s, 0, 2 * Math.PI);
+      g.fillStyle = p.color;
+      g.fill();
+      g.lineWidth = 1.5 * s;
+      g.strokeStyle = '#ffffff';
+      g.stroke();
+    }
+  }
+  g.restore();
 }
 
 /** The data point at canvas pixel (px, py) of the last chart drawn there, or null outside it. */
 export function plotAt(canvas, px, py) {
   const view = views.get(canvas);
   return view ? (view.toData(px, py) ?? null) : null;
+}
+
+/** `[left, top, width, height]` of the plot area of a canvas's last chart (canvas pixels), or null. */
+export function plotArea(canvas) {
+  const view = views.get(canvas);
+  return view ? Array.from(view.plotArea()) : null;
+}
+
+/** `[x_min, x_max, y_min, y_max]` of the axes of a canvas's last chart, or null. */
+export function plotRange(canvas) {
+  const view = views.get(canvas);
+  return view ? Array.from(view.dataRange()) : null;
 }
 
 /** The plot as an SVG document. @param {Plot} plot */
@@ -253,6 +356,8 @@ export function drawHeatMap(canvas, m) {
   call(() => {
     const map = new wasm.HeatMap(m.title, m.xName, m.yName, m.zName, f64(m.xs), f64(m.ys), f64(m.z));
     try {
+      if (m.xInteger || m.yInteger) map.setIntegerAxes(!!m.xInteger, !!m.yInteger);
+      map.setScale(canvasScale(canvas));
       map.draw(canvas).free();
     } finally {
       map.free();
