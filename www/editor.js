@@ -9,7 +9,8 @@ import { el } from './dom.js';
 import { GROUPS } from './editor/groups.js';
 import { nextId, pairsField, surveyField, tableField } from './editor/tables.js';
 import { parseList, readNumber, shownText } from './numbers.js';
-import { fromDisplay, toDisplay, unitLabel } from './units.js';
+import { fieldMessageShown } from './sitext.js';
+import { fromDisplay, unitLabel } from './units.js';
 
 export class Editor {
   /**
@@ -19,8 +20,11 @@ export class Editor {
   constructor(root, app) {
     this.root = root;
     this.app = app;
-    this.fields = new Map(); // path → {input, error}
+    this.fields = new Map(); // path → {input, error, label}
     this.localErrors = new Map(); // path → message (text that does not parse)
+    // path → {text, si, system}: what was typed in a number input, shown again after a
+    // re-render while the case still holds the value it gave (inputs keep what the user typed).
+    this.typed = new Map();
     this.openGroups = new Set(GROUPS.map((g) => g.id));
   }
 
@@ -68,8 +72,42 @@ export class Editor {
     return wrap;
   }
 
-  register(path, input, error) {
-    this.fields.set(path, { input, error });
+  /** Register a field's input and error slot; `label` names it in messages (else its aria-label or label). */
+  register(path, input, error, label = undefined) {
+    const named = label || input.getAttribute?.('aria-label') || this.fields.get(path)?.label || '';
+    this.fields.set(path, { input, error, label: named.replace(/\s*\([^)]*\)$/, '') });
+  }
+
+  /** The label of the field a schema path names (or of the nearest enclosing one). */
+  labelOf(path) {
+    const exact = this.fields.get(path);
+    if (exact?.label) return exact.label;
+    const near = ancestors(path || '')
+      .map((p) => this.fields.get(p))
+      .find((f) => f?.label);
+    return near?.label;
+  }
+
+  /** The quantity kind of a number field ('' for other fields). */
+  kindOf(path) {
+    return this.fields.get(path)?.input?.dataset?.kind || '';
+  }
+
+  /**
+   * Every problem of the inputs, the ones found on the page first: a solver's error about a
+   * field whose text does not parse is left out, as it describes the value before that text.
+   * @param {{field: string, message: string}[]} errors  the solver's
+   */
+  problems(errors) {
+    const local = [...this.localErrors].map(([field, message]) => ({ field, message }));
+    return [...local, ...errors.filter((e) => !this.localErrors.has(e.field))];
+  }
+
+  /** "Total depth (MD): must be greater than 0 ft, got −5 ft": one problem in words, in the chosen units. */
+  problemText(e) {
+    const message = this.messageOf(e);
+    const label = e.field ? this.labelOf(e.field) || e.field : '';
+    return label ? `${label}: ${message}` : message;
   }
 
   /** Re-resolve a relative path inside a variant/table. */
@@ -114,19 +152,21 @@ export class Editor {
       el('div', { class: 'input-wrap' }, input, unit ? el('span', { class: 'unit', text: unit }) : null),
       error,
     );
-    this.register(f.path, input, error);
+    this.register(f.path, input, error, f.label);
     return row;
   }
 
   numInput(path, kind, optional, ariaLabel, tip) {
     const v = getPath(this.case, path);
+    const typed = this.typed.get(path);
+    const keep = typed && typed.system === this.system && Object.is(typed.si, v);
     const input = el('input', {
       type: 'text',
       inputmode: 'decimal',
       autocomplete: 'off',
       spellcheck: 'false',
       class: 'num',
-      value: shownText(kind, this.system, v),
+      value: keep ? typed.text : shownText(kind, this.system, v),
       placeholder: optional ? 'default' : '',
       'aria-label': ariaLabel,
       title: tip,
@@ -140,6 +180,7 @@ export class Editor {
       } else {
         this.localErrors.delete(path);
         setPath(this.case, path, si);
+        this.typed.set(path, { text: input.value, si, system: this.system });
       }
       this.app.onEdit(false, path);
     });
@@ -165,7 +206,7 @@ export class Editor {
     const input = el('input', {
       type: 'text',
       autocomplete: 'off',
-      value: values.map((v) => shownText(f.kind, this.system, v, 8)).join(', '),
+      value: values.map((v) => shownText(f.kind, this.system, v)).join(', '),
     });
     input.addEventListener('input', () => {
       try {
@@ -244,9 +285,8 @@ export class Editor {
       input.removeAttribute('aria-invalid');
       input.classList?.remove('invalid');
     }
-    const all = [...errors, ...[...this.localErrors].map(([field, message]) => ({ field, message }))];
     const unplaced = [];
-    for (const e of all) {
+    for (const e of this.problems(errors)) {
       const target = ancestors(e.field || '')
         .map((p) => this.fields.get(p))
         .find(Boolean);
@@ -254,37 +294,22 @@ export class Editor {
         unplaced.push(e);
         continue;
       }
-      const exact = this.fields.get(e.field);
-      const message = tidyMessage(e.message, this.system);
-      const text = exact ? message : `${e.field}: ${message}`;
+      // Beside its own field a message needs no name; on an enclosing one it says which.
+      const text = this.fields.get(e.field) ? this.messageOf(e) : this.problemText(e);
       target.error.textContent = target.error.textContent ? `${target.error.textContent}; ${text}` : text;
       target.input.setAttribute('aria-invalid', 'true');
       target.input.classList?.add('invalid');
     }
-    this.general.replaceChildren(
-      ...unplaced.map((e) =>
-        el('li', { text: e.field ? `${e.field}: ${tidyMessage(e.message, this.system)}` : tidyMessage(e.message, this.system) }),
-      ),
-    );
+    this.general.replaceChildren(...unplaced.map((e) => el('li', { text: this.problemText(e) })));
     return unplaced;
+  }
+
+  /** One problem's message alone, in the chosen units. */
+  messageOf(e) {
+    return fieldMessageShown(e, this.system, { kind: this.kindOf(e.field), labelOf: (p) => this.labelOf(p) });
   }
 
   hasLocalErrors() {
     return this.localErrors.size > 0;
   }
-}
-
-/**
- * A validation message for the page: long floats rounded, and "<number> m" / "<number> N"
- * shown in the chosen unit system (the Rust side writes SI).
- */
-export function tidyMessage(message, system) {
-  const round = (x) => String(Number(Number(x).toPrecision(6)));
-  return String(message)
-    .replace(/(-?\d+(?:\.\d+)?(?:e[-+]?\d+)?)( ?)(m|N)\b(?![/²³·])/g, (_all, num, _sp, unit) => {
-      const kind = unit === 'm' ? 'depth' : 'force';
-      const shown = toDisplay(kind, system, Number(num));
-      return `${round(shown)} ${unitLabel(kind, system)}`;
-    })
-    .replace(/-?\d+\.\d{6,}(?:e[-+]?\d+)?/g, (x) => round(x));
 }

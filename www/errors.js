@@ -69,15 +69,27 @@ function fieldList(list) {
 /** "field: message" of one problem. @param {FieldError} f */
 export const fieldText = (f) => (f.field ? `${f.field}: ${f.message}` : f.message);
 
+/** How problemsText puts one field error in words; the page sets its labels and units here. */
+let fieldWords = fieldText;
+
+/**
+ * Put field errors in the page's words from now on ("Total depth (MD): must be greater than
+ * 0 ft, got −5 ft"); without a function, back to "field: message".
+ * @param {((f: FieldError) => string) | null} fn
+ */
+export function setFieldWords(fn) {
+  fieldWords = fn || fieldText;
+}
+
 /**
  * "field: message; …" of an error's problems, or its message when it names none (or of a list
- * of field errors, as validateCase returns them).
+ * of field errors, as validateCase returns them), in the words setFieldWords chose.
  * @param {unknown} problems
  */
 export function problemsText(problems) {
-  if (Array.isArray(problems)) return fieldList(problems).map(fieldText).join('; ');
+  if (Array.isArray(problems)) return fieldList(problems).map(fieldWords).join('; ');
   const p = /** @type {any} */ (problems);
-  if (p?.fields?.length) return fieldList(p.fields).map(fieldText).join('; ');
+  if (p?.fields?.length) return fieldList(p.fields).map(fieldWords).join('; ');
   return String(p?.message || p);
 }
 

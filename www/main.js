@@ -61,6 +61,8 @@ const state = {
   probe: 0,
   snapshot: 0,
   embedCharts: new Set(['hook', 'friction']),
+  // The editor's label of a schema path (for the solver's texts that name one).
+  labelOf: (path) => editor?.labelOf(path),
 };
 let editor;
 let studies;
@@ -123,11 +125,12 @@ function validateNow() {
 const validateSoon = debounce(validateNow, 120);
 
 function runBlockReason() {
-  const local = editor?.hasLocalErrors() ? editor.localErrors.size : 0;
-  const n = state.errors.length + local;
+  // The page's own problems first: a solver's error about a field whose text does not parse
+  // describes the value before that text.
+  const problems = editor ? editor.problems(state.errors) : state.errors;
+  const n = problems.length;
   if (!n) return '';
-  const first = state.errors[0] || { field: [...editor.localErrors.keys()][0], message: [...editor.localErrors.values()][0] };
-  return `Run is off: ${n} input${n > 1 ? 's need' : ' needs'} fixing (first: ${first.field ? `${first.field}: ` : ''}${first.message}).`;
+  return `Run is off: ${n} input${n > 1 ? 's need' : ' needs'} fixing (first: ${editor.problemText(problems[0])}).`;
 }
 
 function updateRunButton() {
@@ -234,6 +237,14 @@ async function main() {
     getSystem: () => state.system,
     onEdit,
     parseSurvey: (text) => solver.parseSurveyCsv(text),
+  });
+  // Every field error the page prints names the field by its label, in the chosen units; a
+  // study's case fields are "case.…", its own parameters "parameters[k]".
+  solver.setFieldWords((f) => {
+    const field = f.field.replace(/^case\./, '');
+    const p = /^parameters\[(\d+)\](?:\.(\w+))?/.exec(field);
+    if (p) return `Parameter ${Number(p[1]) + 1}${p[2] ? ` (${p[2].replace(/_md_m$/, ' MD').replace(/_/g, ' ')})` : ''}: ${f.message}`;
+    return editor.problemText({ ...f, field });
   });
   initResults(state);
   initSharing({ state, loadCase, showMessage, clearMessage, setStatus });

@@ -5,6 +5,7 @@ import { available, CHART_TITLES, chartSvg, clearChart, drawChart, readout } fro
 import { el } from './dom.js';
 import { download, fileStem } from './exporter.js';
 import { MODE } from './mode.js';
+import { siTextToShown } from './sitext.js';
 import { ALL_CRITERIA, CRITERIA } from './studies/limit.js';
 import { formatReadout, toDisplay, unitLabel, withUnit } from './units.js';
 
@@ -271,7 +272,8 @@ function renderSummary() {
   }
   renderMargins(s, sys);
   const ul = $('warnings');
-  ul.replaceChildren(...(s.warnings || []).map((w) => el('li', { text: w })));
+  // The solver writes its warnings with SI numbers; they are shown in the chosen units.
+  ul.replaceChildren(...(s.warnings || []).map((w) => el('li', { text: siTextToShown(w, sys, state.labelOf) })));
   $('stale').hidden = r.editVersion === state.editVersion;
 }
 

@@ -5,7 +5,7 @@
 import { toSolverError } from './errors.js';
 import init, * as wasm from './pkg/slidelab.js';
 
-export { ERROR_KINDS, problemsText, SolverError } from './errors.js';
+export { ERROR_KINDS, problemsText, SolverError, setFieldWords } from './errors.js';
 
 /**
  * A case as the Rust schema has it (SI units); see src/case.rs for every field.

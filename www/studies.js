@@ -75,7 +75,7 @@ export class Studies {
     const bad = this.inputs.first();
     if (bad) {
       const [k, m] = bad;
-      return `Fix the study inputs first (${k.replace(/^(p\d)-?/, 'parameter $1 ').trim()}: ${m}).`;
+      return `Fix the study inputs first (${this.inputs.labelOf(k)}: ${m}).`;
     }
     return '';
   }

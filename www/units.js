@@ -45,6 +45,15 @@ export function unitLabel(kind, system) {
   return kindOf(kind)[system][0];
 }
 
+/**
+ * Whether a kind's shown number is its SI value times a power of ten (m, mm, kN, °, s): such a
+ * number is shown with all the digits typed; a true conversion (ft, ppg, klbf) is rounded.
+ */
+export function isDecimalScale(kind, system) {
+  const e = Math.log10(kindOf(kind)[system][1]);
+  return Math.abs(e - Math.round(e)) < 1e-12;
+}
+
 /** SI → shown number. */
 export function toDisplay(kind, system, si) {
   return si * kindOf(kind)[system][1];
@@ -74,12 +83,27 @@ export function formatNumber(x, digits = 7) {
   return s;
 }
 
+/**
+ * A number for an input box shown in the chosen units: `digits` significant digits (4), but
+ * never fewer than its whole-number digits (9842.52 → "9843", 10.01449 → "10.01"). The case
+ * keeps the full SI value; only the text is rounded.
+ */
+export function formatInput(x, digits = 4) {
+  if (!Number.isFinite(x)) return '';
+  if (x === 0) return '0';
+  const whole = Math.floor(Math.log10(Math.abs(x))) + 1;
+  return String(Number(x.toPrecision(Math.min(15, Math.max(digits, whole)))));
+}
+
 /** A number for a read-out: a few significant digits. */
 export function formatReadout(x, digits = 4) {
   if (!Number.isFinite(x)) return '–';
   const a = Math.abs(x);
-  if (a !== 0 && (a >= 1e7 || a < 1e-4)) return x.toExponential(2);
-  return Number(x.toPrecision(digits)).toLocaleString('en-US', { maximumFractionDigits: 6 });
+  if (a !== 0 && (a >= 1e7 || a < 1e-6)) return x.toExponential(2);
+  if (a !== 0 && a < 1e-4) return String(Number(x.toPrecision(digits)));
+  // Never fewer digits than the whole number has: 12346 ft stays 12,346, not 12,350.
+  const whole = a >= 1 ? Math.floor(Math.log10(a)) + 1 : 0;
+  return Number(x.toPrecision(Math.max(digits, Math.min(whole, 7)))).toLocaleString('en-US', { maximumFractionDigits: 6 });
 }
 
 /** "12.3 kN" style text. */

@@ -111,7 +111,7 @@ test('an invalid value shows its message next to the field and explains the disa
   assert.match(await cellError.textContent(), /outside the string/);
   assert.equal(await page.getAttribute('[data-path="oscillators[2].md_m"]', 'aria-invalid'), 'true');
   assert.equal(await page.isDisabled('#run'), true);
-  assert.match(await page.textContent('#run-reason'), /1 input needs fixing.*oscillators\[2\]\.md_m/);
+  assert.match(await page.textContent('#run-reason'), /1 input needs fixing.*Oscillator 3 MD: 99,999 m is outside the string/);
   // Text that is not a number is caught on the page.
   await page.fill('[data-path="well.td_md_m"]', '3 km');
   await page.waitForTimeout(250);
@@ -129,8 +129,9 @@ test('switching units keeps the case SI values unchanged', async () => {
   const page = await freshPage();
   const si = await caseOf(page);
   await page.check('input[name="units"][value="oilfield"]');
-  assert.equal(await page.inputValue('[data-path="well.td_md_m"]'), '9842.52');
-  assert.equal(await page.inputValue('[data-path="fluid.density_kg_m3"]'), '10.01449');
+  // Converted values are rounded for display (four significant digits, whole feet kept).
+  assert.equal(await page.inputValue('[data-path="well.td_md_m"]'), '9843');
+  assert.equal(await page.inputValue('[data-path="fluid.density_kg_m3"]'), '10.01');
   assert.match(await page.textContent('#summary'), /klbf/);
   assert.deepEqual(await caseOf(page), si);
   await page.check('input[name="units"][value="si"]');

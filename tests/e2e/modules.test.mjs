@@ -7,9 +7,10 @@ import zlib from 'node:zlib';
 import { getPath, parsePath, setPath } from '../../www/casepath.js';
 import { embedSnippet, embedUrl, fullPageUrl } from '../../www/embed.js';
 import { fileStem } from '../../www/exporter.js';
-import { MAX_PHYSICAL_SI, parseList, readNumber } from '../../www/numbers.js';
+import { MAX_PHYSICAL_SI, parseList, readNumber, shownText } from '../../www/numbers.js';
 import { decodeFragment, diff, encodeFragment, fingerprint, LinkError, MAX_JSON_BYTES, patch } from '../../www/share.js';
-import { fromDisplay, KINDS, toDisplay } from '../../www/units.js';
+import { fieldMessageShown, siTextToShown } from '../../www/sitext.js';
+import { formatReadout, fromDisplay, KINDS, toDisplay } from '../../www/units.js';
 
 const base = {
   schema_version: 1,
@@ -163,16 +164,59 @@ test('a "__proto__" key in a link stays a plain key and does not replace the pro
 });
 
 test('one rule for a typed number, in the editor and the study inputs alike', () => {
-  assert.deepEqual(readNumber(' 3,5 ', { kind: 'depth', system: 'si' }), { si: 3.5 });
+  // A comma is a thousands separator in groups of three, and refused anywhere else.
+  assert.deepEqual(readNumber(' 3,000 ', { kind: 'depth', system: 'si' }), { si: 3000 });
+  assert.deepEqual(readNumber('1,234,567.5', { kind: 'depth', system: 'si' }), { si: 1234567.5 });
+  for (const bad of ['3,5', '1,2', '3,00', '1.234,5', '3,0000', ',5'])
+    assert.match(readNumber(bad, { kind: 'depth', system: 'si' }).error, /decimals with a point/, bad);
+  assert.match(readNumber('1,2', { kind: 'density', system: 'si' }).error, /"1,2" is not read.*\(1\.2\)/);
   assert.ok(Math.abs(readNumber('1000', { kind: 'depth', system: 'oilfield' }).si - 304.8) < 1e-9);
   assert.deepEqual(readNumber('', { kind: 'depth', system: 'si' }), { error: 'a value is needed' });
   assert.deepEqual(readNumber('', { kind: 'depth', system: 'si', optional: true }), { si: undefined });
   assert.deepEqual(readNumber('abc', { kind: 'force', system: 'si' }), { error: '"abc" is not a number' });
-  assert.deepEqual(readNumber('2.5', { kind: 'count', system: 'si', integer: true }), { error: 'a whole number is needed' });
-  assert.deepEqual(readNumber('0', { kind: 'count', system: 'si', min: 1 }), { error: 'must be at least 1' });
-  assert.deepEqual(readNumber('150', { kind: 'percent', system: 'si', max: 100 }), { error: 'must be at most 100' });
+  assert.deepEqual(readNumber('2.5', { kind: 'count', system: 'si', integer: true }), { error: '"2.5": a whole number is needed' });
+  assert.deepEqual(readNumber('0', { kind: 'count', system: 'si', min: 1 }), { error: '"0": must be at least 1' });
+  assert.deepEqual(readNumber('150', { kind: 'percent', system: 'si', max: 100 }), { error: '"150": must be at most 100' });
   assert.deepEqual(readNumber('90', { kind: 'percent', system: 'si' }), { si: 0.9 });
   assert.match(readNumber(String(MAX_PHYSICAL_SI * 10), { kind: 'modulus', system: 'si' }).error, /too large/);
   assert.deepEqual(parseList('1, 2; 3 4'), [1, 2, 3, 4]);
   assert.throws(() => parseList('1, x'), /"x" is not a number/);
+});
+
+test('converted values are shown with four significant digits; SI values with the digits they have', () => {
+  assert.equal(shownText('depth', 'oilfield', 3000), '9843');
+  assert.equal(shownText('depth', 'oilfield', 4000), '13123');
+  assert.equal(shownText('density', 'oilfield', 1200), '10.01');
+  assert.equal(shownText('force', 'oilfield', 40e3), '8.992');
+  assert.equal(shownText('small_length', 'oilfield', 1e-4), '0.003937');
+  assert.equal(shownText('depth', 'si', 1234.5678), '1234.5678');
+  assert.equal(shownText('diameter', 'si', 0.2159), '215.9');
+  assert.equal(formatReadout(12345.6, 4), '12,346');
+  assert.equal(formatReadout(7.7e-5, 3), '0.000077');
+});
+
+test("the solver's texts and field errors read in the chosen units, with labels for schema paths", () => {
+  const w = 'The string is in compression in the curved hole (up to 151 kN at 1101 m MD): simulate longer (numerics.duration_s).';
+  const labels = { 'numerics.duration_s': 'Simulated time' };
+  const shown = siTextToShown(w, 'oilfield', (p) => labels[p]);
+  assert.equal(
+    shown,
+    'The string is in compression in the curved hole (up to 33.95 klbf at 3,612 ft MD): simulate longer (“Simulated time”).',
+  );
+  assert.doesNotMatch(shown, /kN|\d m\b|numerics\./);
+  assert.equal(siTextToShown(w, 'si', (p) => labels[p]).slice(0, 60), 'The string is in compression in the curved hole (up to 151 k');
+  // Structured numbers are restated in the chosen units (never "got -1.5240000000000002").
+  const td = { field: 'well.td_md_m', message: 'must be greater than 0 m, got -1.5240000000000002', value: -1.524, limit: 0, unit: 'm' };
+  assert.equal(fieldMessageShown(td, 'oilfield'), 'must be greater than 0 ft, got -5 ft');
+  const amp = {
+    field: 'oscillators[0].amplitude_n',
+    message: 'must be between 0 and 1000000 N, got -8896.44',
+    value: -8896.44,
+    limit: 0,
+    unit: 'N',
+  };
+  assert.equal(fieldMessageShown(amp, 'oilfield'), 'must be at least 0 klbf, got -2 klbf');
+  // The editor's kind of the field wins over the SI unit's: a diameter in metres shows in inches.
+  const od = { field: 'string[0].outer_diameter_m', message: 'must be greater than 0 m, got -0.0254', value: -0.0254, limit: 0, unit: 'm' };
+  assert.equal(fieldMessageShown(od, 'oilfield', { kind: 'diameter' }), 'must be greater than 0 in, got -1 in');
 });

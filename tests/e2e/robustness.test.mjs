@@ -254,7 +254,7 @@ test('a space step of 1e-300 is refused by name (never "unreachable"); corrected
   const shown = `${await page.textContent(dsError)} | ${await page.textContent('#run-reason')} | ${await page.textContent('#message')}`;
   console.log(`Δs = 1e-300: ${shown}`);
   assert.match(await page.textContent(dsError), /e\+?303 nodes is more than the 50000 a run can hold: use a step of at least 0\.06 m/);
-  assert.match(await page.textContent('#run-reason'), /^Run is off: .*numerics\.ds_m: /);
+  assert.match(await page.textContent('#run-reason'), /^Run is off: .*Space step Δs: /);
   assert.doesNotMatch(shown, /unreachable|panick|internal error/i);
   assert.equal(await page.isDisabled('#run'), true);
   assert.equal((await caseOf(page)).numerics.ds_m, 1e-300);
@@ -279,7 +279,7 @@ test('a check that fails inside the wasm (a real trap) is reported on the edited
   await page.waitForFunction((sel) => /could not check this value/.test(document.querySelector(sel)?.textContent || ''), dsError);
   const shown = `${await page.textContent(dsError)} | ${await page.textContent('#run-reason')}`;
   assert.doesNotMatch(shown, /unreachable/);
-  assert.match(await page.textContent('#run-reason'), /numerics\.ds_m: SlideLab could not check this value/);
+  assert.match(await page.textContent('#run-reason'), /Space step Δs: SlideLab could not check this value/);
   assert.equal(await page.isDisabled('#run'), true);
   assert.ok(
     page.errors.some((e) => /SlideLab panicked: .*debugPanic/s.test(e)),

@@ -2,7 +2,8 @@
 // Each function takes the Editor (editor.js) whose case, unit system and error slots it uses.
 import { getPath, setPath } from '../casepath.js';
 import { el } from '../dom.js';
-import { formatNumber, fromDisplay, toDisplay, unitLabel } from '../units.js';
+import { shownText } from '../numbers.js';
+import { fromDisplay, unitLabel } from '../units.js';
 import { MAX_SURVEY_FILE_BYTES, WAVEFORMS } from './groups.js';
 
 let uid = 0;
@@ -135,9 +136,7 @@ export function removeRow(ed, path, i) {
 export function pairsArea(ed, base, xKey, yKey, xKind, yKind, aria, tip) {
   const xs = getPath(ed.case, `${base}.${xKey}`) || [];
   const ys = getPath(ed.case, `${base}.${yKey}`) || [];
-  const lines = xs.map(
-    (x, i) => `${formatNumber(toDisplay(xKind, ed.system, x), 8)}, ${formatNumber(toDisplay(yKind, ed.system, ys[i]), 8)}`,
-  );
+  const lines = xs.map((x, i) => `${shownText(xKind, ed.system, x)}, ${shownText(yKind, ed.system, ys[i])}`);
   const area = el('textarea', { rows: Math.min(8, Math.max(3, lines.length)), 'aria-label': aria, title: tip, spellcheck: 'false' });
   area.value = lines.join('\n');
   area.dataset.path = `${base}.${xKey}`;
@@ -179,7 +178,7 @@ export function surveyField(ed, f) {
   const du = unitLabel('depth', ed.system);
   const lines = stations.map(
     (s) =>
-      `${formatNumber(toDisplay('depth', ed.system, s.md_m), 8)}, ${formatNumber(s.inclination_deg, 8)}, ${formatNumber(s.azimuth_deg, 8)}`,
+      `${shownText('depth', ed.system, s.md_m)}, ${shownText('angle', ed.system, s.inclination_deg)}, ${shownText('angle', ed.system, s.azimuth_deg)}`,
   );
   const area = el('textarea', { rows: 8, spellcheck: 'false', class: 'survey' });
   area.value = lines.join('\n');

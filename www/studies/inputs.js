@@ -11,6 +11,15 @@ export class StudyInputs {
     this.host = host;
     /** key → message of every input whose value cannot be used */
     this.errors = new Map();
+    /** key → the words that name the input in a message ("Parameter 1, Count") */
+    this.labels = new Map();
+  }
+
+  /** The name of an input in a message: its label, with the parameter it belongs to. */
+  labelOf(key) {
+    const label = this.labels.get(key) || key;
+    const p = /^p(\d)-/.exec(key);
+    return p ? `Parameter ${Number(p[1]) + 1}, ${label}` : label;
   }
 
   get system() {
@@ -30,6 +39,7 @@ export class StudyInputs {
   /** A labelled number input bound to `get`/`set` in SI; a bad value shows its message. */
   num(key, label, kind, get, set, { integer = false, min = null, max = null, title = '' } = {}) {
     const id = `study-${key}`;
+    this.labels.set(key, label);
     const input = el('input', {
       type: 'text',
       id,
@@ -52,13 +62,14 @@ export class StudyInputs {
   /** A labelled list input ("a, b, c") bound in SI. */
   list(key, label, kind, get, set, { integer = false, title = '' } = {}) {
     const id = `study-${key}`;
+    this.labels.set(key, label);
     const input = el('input', {
       type: 'text',
       id,
       autocomplete: 'off',
       title,
       value: get()
-        .map((v) => shownText(kind, this.system, v, 8))
+        .map((v) => shownText(kind, this.system, v))
         .join(', '),
     });
     const error = el('span', { class: 'field-error', id: `${id}-err`, 'aria-live': 'polite' });

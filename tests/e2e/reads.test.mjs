@@ -1,0 +1,111 @@
+// Browser tests of how the page reads (issue 11): number entry that never guesses, every number
+// in the chosen units with sensible digits, wording that fits the case, probes and snapshots
+// where they really are, units in share links and embeds, preset undo, the narrow layout.
+
+import assert from 'node:assert/strict';
+import { after, before, test } from 'node:test';
+import { clearUnits, launch, waitForRun } from './helpers.mjs';
+
+let b;
+before(async () => {
+  b = await launch();
+});
+after(async () => {
+  await b?.close();
+});
+
+const caseOf = (page) => page.evaluate(() => window.slidelab.case());
+
+async function freshPage(url = b.url, viewport = undefined) {
+  const page = await b.newPage();
+  await page.addInitScript(clearUnits);
+  if (viewport) await page.setViewportSize(viewport);
+  await page.goto(url);
+  await waitForRun(page, 'done');
+  return page;
+}
+
+/** Type into an input and check at once (the page checks after a short pause otherwise). */
+async function type(page, path, text) {
+  await page.fill(`[data-path="${path}"]`, text);
+  await page.evaluate(() => window.slidelab.validateNow());
+}
+const errorOf = (page, path) => page.textContent(`[data-field="${path}"] .field-error`);
+
+test('a thousands separator is read by its rule, a decimal comma is refused, messages quote the box', async () => {
+  const page = await freshPage();
+  await type(page, 'well.td_md_m', '3,000');
+  assert.equal((await caseOf(page)).well.td_md_m, 3000);
+  assert.equal(await errorOf(page, 'well.td_md_m'), '');
+  assert.equal(await page.isEnabled('#run'), true);
+  await type(page, 'well.td_md_m', '4,500');
+  assert.equal((await caseOf(page)).well.td_md_m, 4500);
+  // "1,2" is refused, never 1.2: the case keeps the value it had.
+  const density = (await caseOf(page)).fluid.density_kg_m3;
+  await type(page, 'fluid.density_kg_m3', '1,2');
+  assert.match(await errorOf(page, 'fluid.density_kg_m3'), /"1,2" is not read: write decimals with a point \(1\.2\)/);
+  assert.equal((await caseOf(page)).fluid.density_kg_m3, density);
+  assert.equal(await page.isDisabled('#run'), true);
+  assert.match(await page.textContent('#run-reason'), /Mud density: "1,2" is not read/);
+  await type(page, 'fluid.density_kg_m3', '1200');
+  // −100, then "abc": the message and the Run reason speak of "abc" only.
+  await type(page, 'well.td_md_m', '-100');
+  assert.match(await errorOf(page, 'well.td_md_m'), /-100/);
+  await type(page, 'well.td_md_m', 'abc');
+  const msg = await errorOf(page, 'well.td_md_m');
+  assert.match(msg, /"abc" is not a number/);
+  assert.doesNotMatch(msg, /100/);
+  const reason = await page.textContent('#run-reason');
+  assert.match(reason, /first: Total depth: "abc" is not a number/);
+  assert.doesNotMatch(reason, /well\.td_md_m/);
+  await type(page, 'well.td_md_m', '3000');
+  assert.equal(await page.isEnabled('#run'), true);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
+test('oilfield units: rounded inputs, summary and every warning in oilfield units, messages by label', async () => {
+  const page = await freshPage();
+  const si = await caseOf(page);
+  await page.check('input[name="units"][value="oilfield"]');
+  await page.waitForTimeout(200);
+  assert.equal(await page.inputValue('[data-path="well.td_md_m"]'), '9843');
+  assert.equal(await page.inputValue('[data-path="fluid.density_kg_m3"]'), '10.01');
+  assert.equal(await page.inputValue('[data-path="operation.wob.force_n"]'), '8.992');
+  assert.equal(await page.inputValue('[data-path="friction.slip_displacement_m"]'), '0.003937');
+  assert.equal(await page.inputValue('[data-path="numerics.probe_md_m"]'), '1969, 4692, 8202');
+  // No converted input shows more than four significant digits beyond its whole feet.
+  const long = await page.$$eval('#editor input.num', (inputs) =>
+    inputs.map((i) => `${i.dataset.path}=${i.value}`).filter((s) => /\d+\.\d{4,}/.test(s) && !/\.0+\d{1,4}$/.test(s)),
+  );
+  assert.deepEqual(long, []);
+  assert.deepEqual(await caseOf(page), si, 'the case keeps its SI values');
+  const summary = await page.textContent('#summary');
+  assert.match(summary, /WOB\s*8\.992 klbf/);
+  assert.doesNotMatch(summary, /\bkN\b|\d m\b/);
+  const warnings = await page.$$eval('#warnings li', (lis) => lis.map((li) => li.textContent));
+  assert.ok(warnings.length >= 2, `only ${warnings.length} warnings`);
+  for (const w of warnings) {
+    assert.doesNotMatch(w, /\d ?(kN|N|m|MPa)\b/, w);
+    assert.doesNotMatch(w, /\b(numerics|well|operation)\.[a-z_]+/, w);
+  }
+  assert.ok(
+    warnings.some((w) => /klbf at [\d,]+ ft MD/.test(w)),
+    warnings.join('\n'),
+  );
+  // A message of the solver: its numbers in the chosen units, the field by its label.
+  await type(page, 'oscillators[0].amplitude_n', '-2');
+  assert.match(await page.textContent('td[data-field="oscillators[0].amplitude_n"] .field-error'), /got -2 klbf/);
+  assert.match(await page.textContent('#run-reason'), /first: Oscillator 1 Amplitude: must be at least 0 klbf, got -2 klbf/);
+  await type(page, 'oscillators[0].amplitude_n', '6.744');
+  await type(page, 'well.td_md_m', '-5');
+  assert.equal(await errorOf(page, 'well.td_md_m'), 'must be greater than 0 ft, got -5 ft');
+  assert.doesNotMatch(await page.textContent('#editor'), /1\.524|well\.td_md_m/);
+  // What was typed stays in the box when the editor is rebuilt (a row added).
+  await type(page, 'well.td_md_m', '9842.5');
+  await page.click('[data-field="oscillators"] button.add-row');
+  await page.waitForSelector('[data-path="oscillators[4].md_m"]');
+  assert.equal(await page.inputValue('[data-path="well.td_md_m"]'), '9842.5');
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
