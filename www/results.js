@@ -119,7 +119,7 @@ const BIT_PACE_NEEDED = 0.9;
 /** A criterion's margin at this TD in words, and whether it fails. */
 function marginWords(name, m, settled, sys) {
   if (!m || !Number.isFinite(m.margin)) return { text: 'does not apply here', fails: false };
-  const at = m.md_m > 0 ? ` at ${withUnit('depth', sys, m.md_m, 5)} MD` : '';
+  const at = m.md_m > 0 ? ` at ${withUnit('depth', sys, m.md_m)} MD` : '';
   const fails = m.margin < 0;
   switch (name) {
     case 'hook_load':
@@ -142,7 +142,7 @@ function marginWords(name, m, settled, sys) {
 }
 
 /** The "Margins at this TD" block: every criterion with and without the tools. */
-function renderMargins(s, sys) {
+function renderMargins(s, sys, noOsc) {
   const box = $('margins');
   if (!s.margins || !s.margins_no_osc) {
     box.hidden = true;
@@ -150,11 +150,15 @@ function renderMargins(s, sys) {
     return;
   }
   const body = el('tbody');
+  // Without oscillators both runs are the same case: one column.
+  const runs = noOsc
+    ? [[s.margins_no_osc, s.settled_no_osc]]
+    : [
+        [s.margins, s.settled],
+        [s.margins_no_osc, s.settled_no_osc],
+      ];
   for (const name of ALL_CRITERIA) {
-    const cells = [
-      [s.margins, s.settled],
-      [s.margins_no_osc, s.settled_no_osc],
-    ].map(([m, settled]) => {
+    const cells = runs.map(([m, settled]) => {
       const w = marginWords(name, m[name], settled, sys);
       return el('td', { text: w.text, 'data-fails': String(w.fails), 'data-judged': w.judged === false ? 'false' : null });
     });
@@ -175,8 +179,9 @@ function renderMargins(s, sys) {
       'tr',
       {},
       el('th', { scope: 'col', text: 'Criterion' }),
-      el('th', { scope: 'col', text: 'With oscillators' }),
-      el('th', { scope: 'col', text: 'Without' }),
+      ...(noOsc
+        ? [el('th', { scope: 'col', text: 'This case (no oscillators)' })]
+        : [el('th', { scope: 'col', text: 'With oscillators' }), el('th', { scope: 'col', text: 'Without' })]),
     ),
   );
   box.replaceChildren(
@@ -197,6 +202,9 @@ function renderSummary() {
   const sys = state.system;
   const extremes = 'grow with a finer grid';
   const reduction = `${formatReadout(s.friction_reduction * 100, 3)} %`;
+  // A case without oscillators has one run (its twin is the same case): one figure per row.
+  const noOsc = !r.case.oscillators?.length;
+  if (noOsc) return renderSummaryRows(summaryWithoutTools(r, s, sys), s, sys, noOsc);
   // [label, value, tooltip, secondary text, class]
   const rows = [
     s.ratchet
@@ -207,7 +215,12 @@ function renderSummary() {
           `1 − friction with / without = ${reduction}; avg. friction coefficient ${formatReadout(s.string_avg_friction_coefficient, 3)}`,
           'ratchet',
         ]
-      : ['Friction reduction', reduction, 'How much the oscillators cut the string friction: 1 − friction with / friction without.'],
+      : [
+          'Friction reduction',
+          reduction,
+          'How much the oscillators cut the string friction: 1 − friction with / friction without.',
+          state.presetId === 'paper' ? paperNote() : '',
+        ],
     ['Mean hook load with oscillators', withUnit('force', sys, s.mean_hook_load_n), 'Time-average over the analysis window.'],
     ['Mean hook load without', withUnit('force', sys, s.mean_hook_load_no_osc_n), 'The same case with every amplitude set to zero.'],
     [
@@ -218,9 +231,9 @@ function renderSummary() {
     ],
     [
       'Peak alternating force (mean cycle)',
-      `${withUnit('force', sys, s.peak_cycle_force_n)} (${withUnit('stress', sys, s.peak_cycle_stress_pa)}) at ${withUnit('depth', sys, s.peak_cycle_md_m, 5)} MD`,
+      `${withUnit('force', sys, s.peak_cycle_force_n)} (${withUnit('stress', sys, s.peak_cycle_stress_pa)}) at ${withUnit('depth', sys, s.peak_cycle_md_m)} MD`,
       "The largest amplitude of the mean cycle of the axial force at the tools' frequency, its stress and where it is: it converges with the grid, and the fatigue check uses it.",
-      `window extremes: ${withUnit('force', sys, s.peak_alternating_force_n)} at ${withUnit('depth', sys, s.peak_alternating_md_m, 5)} MD, ${extremes}`,
+      `window extremes: ${withUnit('force', sys, s.peak_alternating_force_n)} at ${withUnit('depth', sys, s.peak_alternating_md_m)} MD, ${extremes}`,
     ],
     [
       'String avg. friction coefficient',
@@ -251,6 +264,63 @@ function renderSummary() {
       'wide',
     ],
   ];
+  renderSummaryRows(rows, s, sys, noOsc);
+}
+
+/** The paper's figure beside the headline, its reason in one line and the way to the Model section. */
+function paperNote() {
+  const link = el('button', { type: 'button', class: 'linkish', id: 'paper-note-link', text: 'Why (Model)' });
+  link.addEventListener('click', () => {
+    $('tab-model').click();
+    const target = $('paper-reduction');
+    target?.scrollIntoView({ block: 'start' });
+    target?.focus({ preventScroll: true });
+  });
+  const span = el('span', {
+    class: 'paper-note',
+    text: 'The paper reports 78.4 %: it gives no amplitude, x_s or friction transition, and the assumed ones keep almost the whole string moving. ',
+  });
+  span.append(link);
+  return span;
+}
+
+/** The summary of a case without oscillators: one run, no "with" and "without". */
+function summaryWithoutTools(r, s, sys) {
+  return [
+    [
+      'Friction reduction',
+      '–',
+      'The friction reduction compares runs with and without oscillators; this case has none.',
+      'no oscillators in this case',
+    ],
+    ['Mean hook load', withUnit('force', sys, s.mean_hook_load_no_osc_n), 'Time-average over the analysis window.'],
+    [
+      'Hook-load swing (window extremes)',
+      withUnit('force', sys, s.hook_load_swing_n),
+      'Largest minus smallest hook load in the analysis window (stick-slip shows here); it grows with a finer grid.',
+    ],
+    ['String avg. friction coefficient', formatReadout(s.string_avg_friction_coefficient_no_osc, 3), '∫F̄f ds / ∫N̄ ds over the window.'],
+    ['WOB', withUnit('force', sys, s.wob_n), 'Weight on bit held at the bit.'],
+    ['Bit advance', withUnit('displacement', sys, s.bit_advance_no_osc_m), 'How far the bit moved over the run.'],
+    [
+      'Settled',
+      [['this case', s.settled_no_osc, s.settled_at_no_osc_s, s.duration_no_osc_s]],
+      "Whether the run's analysis window settled: its two halves agree within 2 % and the bit keeps the hook's pace.",
+      '',
+      'wide',
+    ],
+    [
+      'Run',
+      `${s.n_nodes} nodes × ${s.n_steps.toLocaleString('en-US')} steps, Δs ${withUnit('depth', sys, s.ds_m, 4)}, Δt ${formatReadout(s.dt_s, 3)} s, ${(r.runMs / 1000).toFixed(2)} s`,
+      'Size of the computation and the time it took here.',
+      '',
+      'wide',
+    ],
+  ];
+}
+
+function renderSummaryRows(rows, s, sys, noOsc) {
+  const r = state.results;
   const dl = $('summary');
   dl.replaceChildren();
   for (const [k, v, tip, sub, cls] of rows) {
@@ -267,10 +337,11 @@ function renderSummary() {
     } else {
       dd.append(v);
     }
-    if (sub) dd.append(el('span', { class: 'sub', text: sub }));
+    if (sub instanceof Node) dd.append(sub);
+    else if (sub) dd.append(el('span', { class: 'sub', text: sub }));
     dl.append(el('div', { 'data-key': k, class: cls || null }, dt, dd));
   }
-  renderMargins(s, sys);
+  renderMargins(s, sys, noOsc);
   const ul = $('warnings');
   // The solver writes its warnings with SI numbers; they are shown in the chosen units.
   ul.replaceChildren(...(s.warnings || []).map((w) => el('li', { text: siTextToShown(w, sys, state.labelOf) })));

@@ -109,3 +109,28 @@ test('oilfield units: rounded inputs, summary and every warning in oilfield unit
   assert.deepEqual(page.errors, []);
   await page.close();
 });
+
+test('the summary fits the case: one run without oscillators; the paper figure and its reason beside the headline', async () => {
+  const page = await freshPage();
+  const head = page.locator('#summary [data-key="Friction reduction"]');
+  assert.match(await head.textContent(), /95 %.*The paper reports 78\.4 %: it gives no amplitude/);
+  await page.click('#paper-note-link');
+  assert.equal(await page.isVisible('#view-model'), true);
+  assert.equal(await page.evaluate(() => document.activeElement?.id), 'paper-reduction');
+  assert.match(
+    await page.textContent('#view-model'),
+    /Mechanical behavior of drillstring with drag reduction oscillators and its effects on sliding drilling limits/,
+  );
+  await page.click('#tab-calc');
+  // The preset without oscillators: no "with oscillators" wording, one column of margins.
+  await page.selectOption('#preset', 'no_oscillators');
+  await waitForRun(page, 'done');
+  await page.waitForFunction(() => /no oscillators in this case/.test(document.getElementById('summary').textContent));
+  const summary = await page.textContent('#summary');
+  assert.doesNotMatch(summary, /with oscillators|without/i);
+  assert.match(summary, /Friction reduction\s*–\s*no oscillators in this case/);
+  assert.equal(await page.locator('#margins thead th').count(), 2);
+  assert.doesNotMatch(await page.textContent('#margins'), /With oscillators/);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
