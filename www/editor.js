@@ -25,6 +25,8 @@ export class Editor {
     // path → {text, si, system}: what was typed in a number input, shown again after a
     // re-render while the case still holds the value it gave (inputs keep what the user typed).
     this.typed = new Map();
+    // path → a note shown under a field (where the last run put its probes and snapshots).
+    this.notes = new Map();
     this.openGroups = new Set(GROUPS.map((g) => g.id));
   }
 
@@ -70,6 +72,14 @@ export class Editor {
     const wrap = el('div', { class: 'case-head' });
     wrap.append(this.textField({ path: 'name', label: 'Case name', tip: 'A name for this case (shown in exports).' }));
     return wrap;
+  }
+
+  /** Set (or clear, with '') the note under a field; it stays through re-renders. */
+  setNote(path, text) {
+    if (text) this.notes.set(path, text);
+    else this.notes.delete(path);
+    const note = this.root.querySelector(`[data-field="${CSS.escape(path)}"] > .field-note`);
+    if (note) note.textContent = text || '';
   }
 
   /** Register a field's input and error slot; `label` names it in messages (else its aria-label or label). */
@@ -145,12 +155,15 @@ export class Editor {
     input.dataset.path = f.path;
     if (f.tip) input.title = f.tip;
     const label = el('label', { for: id, title: f.tip }, el('span', { text: f.label }));
+    const note = el('div', { class: 'field-note', id: `${id}-note`, text: this.notes.get(f.path) || '' });
+    input.setAttribute('aria-describedby', `${error.id} ${note.id}`);
     const row = el(
       'div',
       { class: 'field', 'data-field': f.path },
       label,
       el('div', { class: 'input-wrap' }, input, unit ? el('span', { class: 'unit', text: unit }) : null),
       error,
+      note,
     );
     this.register(f.path, input, error, f.label);
     return row;

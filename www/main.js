@@ -63,6 +63,10 @@ const state = {
   embedCharts: new Set(['hook', 'friction']),
   // The editor's label of a schema path (for the solver's texts that name one).
   labelOf: (path) => editor?.labelOf(path),
+  // Notes under the fields whose values the last run moved (probes to nodes, snapshots to steps).
+  showPlacement: (notes) => {
+    for (const [path, text] of Object.entries(notes)) editor?.setNote(path, text);
+  },
 };
 let editor;
 let studies;

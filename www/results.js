@@ -547,6 +547,35 @@ export function renderGrid(message) {
   details.hidden = false;
 }
 
+/**
+ * Where the last run really recorded its probes and snapshots: the solver puts a probe at the
+ * nearest node and a snapshot at the nearest step. Returns, per editor path, the words for the
+ * depths or times that moved ('' when every one is where it was asked).
+ * @returns {Record<string, string>}
+ */
+export function placementWords(r, sys) {
+  const moved = (asked, got) =>
+    (asked || []).map((a, i) => [a, got[i]]).filter(([a, g]) => Number.isFinite(g) && Math.abs(a - g) > 1e-9 * Math.max(1, Math.abs(a)));
+  const probes = moved(
+    r.case.numerics?.probe_md_m,
+    r.withRun.probes.map((p) => p.md_m),
+  );
+  const snaps = moved(
+    r.case.numerics?.snapshot_times_s,
+    r.withRun.snapshots.map((x) => x.time_s),
+  );
+  const depth = (x) => formatReadout(toDisplay('depth', sys, x), 4);
+  const time = (x) => formatReadout(x, 6);
+  return {
+    'numerics.probe_md_m': probes.length
+      ? `Recorded at the nearest node (every ${withUnit('depth', sys, r.summary.ds_m)}): ${probes.map(([a, g]) => `${depth(a)} → ${depth(g)}`).join(', ')} ${unitLabel('depth', sys)}.`
+      : '',
+    'numerics.snapshot_times_s': snaps.length
+      ? `Taken at the nearest time step (Δt ${formatReadout(r.summary.dt_s, 3)} s): ${snaps.map(([a, g]) => `${time(a)} → ${time(g)}`).join(', ')} s.`
+      : '',
+  };
+}
+
 export function renderChartControls() {
   const r = state.results;
   const sel = $('probe');
@@ -565,12 +594,17 @@ export function renderChartControls() {
   slider.value = String(state.snapshot);
   slider.disabled = r.withRun.snapshots.length < 2;
   const snap = r.withRun.snapshots[state.snapshot];
-  $('snapshot-time').textContent = snap ? `${formatReadout(snap.time_s, 4)} s` : '–';
+  const asked = r.case.numerics?.snapshot_times_s?.[state.snapshot];
+  const near = Number.isFinite(asked) && snap && Math.abs(asked - snap.time_s) > 1e-9 * Math.max(1, asked);
+  $('snapshot-time').textContent = snap
+    ? `${formatReadout(snap.time_s, 6)} s${near ? ` (the nearest step to ${formatReadout(asked, 6)} s)` : ''}`
+    : '–';
 }
 
 export function renderResults() {
   if (!state.results) return;
   if (MODE.details) {
+    state.showPlacement?.(placementWords(state.results, state.system));
     renderSummary();
     renderGrid();
     renderChartControls();

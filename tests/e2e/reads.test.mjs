@@ -134,3 +134,18 @@ test('the summary fits the case: one run without oscillators; the paper figure a
   assert.deepEqual(page.errors, []);
   await page.close();
 });
+
+test('probes and snapshots say at their fields where the run really put them, in the chosen units', async () => {
+  const page = await freshPage();
+  const probeNote = '[data-field="numerics.probe_md_m"] .field-note';
+  const snapNote = '[data-field="numerics.snapshot_times_s"] .field-note';
+  assert.equal(await page.textContent(probeNote), 'Recorded at the nearest node (every 3 m): 1,430 → 1,431, 2,500 → 2,499 m.');
+  assert.equal(await page.textContent(snapNote), 'Taken at the nearest time step (Δt 0.0004 s): 30 → 29.9996 s.');
+  await page.locator('#snapshot').fill('2');
+  assert.equal(await page.textContent('#snapshot-time'), '29.9996 s (the nearest step to 30 s)');
+  await page.check('input[name="units"][value="oilfield"]');
+  await page.waitForTimeout(200);
+  assert.match(await page.textContent(probeNote), /^Recorded at the nearest node \(every 9\.843 ft\): 4,692 → 4,695, 8,202 → 8,199 ft\.$/);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
