@@ -6,10 +6,11 @@
 // State: `state.case` is the case being edited (SI, as the Rust schema has it). A run works on a
 // copy taken when Run is pressed, so an edit during a run is never lost; the results say which
 // case they belong to.
+import { CHART_ORDER } from './charts.js';
 import { Editor } from './editor.js';
 import { fullPageUrl } from './embed.js';
 import { renderMarkdown } from './markdown.js';
-import { FAULT, MODE } from './mode.js';
+import { FAULT, MODE, UNKNOWN_CHARTS, URL_UNITS } from './mode.js';
 import { buildChartFrames, drawCharts, initResults, renderChartControls, renderResults } from './results.js';
 import { cancelRun, checkGrid, initRuns, runCase } from './runs.js';
 import { LinkError } from './share.js';
@@ -50,7 +51,8 @@ const state = {
   presetId: 'paper',
   presetCase: null,
   case: null,
-  system: storage.get('slidelab.units') === 'oilfield' ? 'oilfield' : 'si',
+  // The units a link asks for (?units=…), else the ones chosen last on this browser.
+  system: URL_UNITS || (storage.get('slidelab.units') === 'oilfield' ? 'oilfield' : 'si'),
   errors: [],
   results: null,
   // The last grid check of `results` ({results, check, refinedSummary, ms}), or null.
@@ -227,6 +229,15 @@ async function main() {
     const open = $('open-full');
     open.hidden = false;
     open.href = fullPageUrl(location.href);
+    if (UNKNOWN_CHARTS.length) {
+      const n = UNKNOWN_CHARTS.length;
+      showMessage(
+        `This embed asks for ${n > 1 ? 'charts' : 'a chart'} SlideLab does not have: ${UNKNOWN_CHARTS.map((c) => `"${c}"`).join(', ')}. ` +
+          `The charts are: ${CHART_ORDER.join(', ')} (charts=hook,friction in the address).`,
+        'link',
+      );
+      document.body.dataset.unknownCharts = UNKNOWN_CHARTS.join(',');
+    }
   }
   const select = $('preset');
   for (const [id, label] of solver.presetList()) {
@@ -295,6 +306,7 @@ async function main() {
       if (!r.checked) return;
       state.system = r.value;
       storage.set('slidelab.units', r.value);
+      writeUrlSoon();
       editor.render();
       validateNow();
       if (state.results) renderResults();

@@ -5,6 +5,17 @@ import { CHART_ORDER, CHART_SPECS } from './charts.js';
 const params = new URLSearchParams(globalThis.location?.search ?? '');
 const embed = params.get('embed') === '1';
 
+/** The unit system the address asks for (?units=si or ?units=oilfield), or null. */
+export const URL_UNITS = ['si', 'oilfield'].includes(params.get('units') ?? '') ? params.get('units') : null;
+
+// The charts an embed asks for (?charts=…), and the names among them that are not charts.
+const askedCharts = (params.get('charts') || 'hook,friction')
+  .split(',')
+  .map((s) => s.trim())
+  .filter(Boolean);
+/** Chart names in ?charts= that SlideLab does not have (the embed says so, listing the valid ones). */
+export const UNKNOWN_CHARTS = Object.freeze(embed ? askedCharts.filter((id) => !CHART_SPECS[id]) : []);
+
 /**
  * @typedef {{
  *   embed: boolean,       // the embed: body.embed, the "open in SlideLab" link
@@ -22,10 +33,7 @@ const MODES = {
   full: { embed: false, charts: CHART_ORDER, chartTools: true, details: true, writesLink: true, shortcuts: true, tabs: true },
   embed: {
     embed: true,
-    charts: (params.get('charts') || 'hook,friction')
-      .split(',')
-      .map((s) => s.trim())
-      .filter((id) => CHART_SPECS[id]),
+    charts: askedCharts.filter((id) => CHART_SPECS[id]),
     chartTools: false,
     details: false,
     writesLink: false,

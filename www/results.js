@@ -601,8 +601,39 @@ export function renderChartControls() {
     : '–';
 }
 
+/** The embed's heading: the case name and a strip of its headline figures. */
+function renderEmbedHead() {
+  const r = state.results;
+  const s = r.summary;
+  const sys = state.system;
+  const noOsc = !r.case.oscillators?.length;
+  $('embed-name').textContent = r.case.name || 'SlideLab case';
+  const items = noOsc
+    ? [
+        ['Friction reduction', '– (no oscillators)'],
+        ['Mean hook load', withUnit('force', sys, s.mean_hook_load_no_osc_n)],
+        ['WOB', withUnit('force', sys, s.wob_n)],
+      ]
+    : [
+        ['Friction reduction', s.ratchet ? 'ratchet: not a reduction' : `${formatReadout(s.friction_reduction * 100, 3)} %`],
+        ['Mean hook load with oscillators', withUnit('force', sys, s.mean_hook_load_n)],
+        ['without', withUnit('force', sys, s.mean_hook_load_no_osc_n)],
+        ['WOB', withUnit('force', sys, s.wob_n)],
+      ];
+  $('embed-strip').replaceChildren(...items.map(([k, v]) => el('div', {}, el('dt', { text: k }), el('dd', { text: v }))));
+  $('embed-head').hidden = false;
+}
+
+/** An embed tells its host page how tall it is ({type: 'slidelab-size', height} to the parent). */
+export function postEmbedSize() {
+  if (!MODE.embed || window.parent === window) return;
+  const height = Math.ceil(document.documentElement.getBoundingClientRect().height);
+  window.parent.postMessage({ type: 'slidelab-size', height }, '*');
+}
+
 export function renderResults() {
   if (!state.results) return;
+  if (MODE.embed) renderEmbedHead();
   if (MODE.details) {
     state.showPlacement?.(placementWords(state.results, state.system));
     renderSummary();
@@ -610,6 +641,7 @@ export function renderResults() {
     renderChartControls();
   }
   drawCharts();
+  postEmbedSize();
 }
 
 function exportChart(id, fmt) {

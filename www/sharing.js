@@ -20,6 +20,13 @@ export function initSharing(page) {
   state = page.state;
 }
 
+/** The address's query with the unit system the case is shown in (a link opens in its units). */
+export function searchWithUnits(search, system) {
+  const q = new URLSearchParams(search);
+  q.set('units', system);
+  return `?${q.toString().replace(/%2C/g, ',')}`;
+}
+
 /** Whether the address's fragment is the one this page wrote last (no need to read it back). */
 export const isOwnHash = (hash) => hash === lastWrittenHash;
 
@@ -32,7 +39,7 @@ export const writeUrlSoon = throttle(async () => {
     const frag = await encodeFragment(state.presetId, state.presetCase, state.case);
     if (seq !== urlSeq) return;
     lastWrittenHash = frag;
-    history.replaceState(null, '', `${location.pathname}${location.search}${frag}`);
+    history.replaceState(null, '', `${location.pathname}${searchWithUnits(location.search, state.system)}${frag}`);
     updateEmbedCode();
   } catch (e) {
     console.warn('could not update the link', e);

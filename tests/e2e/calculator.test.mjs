@@ -241,7 +241,7 @@ test('embed mode shows only the chosen charts and works in an iframe on another 
   await page.uncheck('#embed-charts input[value="friction"]');
   await page.check('#embed-charts input[value="section"]');
   const snippet = await page.inputValue('#embed-code');
-  assert.match(snippet, /^<iframe src="http:\/\/127\.0\.0\.1:\d+\/\?embed=1&amp;charts=hook,section#v1:[^"]+"/);
+  assert.match(snippet, /^<iframe src="http:\/\/127\.0\.0\.1:\d+\/\?embed=1&amp;charts=hook,section&amp;units=si#v1:[^"]+"/);
   await page.close();
   lap('snippet');
 

@@ -120,10 +120,13 @@ test('the embed snippet is an iframe of the embed URL with the case, attributes 
   });
   assert.equal(
     s,
-    '<iframe src="https://example.org/slidelab/?embed=1&amp;charts=hook,friction#v1:abc" width="800" height="840" title="Case &quot;A&quot; &lt;b&gt;" style="border:1px solid #d6dbe3;max-width:100%" loading="lazy"></iframe>',
+    '<iframe src="https://example.org/slidelab/?embed=1&amp;charts=hook,friction#v1:abc" width="800" height="908" title="Case &quot;A&quot; &lt;b&gt;" style="border:1px solid #d6dbe3;max-width:100%" loading="lazy"></iframe>',
   );
   assert.equal(embedUrl('http://h/p/index.html', '', []), 'http://h/p/index.html?embed=1');
   assert.equal(fullPageUrl('http://h/?embed=1&charts=hook#v1:x'), 'http://h/#v1:x');
+  // The unit system of the page goes with the embed and back to the full page.
+  assert.equal(embedUrl('http://h/?units=oilfield#v1:x', '#v1:x', ['hook']), 'http://h/?embed=1&charts=hook&units=oilfield#v1:x');
+  assert.equal(fullPageUrl('http://h/?embed=1&charts=hook&units=oilfield#v1:x'), 'http://h/?units=oilfield#v1:x');
 });
 
 test('unit conversions invert each other and use the standard factors', () => {

@@ -149,3 +149,57 @@ test('probes and snapshots say at their fields where the run really put them, in
   assert.deepEqual(page.errors, []);
   await page.close();
 });
+
+test('a share link keeps its unit system; an embed takes units=, shows the case name and a summary strip, and posts its height', async () => {
+  const page = await freshPage();
+  await page.check('input[name="units"][value="oilfield"]');
+  await page.fill('[data-path="operation.wob.force_n"]', '9');
+  await page.waitForFunction(() => /[?&]units=oilfield/.test(location.search) && location.hash.startsWith('#v1:'));
+  await page.waitForTimeout(900);
+  const link = await page.evaluate(() => location.href);
+  assert.match(link, /\?units=oilfield#v1:/);
+  assert.match(await page.inputValue('#embed-code'), /embed=1&amp;charts=hook,friction&amp;units=oilfield#v1:/);
+  await page.close();
+  // Opened on a browser that never chose units: oilfield, as the link was made.
+  const again = await freshPage(link);
+  assert.equal(await again.isChecked('input[name="units"][value="oilfield"]'), true);
+  assert.equal(await again.inputValue('[data-path="operation.wob.force_n"]'), '9');
+  assert.match(await again.textContent('#summary'), /WOB\s*9 klbf/);
+  await again.close();
+
+  // The embed, in a host page: the case name, the strip in oilfield units, and a size message.
+  const host = await b.newPage();
+  const listen =
+    "window.sizes = []; addEventListener('message', (ev) => { if (ev.data?.type === 'slidelab-size') sizes.push(ev.data.height); });";
+  await host.setContent(
+    `<script>${listen}</script><iframe id="f" src="${b.url}?embed=1&charts=hook&units=oilfield" width="800" height="500"></iframe>`,
+  );
+  await host.waitForFunction(() => window.sizes.length > 0, null, { timeout: 30000 });
+  const frame = host.frame({ url: /embed=1/ });
+  await waitForRun(frame, 'done');
+  assert.equal(await frame.textContent('#embed-name'), 'Paper case: 3000 m horizontal well, 4 oscillators');
+  const strip = await frame.textContent('#embed-strip');
+  assert.match(strip, /Friction reduction\s*95 %/);
+  assert.match(strip, /Mean hook load with oscillators\s*[\d.]+ klbf\s*without\s*[\d.]+ klbf\s*WOB\s*8\.992 klbf/);
+  const height = await host.evaluate(() => window.sizes.at(-1));
+  assert.ok(height > 400 && height < 900, `posted height ${height}`);
+  await host.close();
+});
+
+test('an embed with unknown chart names says so and lists the valid ones', async () => {
+  const page = await freshPage(`${b.url}?embed=1&charts=foo,bar`);
+  const msg = await page.textContent('#message');
+  assert.match(
+    msg,
+    /does not have: "foo", "bar"\. The charts are: hook, friction, displacement, velocity, probefriction, axial, contact, section/,
+  );
+  assert.equal(await page.isVisible('#message'), true);
+  assert.equal(await page.isVisible('#embed-name'), true);
+  // A known name among unknown ones is drawn, and the message names only the unknown one.
+  const mixed = await freshPage(`${b.url}?embed=1&charts=hook,nope`);
+  assert.match(await mixed.textContent('#message'), /a chart SlideLab does not have: "nope"/);
+  assert.equal(await mixed.isVisible('#chart-hook'), true);
+  assert.deepEqual([...page.errors, ...mixed.errors], []);
+  await page.close();
+  await mixed.close();
+});
