@@ -13,8 +13,8 @@ import { renderMarkdown } from './markdown.js';
 import { FAULT, MODE, UNKNOWN_CHARTS, URL_UNITS } from './mode.js';
 import { buildChartFrames, drawCharts, initResults, renderChartControls, renderResults } from './results.js';
 import { cancelRun, checkGrid, initRuns, runCase } from './runs.js';
-import { LinkError } from './share.js';
-import { caseFromHash, initSharing, isOwnHash, setupExport, writeUrlSoon } from './sharing.js';
+import { diff, LinkError } from './share.js';
+import { caseFromHash, initSharing, isOwnHash, noteShownHash, replaceCaseWithHistory, setupExport, writeUrlSoon } from './sharing.js';
 import * as solver from './solver.js';
 import { Studies } from './studies.js';
 
@@ -149,6 +149,8 @@ function updateRunButton() {
 
 function onEdit(structural, path) {
   if (path) lastEditPath = path;
+  // Undo is offered only until the new case is edited (Back still brings the old one).
+  if (undoCase) hideUndo();
   state.editVersion++;
   if (structural) editor.render();
   validateSoon();
@@ -169,6 +171,44 @@ function loadCase(presetId, presetCase, caseObj) {
 function loadPreset(id) {
   const c = solver.presetCase(id);
   loadCase(id, c, structuredClone(c));
+}
+
+// ------------------------------------------------------------------ replacing the case, and undo
+
+/** The case before the last replacement ({presetId, presetCase, case}), while Undo is offered. */
+let undoCase = null;
+
+function hideUndo() {
+  undoCase = null;
+  $('undo-note').hidden = true;
+}
+
+/**
+ * Put in another case (a preset, a loaded file) so that the user's work is never lost: the
+ * browser's Back brings the previous case again, and when that case had edits an Undo is offered.
+ * @param {{presetId: string, presetCase: object, case: object}} next
+ * @param {string} what  the words for the new case ("the preset …")
+ */
+async function replaceCase(next, what) {
+  const before = { presetId: state.presetId, presetCase: state.presetCase, case: structuredClone(state.case) };
+  const edited = diff(before.presetCase, before.case) !== undefined;
+  await replaceCaseWithHistory(next, () => loadCase(next.presetId, next.presetCase, next.case));
+  if (edited) {
+    undoCase = before;
+    $('undo-text').textContent = `Your edited case "${before.case.name || 'case'}" was replaced by ${what}.`;
+    $('undo-note').hidden = false;
+  } else {
+    hideUndo();
+  }
+}
+
+async function undoReplace() {
+  const back = undoCase;
+  if (!back) return;
+  hideUndo();
+  await replaceCaseWithHistory(back, () => loadCase(back.presetId, back.presetCase, back.case));
+  setStatus('The edited case is back.');
+  runCase();
 }
 
 // ------------------------------------------------------------------ start
@@ -262,7 +302,7 @@ async function main() {
     return editor.problemText({ ...f, field });
   });
   initResults(state);
-  initSharing({ state, loadCase, showMessage, clearMessage, setStatus });
+  initSharing({ state, loadCase, replaceCase, showMessage, clearMessage, setStatus });
   buildChartFrames();
 
   let fromLink = null;
@@ -285,11 +325,15 @@ async function main() {
     loadPreset('paper');
   }
 
-  select.addEventListener('change', () => {
-    loadPreset(select.value);
-    writeUrlSoon();
+  select.addEventListener('change', async () => {
+    const id = select.value;
+    const c = solver.presetCase(id);
+    const label = select.selectedOptions[0]?.textContent || id;
+    await replaceCase({ presetId: id, presetCase: c, case: structuredClone(c) }, `the preset "${label}"`);
     runCase();
   });
+  $('undo').addEventListener('click', undoReplace);
+  $('undo-dismiss').addEventListener('click', hideUndo);
   $('run').addEventListener('click', runCase);
   $('editor').addEventListener('submit', (ev) => ev.preventDefault());
   // Ctrl+Enter (Cmd+Enter) runs from anywhere, so the editor can be used without the mouse.
@@ -327,8 +371,11 @@ async function main() {
     try {
       const c = await caseFromHash(location.hash);
       if (c) {
+        noteShownHash(location.hash);
         loadCase(c.presetId, c.presetCase, c.case);
+        hideUndo();
         clearMessage();
+        runCase();
       }
     } catch (e) {
       showMessage(`This link could not be opened: ${e.message}. The case was left as it was.`, 'link');

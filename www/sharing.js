@@ -14,7 +14,7 @@ const $ = (id) => document.getElementById(id);
 let app;
 let state;
 
-/** @param page {state, loadCase(presetId, presetCase, case), showMessage(text, kind), clearMessage(kind), setStatus(text)} */
+/** @param page {state, loadCase(presetId, presetCase, case), replaceCase(next, what), showMessage(text, kind), clearMessage(kind), setStatus(text)} */
 export function initSharing(page) {
   app = page;
   state = page.state;
@@ -29,6 +29,10 @@ export function searchWithUnits(search, system) {
 
 /** Whether the address's fragment is the one this page wrote last (no need to read it back). */
 export const isOwnHash = (hash) => hash === lastWrittenHash;
+/** The case of this fragment is the one shown now (read from the address on Back or Forward). */
+export const noteShownHash = (hash) => {
+  lastWrittenHash = hash;
+};
 
 let urlSeq = 0;
 let lastWrittenHash = '';
@@ -45,6 +49,37 @@ export const writeUrlSoon = throttle(async () => {
     console.warn('could not update the link', e);
   }
 }, 400);
+
+/**
+ * Replace the case and keep the one it replaces in the browser's history: the current entry's
+ * link is set to the case shown now, `load()` puts in the new case (synchronously), and a new
+ * entry holds its link, so Back brings the previous case again. Both links are made before
+ * either is written, and a link still being made for the old case is dropped.
+ * @param {{presetId: string, presetCase: object, case: object}} next
+ * @param {() => void} load
+ */
+export async function replaceCaseWithHistory(next, load) {
+  const search = searchWithUnits(location.search, state.system);
+  let before;
+  let after;
+  try {
+    [before, after] = await Promise.all([
+      encodeFragment(state.presetId, state.presetCase, state.case),
+      encodeFragment(next.presetId, next.presetCase, next.case),
+    ]);
+  } catch (e) {
+    console.warn('could not write the link', e);
+    load();
+    return;
+  }
+  urlSeq++;
+  if (MODE.writesLink) history.replaceState(null, '', `${location.pathname}${search}${before}`);
+  load();
+  if (!MODE.writesLink) return;
+  lastWrittenHash = after;
+  history.pushState(null, '', `${location.pathname}${search}${after}`);
+  updateEmbedCode();
+}
 
 export async function caseFromHash(hash) {
   const decoded = await decodeFragment(hash);
@@ -118,8 +153,8 @@ export function setupExport() {
         throw new Error(`it is not a SlideLab case: ${problemsText(problems)}`);
       }
       const problems = validateCase(obj);
-      app.loadCase('paper', presetCase('paper'), obj);
-      writeUrlSoon();
+      const paper = presetCase('paper');
+      await app.replaceCase({ presetId: 'paper', presetCase: paper, case: obj }, `the case of ${file.name}`);
       app.clearMessage();
       app.setStatus(`Loaded ${file.name}${problems.length ? ' (fix the marked inputs before running)' : ''}.`);
     } catch (e) {

@@ -203,3 +203,37 @@ test('an embed with unknown chart names says so and lists the valid ones', async
   await page.close();
   await mixed.close();
 });
+
+test('a preset switch after edits offers Undo, and Back brings the previous case again', async () => {
+  const page = await freshPage();
+  await page.fill('[data-path="well.td_md_m"]', '3210');
+  await page.fill('[data-path="operation.wob.force_n"]', '35');
+  await page.waitForTimeout(900);
+  const edited = await caseOf(page);
+  await page.selectOption('#preset', 'no_oscillators');
+  await page.waitForSelector('#undo-note:not([hidden])');
+  assert.match(await page.textContent('#undo-text'), /Your edited case ".*" was replaced by the preset "Paper well without oscillators"/);
+  assert.equal((await caseOf(page)).oscillators.length, 0);
+  await waitForRun(page, 'done');
+  await page.click('#undo');
+  await page.waitForFunction(() => window.slidelab.case().oscillators.length === 4);
+  assert.deepEqual(await caseOf(page), edited);
+  assert.equal(await page.inputValue('[data-path="well.td_md_m"]'), '3210');
+  assert.equal(await page.inputValue('#preset'), 'paper');
+  assert.equal(await page.isVisible('#undo-note'), false);
+  await waitForRun(page, 'done');
+  // Switch again, then Back in the browser: the edited case returns; Forward the preset.
+  await page.selectOption('#preset', 'one_tool_near_bit');
+  await page.waitForFunction(() => window.slidelab.case().well.td_md_m !== 3210);
+  await waitForRun(page, 'done');
+  await page.goBack();
+  await page.waitForFunction(() => window.slidelab.case().well.td_md_m === 3210);
+  assert.deepEqual(await caseOf(page), edited);
+  assert.equal(await page.inputValue('[data-path="operation.wob.force_n"]'), '35');
+  await waitForRun(page, 'done');
+  await page.goForward();
+  await page.waitForFunction(() => window.slidelab.case().well.td_md_m !== 3210);
+  await waitForRun(page, 'done');
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
