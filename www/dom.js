@@ -17,3 +17,20 @@ export function el(tag, props = {}, ...children) {
   for (const c of children) if (c) e.append(c);
   return e;
 }
+
+/** A "?" button that shows and hides a help text (aria-expanded, aria-controls). */
+export function helpButton(help, name) {
+  const b = el('button', {
+    type: 'button',
+    class: 'mini help-btn',
+    text: '?',
+    'aria-label': `Help: ${name}`,
+    'aria-expanded': 'false',
+    'aria-controls': help.id,
+  });
+  b.addEventListener('click', () => {
+    help.hidden = !help.hidden;
+    b.setAttribute('aria-expanded', String(!help.hidden));
+  });
+  return b;
+}

@@ -5,7 +5,7 @@
 // placed next to the field their `field` path names (or the nearest enclosing one). Case text is
 // only ever set with textContent / value, never as HTML.
 import { ancestors, getPath, setPath } from './casepath.js';
-import { el } from './dom.js';
+import { el, helpButton } from './dom.js';
 import { GROUPS } from './editor/groups.js';
 import { nextId, pairsField, surveyField, tableField } from './editor/tables.js';
 import { parseList, readNumber, shownText } from './numbers.js';
@@ -155,15 +155,19 @@ export class Editor {
     input.dataset.path = f.path;
     if (f.tip) input.title = f.tip;
     const label = el('label', { for: id, title: f.tip }, el('span', { text: f.label }));
+    // The help text, reachable by tap and keyboard too (a title shows only on hover).
+    const help = f.tip ? el('div', { class: 'field-help', id: `${id}-help`, text: f.tip, hidden: true }) : null;
+    const helpBtn = f.tip ? helpButton(help, f.label) : null;
     const note = el('div', { class: 'field-note', id: `${id}-note`, text: this.notes.get(f.path) || '' });
     input.setAttribute('aria-describedby', `${error.id} ${note.id}`);
     const row = el(
       'div',
       { class: 'field', 'data-field': f.path },
-      label,
+      el('div', { class: 'label-wrap' }, label, helpBtn),
       el('div', { class: 'input-wrap' }, input, unit ? el('span', { class: 'unit', text: unit }) : null),
       error,
       note,
+      help,
     );
     this.register(f.path, input, error, f.label);
     return row;

@@ -90,6 +90,16 @@ function clearMessage(kind) {
 
 function setStatus(text) {
   $('status').textContent = text;
+  // The same words beside the results (the footer is far below them on a narrow screen).
+  const near = $('results-status');
+  if (near) near.textContent = text;
+}
+
+/** Scroll to a part of the page and put the keyboard there. */
+function jumpTo(id) {
+  const target = $(id);
+  target.scrollIntoView({ block: 'start' });
+  target.focus({ preventScroll: true });
 }
 
 const debounce = (fn, ms) => {
@@ -333,6 +343,8 @@ async function main() {
     runCase();
   });
   $('undo').addEventListener('click', undoReplace);
+  $('jump-editor').addEventListener('click', () => jumpTo('editor-pane'));
+  $('jump-results').addEventListener('click', () => jumpTo('results'));
   $('undo-dismiss').addEventListener('click', hideUndo);
   $('run').addEventListener('click', runCase);
   $('editor').addEventListener('submit', (ev) => ev.preventDefault());

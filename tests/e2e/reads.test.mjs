@@ -237,3 +237,40 @@ test('a preset switch after edits offers Undo, and Back brings the previous case
   assert.deepEqual(page.errors, []);
   await page.close();
 });
+
+test('below 1100 px the results come first, with a done state beside them, jumps each way and help by tap and keyboard', async () => {
+  const page = await freshPage(b.url, { width: 390, height: 844 });
+  const top = async (sel) => (await page.locator(sel).boundingBox()).y;
+  assert.ok((await top('#summary')) < (await top('#editor-pane')), 'the summary is below the editor');
+  assert.ok((await top('#summary')) < 844, 'the summary does not start on the first screen');
+  assert.match(await page.textContent('#results-status'), /^Done in [\d.]+ s/);
+  assert.equal(await page.isVisible('#results-status'), true);
+  assert.ok((await top('#results-status')) < 844);
+  // The jump to the editor and back.
+  await page.click('#jump-editor');
+  assert.equal(await page.evaluate(() => document.activeElement.id), 'editor-pane');
+  await page.click('#jump-results');
+  assert.equal(await page.evaluate(() => document.activeElement.id), 'results');
+  // A field's help opens by keyboard (and by tap), not only on hover.
+  const helpBtn = page.locator('[data-field="well.td_md_m"] .help-btn');
+  await helpBtn.focus();
+  await page.keyboard.press('Enter');
+  assert.equal(await helpBtn.getAttribute('aria-expanded'), 'true');
+  const help = page.locator('[data-field="well.td_md_m"] .field-help');
+  assert.equal(await help.isVisible(), true);
+  assert.match(await help.textContent(), /Measured depth of the bit/);
+  await helpBtn.click();
+  assert.equal(await help.isVisible(), false);
+  // A table's column help lists every column.
+  await page.click('[data-field="oscillators"] caption .help-btn');
+  assert.match(await page.textContent('[data-field="oscillators"] .table-help'), /Amplitude\s*Peak axial force/);
+  await page.close();
+  // On a wide screen the editor sits beside the results, and the jumps are not shown.
+  const wide = await freshPage(b.url, { width: 1440, height: 900 });
+  const e = await wide.locator('#editor-pane').boundingBox();
+  const r = await wide.locator('#results').boundingBox();
+  assert.ok(e.x + e.width <= r.x, 'the editor is not beside the results');
+  assert.equal(await wide.isVisible('#jump-editor'), false);
+  assert.deepEqual([...page.errors, ...wide.errors], []);
+  await wide.close();
+});

@@ -1,7 +1,7 @@
 // The case editor's tables and text areas: table rows, waveform cells, pairs and survey stations.
 // Each function takes the Editor (editor.js) whose case, unit system and error slots it uses.
 import { getPath, setPath } from '../casepath.js';
-import { el } from '../dom.js';
+import { el, helpButton } from '../dom.js';
 import { shownText } from '../numbers.js';
 import { fromDisplay, unitLabel } from '../units.js';
 import { MAX_SURVEY_FILE_BYTES, WAVEFORMS } from './groups.js';
@@ -66,10 +66,18 @@ export function tableField(ed, f) {
     tr.append(actions);
     body.append(tr);
   });
+  // The table's help and every column's, reachable by tap and keyboard (titles show on hover only).
+  const help = el(
+    'dl',
+    { class: 'table-help', id: `${nextId(f.path)}-help`, hidden: true },
+    f.tip ? el('dt', { text: f.label }) : null,
+    f.tip ? el('dd', { text: f.tip }) : null,
+    ...f.columns.filter((c) => c.tip).flatMap((c) => [el('dt', { text: c.label }), el('dd', { text: c.tip })]),
+  );
   const table = el(
     'table',
     { class: 'grid', 'data-table': f.path },
-    el('caption', { text: f.label, title: f.tip }),
+    el('caption', { title: f.tip }, f.label, helpButton(help, f.label)),
     el('thead', {}, head),
     body,
   );
@@ -82,7 +90,7 @@ export function tableField(ed, f) {
   });
   const error = el('div', { class: 'field-error', id: `${nextId(f.path)}-err` });
   ed.register(f.path, add, error);
-  return el('div', { class: 'table-field', 'data-field': f.path }, el('div', { class: 'table-scroll' }, table), add, error);
+  return el('div', { class: 'table-field', 'data-field': f.path }, help, el('div', { class: 'table-scroll' }, table), add, error);
 }
 
 export function waveformCell(ed, path, wf, aria, tip, error) {
