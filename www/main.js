@@ -11,7 +11,7 @@ import { Editor } from './editor.js';
 import { fullPageUrl } from './embed.js';
 import { renderMarkdown } from './markdown.js';
 import { FAULT, MODE, UNKNOWN_CHARTS, URL_UNITS } from './mode.js';
-import { buildChartFrames, drawCharts, initResults, renderChartControls, renderResults } from './results.js';
+import { buildChartFrames, drawCharts, initResults, postEmbedSize, renderChartControls, renderResults } from './results.js';
 import { cancelRun, checkGrid, initRuns, runCase } from './runs.js';
 import { diff, LinkError } from './share.js';
 import { caseFromHash, initSharing, isOwnHash, noteShownHash, replaceCaseWithHistory, setupExport, writeUrlSoon } from './sharing.js';
@@ -398,6 +398,7 @@ async function main() {
     clearTimeout(resizeTimer);
     resizeTimer = setTimeout(() => {
       drawCharts();
+      postEmbedSize();
       if (!$('view-studies').hidden) studies?.shown();
     }, 150);
   });
