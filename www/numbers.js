@@ -71,8 +71,18 @@ export function shownText(kind, system, si) {
   return formatInput(x, 4);
 }
 
-/** Numbers from "1, 2; 3 4" text; throws with the offending piece. */
+/**
+ * Numbers from "1, 2; 3 4" text; throws with the offending piece. A comma separates values
+ * here, so "1,430" (one to three digits, a comma, three digits, no space) could be one number
+ * or two: it is refused rather than guessed.
+ */
 export function parseList(text) {
+  const ambiguous = /(?<![\d.])\d{1,3},\d{3}(?![\d.])/.exec(String(text));
+  if (ambiguous) {
+    throw new Error(
+      `"${ambiguous[0]}" could be one number or two: separate values with ", " or ";" and write thousands without a separator`,
+    );
+  }
   const parts = String(text)
     .split(/[,;\s]+/)
     .filter(Boolean);

@@ -184,6 +184,10 @@ test('one rule for a typed number, in the editor and the study inputs alike', ()
   assert.match(readNumber(String(MAX_PHYSICAL_SI * 10), { kind: 'modulus', system: 'si' }).error, /too large/);
   assert.deepEqual(parseList('1, 2; 3 4'), [1, 2, 3, 4]);
   assert.throws(() => parseList('1, x'), /"x" is not a number/);
+  // In a list a comma separates values: "1,430" is refused, never read as 1 and 430.
+  assert.throws(() => parseList('600, 1,430, 2500'), /"1,430" could be one number or two/);
+  assert.deepEqual(parseList('8,15,30'), [8, 15, 30]);
+  assert.deepEqual(parseList('600,1430,2500'), [600, 1430, 2500]);
 });
 
 test('converted values are shown with four significant digits; SI values with the digits they have', () => {
