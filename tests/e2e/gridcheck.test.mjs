@@ -125,7 +125,7 @@ test('a refined grid past the size of a run is refused in words; Cancel stops a 
   await waitForGrid(page, 'refused', 2000);
   assert.match(
     await page.textContent('#grid-words'),
-    /^The grid check cannot run the refined grid \(Δs 3 → 1\.5 m, Δt halved\): numerics\.duration_s: .*node-steps/,
+    /^The grid check cannot run the refined grid \(Δs 3 → 1\.5 m, Δt halved\): Simulated time: .*node-steps/,
   );
   assert.equal(await page.isHidden('#message'), true);
   assert.equal(await page.isDisabled('#grid-check'), false);

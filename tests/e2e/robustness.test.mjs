@@ -150,7 +150,8 @@ test('every numeric field: empty, text, negative, huge and NaN each show a messa
       const path = input.dataset.path;
       const original = input.value;
       const optional = input.placeholder === 'default';
-      const errorEl = () => document.getElementById(input.getAttribute('aria-describedby'));
+      // The first of the ids it is described by is its error (a note may follow).
+      const errorEl = () => document.getElementById(input.getAttribute('aria-describedby').split(' ')[0]);
       for (const bad of BAD) {
         if (bad === '' && optional) continue;
         if (bad === '-1' && NEGATIVE_OK.some((r) => r.test(path))) continue;
