@@ -44,6 +44,13 @@ cp -R www/. dist.tmp/
 rm -rf dist.tmp/pkg
 # The Model panel shows the model description and verification table of docs/model.md.
 if [ -f docs/model.md ]; then cp docs/model.md dist.tmp/model.md; fi
+# Its equations are typeset here as MathML with Temml (an npm package of package.json); without
+# it the panel shows them as TeX.
+if [ -f docs/model.md ] && [ -d node_modules/temml ]; then
+    node scripts/model-math.mjs docs/model.md dist.tmp/model-math.json
+elif [ -f docs/model.md ]; then
+    echo "build: node_modules/temml is missing (npm install): the Model panel shows its equations as TeX" >&2
+fi
 wasm-bindgen --target web --remove-name-section --remove-producers-section --out-dir dist.tmp/pkg \
     "$TARGET_DIR/wasm32-unknown-unknown/release/slidelab.wasm"
 rm -rf dist

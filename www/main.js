@@ -230,9 +230,15 @@ async function loadModelDoc() {
   modelLoaded = true;
   const box = $('model-doc');
   try {
-    const res = await fetch('model.md');
+    const [res, math] = await Promise.all([
+      fetch('model.md'),
+      // The equations as MathML, typeset by the build; without them they show as TeX.
+      fetch('model-math.json')
+        .then((r) => (r.ok ? r.json() : {}))
+        .catch(() => ({})),
+    ]);
     if (!res.ok) throw new Error(`HTTP ${res.status}`);
-    box.replaceChildren(renderMarkdown(await res.text(), 1));
+    box.replaceChildren(renderMarkdown(await res.text(), 1, math));
   } catch (e) {
     modelLoaded = false;
     const p = document.createElement('p');

@@ -1,14 +1,39 @@
 // A small Markdown reader for the Model panel (docs/model.md): headings, paragraphs, lists and
-// tables, with `code` and *emphasis* inline. It builds DOM nodes with textContent only, so the
-// document's text can never become markup.
+// tables, with `code`, *emphasis* and $equations$ inline. It builds DOM nodes with textContent
+// only, so the document's text can never become markup; an equation is the MathML the build
+// typeset from it (scripts/model-math.mjs).
+
+/** The equations typeset at build time (model-math.json: "inline:TeX" / "display:TeX" → MathML). */
+let MATH = {};
+
+/** The MathML element of a TeX span, from the build's map, or null when it has none. */
+function mathElement(tex, display) {
+  const mathml = MATH[`${display ? 'display' : 'inline'}:${tex.trim()}`];
+  if (typeof mathml !== 'string' || !mathml.startsWith('<math')) return null;
+  // Parsed as XML in the MathML namespace: markup made by the build from docs/model.md, never
+  // from a case or a link; anything but one <math> element is dropped.
+  const doc = new DOMParser().parseFromString(mathml, 'application/xml');
+  const root = doc.documentElement;
+  if (root.namespaceURI !== 'http://www.w3.org/1998/Math/MathML' || root.localName !== 'math') return null;
+  return document.importNode(root, true);
+}
 
 function inline(parent, text) {
-  const re = /`([^`]+)`|\*([^*\s][^*]*)\*/g;
+  const re = /`([^`]+)`|\$\$([^$]+)\$\$|\$([^$]+)\$|\*([^*\s][^*]*)\*/g;
   let at = 0;
   for (const m of text.matchAll(re)) {
     if (m.index > at) parent.append(text.slice(at, m.index));
+    const tex = m[2] ?? m[3];
+    if (tex !== undefined) {
+      // An equation: its MathML, or its TeX as code when the build made none.
+      const math = mathElement(tex, m[2] !== undefined);
+      if (math) parent.append(math);
+      else parent.append(Object.assign(document.createElement('code'), { textContent: tex }));
+      at = m.index + m[0].length;
+      continue;
+    }
     const el = document.createElement(m[1] !== undefined ? 'code' : 'em');
-    el.textContent = m[1] ?? m[2];
+    el.textContent = m[1] ?? m[4];
     parent.append(el);
     at = m.index + m[0].length;
   }
@@ -24,8 +49,12 @@ const cells = (line) =>
     .split('|')
     .map((c) => c.trim());
 
-/** Render Markdown text into a DocumentFragment. `headingShift` demotes headings (1 → h2 …). */
-export function renderMarkdown(text, headingShift = 1) {
+/**
+ * Render Markdown text into a DocumentFragment. `headingShift` demotes headings (1 → h2 …);
+ * `math` is the build's map of typeset equations ($…$ and $$…$$ spans).
+ */
+export function renderMarkdown(text, headingShift = 1, math = {}) {
+  MATH = math || {};
   const frag = document.createDocumentFragment();
   const lines = text.replace(/\r\n?/g, '\n').split('\n');
   let i = 0;

@@ -274,3 +274,24 @@ test('below 1100 px the results come first, with a done state beside them, jumps
   assert.deepEqual([...page.errors, ...wide.errors], []);
   await wide.close();
 });
+
+test('the Model panel shows its equations typeset as MathML (made at build time), with the CSP as strict as it was', async () => {
+  const page = await freshPage();
+  await page.click('#tab-model');
+  await page.waitForSelector('#model-doc math');
+  const n = await page.locator('#model-doc math').count();
+  assert.ok(n >= 25, `only ${n} equations typeset`);
+  const text = await page.textContent('#model-doc');
+  assert.doesNotMatch(text, /\$|U_\{k\+1\}|v\^\{j\+1\/2\}/);
+  // The leapfrog step: a superscript j+1/2 on v, as MathML.
+  assert.ok((await page.locator('#model-doc math msup, #model-doc math msubsup').count()) > 5);
+  const box = await page.locator('#model-doc math').first().boundingBox();
+  assert.ok(box && box.width > 20 && box.height > 8, 'the first equation is not laid out');
+  const csp = await page.getAttribute('meta[http-equiv="Content-Security-Policy"]', 'content');
+  assert.equal(
+    csp,
+    "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'; worker-src 'self'; connect-src 'self'; style-src 'self' 'unsafe-inline'; img-src 'self' data: blob:; object-src 'none'; base-uri 'none'; form-action 'none'",
+  );
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
