@@ -6,14 +6,15 @@
 // State: `state.case` is the case being edited (SI, as the Rust schema has it). A run works on a
 // copy taken when Run is pressed, so an edit during a run is never lost; the results say which
 // case they belong to.
+import { CHART_ORDER } from './charts.js';
 import { Editor } from './editor.js';
 import { fullPageUrl } from './embed.js';
 import { renderMarkdown } from './markdown.js';
-import { FAULT, MODE } from './mode.js';
-import { buildChartFrames, drawCharts, initResults, renderChartControls, renderResults } from './results.js';
+import { FAULT, MODE, UNKNOWN_CHARTS, URL_UNITS } from './mode.js';
+import { buildChartFrames, drawCharts, initResults, postEmbedSize, renderChartControls, renderResults } from './results.js';
 import { cancelRun, checkGrid, initRuns, runCase } from './runs.js';
-import { LinkError } from './share.js';
-import { caseFromHash, initSharing, isOwnHash, setupExport, writeUrlSoon } from './sharing.js';
+import { diff, LinkError } from './share.js';
+import { caseFromHash, initSharing, isOwnHash, noteShownHash, replaceCaseWithHistory, setupExport, writeUrlSoon } from './sharing.js';
 import * as solver from './solver.js';
 import { Studies } from './studies.js';
 import './offline.js';
@@ -51,7 +52,8 @@ const state = {
   presetId: 'paper',
   presetCase: null,
   case: null,
-  system: storage.get('slidelab.units') === 'oilfield' ? 'oilfield' : 'si',
+  // The units a link asks for (?units=…), else the ones chosen last on this browser.
+  system: URL_UNITS || (storage.get('slidelab.units') === 'oilfield' ? 'oilfield' : 'si'),
   errors: [],
   results: null,
   // The last grid check of `results` ({results, check, refinedSummary, ms}), or null.
@@ -62,6 +64,12 @@ const state = {
   probe: 0,
   snapshot: 0,
   embedCharts: new Set(['hook', 'friction']),
+  // The editor's label of a schema path (for the solver's texts that name one).
+  labelOf: (path) => editor?.labelOf(path),
+  // Notes under the fields whose values the last run moved (probes to nodes, snapshots to steps).
+  showPlacement: (notes) => {
+    for (const [path, text] of Object.entries(notes)) editor?.setNote(path, text);
+  },
 };
 let editor;
 let studies;
@@ -83,6 +91,16 @@ function clearMessage(kind) {
 
 function setStatus(text) {
   $('status').textContent = text;
+  // The same words beside the results (the footer is far below them on a narrow screen).
+  const near = $('results-status');
+  if (near) near.textContent = text;
+}
+
+/** Scroll to a part of the page and put the keyboard there. */
+function jumpTo(id) {
+  const target = $(id);
+  target.scrollIntoView({ block: 'start' });
+  target.focus({ preventScroll: true });
 }
 
 const debounce = (fn, ms) => {
@@ -124,11 +142,12 @@ function validateNow() {
 const validateSoon = debounce(validateNow, 120);
 
 function runBlockReason() {
-  const local = editor?.hasLocalErrors() ? editor.localErrors.size : 0;
-  const n = state.errors.length + local;
+  // The page's own problems first: a solver's error about a field whose text does not parse
+  // describes the value before that text.
+  const problems = editor ? editor.problems(state.errors) : state.errors;
+  const n = problems.length;
   if (!n) return '';
-  const first = state.errors[0] || { field: [...editor.localErrors.keys()][0], message: [...editor.localErrors.values()][0] };
-  return `Run is off: ${n} input${n > 1 ? 's need' : ' needs'} fixing (first: ${first.field ? `${first.field}: ` : ''}${first.message}).`;
+  return `Run is off: ${n} input${n > 1 ? 's need' : ' needs'} fixing (first: ${editor.problemText(problems[0])}).`;
 }
 
 function updateRunButton() {
@@ -141,6 +160,8 @@ function updateRunButton() {
 
 function onEdit(structural, path) {
   if (path) lastEditPath = path;
+  // Undo is offered only until the new case is edited (Back still brings the old one).
+  if (undoCase) hideUndo();
   state.editVersion++;
   if (structural) editor.render();
   validateSoon();
@@ -163,6 +184,44 @@ function loadPreset(id) {
   loadCase(id, c, structuredClone(c));
 }
 
+// ------------------------------------------------------------------ replacing the case, and undo
+
+/** The case before the last replacement ({presetId, presetCase, case}), while Undo is offered. */
+let undoCase = null;
+
+function hideUndo() {
+  undoCase = null;
+  $('undo-note').hidden = true;
+}
+
+/**
+ * Put in another case (a preset, a loaded file) so that the user's work is never lost: the
+ * browser's Back brings the previous case again, and when that case had edits an Undo is offered.
+ * @param {{presetId: string, presetCase: object, case: object}} next
+ * @param {string} what  the words for the new case ("the preset …")
+ */
+async function replaceCase(next, what) {
+  const before = { presetId: state.presetId, presetCase: state.presetCase, case: structuredClone(state.case) };
+  const edited = diff(before.presetCase, before.case) !== undefined;
+  await replaceCaseWithHistory(next, () => loadCase(next.presetId, next.presetCase, next.case));
+  if (edited) {
+    undoCase = before;
+    $('undo-text').textContent = `Your edited case "${before.case.name || 'case'}" was replaced by ${what}.`;
+    $('undo-note').hidden = false;
+  } else {
+    hideUndo();
+  }
+}
+
+async function undoReplace() {
+  const back = undoCase;
+  if (!back) return;
+  hideUndo();
+  await replaceCaseWithHistory(back, () => loadCase(back.presetId, back.presetCase, back.case));
+  setStatus('The edited case is back.');
+  runCase();
+}
+
 // ------------------------------------------------------------------ start
 
 let modelLoaded = false;
@@ -172,9 +231,15 @@ async function loadModelDoc() {
   modelLoaded = true;
   const box = $('model-doc');
   try {
-    const res = await fetch('model.md');
+    const [res, math] = await Promise.all([
+      fetch('model.md'),
+      // The equations as MathML, typeset by the build; without them they show as TeX.
+      fetch('model-math.json')
+        .then((r) => (r.ok ? r.json() : {}))
+        .catch(() => ({})),
+    ]);
     if (!res.ok) throw new Error(`HTTP ${res.status}`);
-    box.replaceChildren(renderMarkdown(await res.text(), 1));
+    box.replaceChildren(renderMarkdown(await res.text(), 1, math));
   } catch (e) {
     modelLoaded = false;
     const p = document.createElement('p');
@@ -221,6 +286,15 @@ async function main() {
     const open = $('open-full');
     open.hidden = false;
     open.href = fullPageUrl(location.href);
+    if (UNKNOWN_CHARTS.length) {
+      const n = UNKNOWN_CHARTS.length;
+      showMessage(
+        `This embed asks for ${n > 1 ? 'charts' : 'a chart'} SlideLab does not have: ${UNKNOWN_CHARTS.map((c) => `"${c}"`).join(', ')}. ` +
+          `The charts are: ${CHART_ORDER.join(', ')} (charts=hook,friction in the address).`,
+        'link',
+      );
+      document.body.dataset.unknownCharts = UNKNOWN_CHARTS.join(',');
+    }
   }
   const select = $('preset');
   for (const [id, label] of solver.presetList()) {
@@ -236,8 +310,16 @@ async function main() {
     onEdit,
     parseSurvey: (text) => solver.parseSurveyCsv(text),
   });
+  // Every field error the page prints names the field by its label, in the chosen units; a
+  // study's case fields are "case.…", its own parameters "parameters[k]".
+  solver.setFieldWords((f) => {
+    const field = f.field.replace(/^case\./, '');
+    const p = /^parameters\[(\d+)\](?:\.(\w+))?/.exec(field);
+    if (p) return `Parameter ${Number(p[1]) + 1}${p[2] ? ` (${p[2].replace(/_md_m$/, ' MD').replace(/_/g, ' ')})` : ''}: ${f.message}`;
+    return editor.problemText({ ...f, field });
+  });
   initResults(state);
-  initSharing({ state, loadCase, showMessage, clearMessage, setStatus });
+  initSharing({ state, loadCase, replaceCase, showMessage, clearMessage, setStatus });
   buildChartFrames();
 
   let fromLink = null;
@@ -260,11 +342,17 @@ async function main() {
     loadPreset('paper');
   }
 
-  select.addEventListener('change', () => {
-    loadPreset(select.value);
-    writeUrlSoon();
+  select.addEventListener('change', async () => {
+    const id = select.value;
+    const c = solver.presetCase(id);
+    const label = select.selectedOptions[0]?.textContent || id;
+    await replaceCase({ presetId: id, presetCase: c, case: structuredClone(c) }, `the preset "${label}"`);
     runCase();
   });
+  $('undo').addEventListener('click', undoReplace);
+  $('jump-editor').addEventListener('click', () => jumpTo('editor-pane'));
+  $('jump-results').addEventListener('click', () => jumpTo('results'));
+  $('undo-dismiss').addEventListener('click', hideUndo);
   $('run').addEventListener('click', runCase);
   $('editor').addEventListener('submit', (ev) => ev.preventDefault());
   // Ctrl+Enter (Cmd+Enter) runs from anywhere, so the editor can be used without the mouse.
@@ -281,6 +369,7 @@ async function main() {
       if (!r.checked) return;
       state.system = r.value;
       storage.set('slidelab.units', r.value);
+      writeUrlSoon();
       editor.render();
       validateNow();
       if (state.results) renderResults();
@@ -301,8 +390,11 @@ async function main() {
     try {
       const c = await caseFromHash(location.hash);
       if (c) {
+        noteShownHash(location.hash);
         loadCase(c.presetId, c.presetCase, c.case);
+        hideUndo();
         clearMessage();
+        runCase();
       }
     } catch (e) {
       showMessage(`This link could not be opened: ${e.message}. The case was left as it was.`, 'link');
@@ -313,6 +405,7 @@ async function main() {
     clearTimeout(resizeTimer);
     resizeTimer = setTimeout(() => {
       drawCharts();
+      postEmbedSize();
       if (!$('view-studies').hidden) studies?.shown();
     }, 150);
   });

@@ -16,6 +16,7 @@ import {
 import { el } from './dom.js';
 import { download, fileStem } from './exporter.js';
 import { MODE } from './mode.js';
+import { siTextToShown } from './sitext.js';
 import { ALL_CRITERIA, CRITERIA } from './studies/limit.js';
 import { formatReadout, toDisplay, unitLabel, withUnit } from './units.js';
 
@@ -122,7 +123,7 @@ const BIT_PACE_NEEDED = 0.9;
 /** A criterion's margin at this TD in words, and whether it fails. */
 function marginWords(name, m, settled, sys) {
   if (!m || !Number.isFinite(m.margin)) return { text: 'does not apply here', fails: false };
-  const at = m.md_m > 0 ? ` at ${withUnit('depth', sys, m.md_m, 5)} MD` : '';
+  const at = m.md_m > 0 ? ` at ${withUnit('depth', sys, m.md_m)} MD` : '';
   const fails = m.margin < 0;
   switch (name) {
     case 'hook_load':
@@ -145,7 +146,7 @@ function marginWords(name, m, settled, sys) {
 }
 
 /** The "Margins at this TD" block: every criterion with and without the tools. */
-function renderMargins(s, sys) {
+function renderMargins(s, sys, noOsc) {
   const box = $('margins');
   if (!s.margins || !s.margins_no_osc) {
     box.hidden = true;
@@ -153,11 +154,15 @@ function renderMargins(s, sys) {
     return;
   }
   const body = el('tbody');
+  // Without oscillators both runs are the same case: one column.
+  const runs = noOsc
+    ? [[s.margins_no_osc, s.settled_no_osc]]
+    : [
+        [s.margins, s.settled],
+        [s.margins_no_osc, s.settled_no_osc],
+      ];
   for (const name of ALL_CRITERIA) {
-    const cells = [
-      [s.margins, s.settled],
-      [s.margins_no_osc, s.settled_no_osc],
-    ].map(([m, settled]) => {
+    const cells = runs.map(([m, settled]) => {
       const w = marginWords(name, m[name], settled, sys);
       return el('td', { text: w.text, 'data-fails': String(w.fails), 'data-judged': w.judged === false ? 'false' : null });
     });
@@ -178,8 +183,9 @@ function renderMargins(s, sys) {
       'tr',
       {},
       el('th', { scope: 'col', text: 'Criterion' }),
-      el('th', { scope: 'col', text: 'With oscillators' }),
-      el('th', { scope: 'col', text: 'Without' }),
+      ...(noOsc
+        ? [el('th', { scope: 'col', text: 'This case (no oscillators)' })]
+        : [el('th', { scope: 'col', text: 'With oscillators' }), el('th', { scope: 'col', text: 'Without' })]),
     ),
   );
   box.replaceChildren(
@@ -200,6 +206,9 @@ function renderSummary() {
   const sys = state.system;
   const extremes = 'grow with a finer grid';
   const reduction = `${formatReadout(s.friction_reduction * 100, 3)} %`;
+  // A case without oscillators has one run (its twin is the same case): one figure per row.
+  const noOsc = !r.case.oscillators?.length;
+  if (noOsc) return renderSummaryRows(summaryWithoutTools(r, s, sys), s, sys, noOsc);
   // [label, value, tooltip, secondary text, class]
   const rows = [
     s.ratchet
@@ -210,7 +219,12 @@ function renderSummary() {
           `1 − friction with / without = ${reduction}; avg. friction coefficient ${formatReadout(s.string_avg_friction_coefficient, 3)}`,
           'ratchet',
         ]
-      : ['Friction reduction', reduction, 'How much the oscillators cut the string friction: 1 − friction with / friction without.'],
+      : [
+          'Friction reduction',
+          reduction,
+          'How much the oscillators cut the string friction: 1 − friction with / friction without.',
+          state.presetId === 'paper' ? paperNote() : '',
+        ],
     ['Mean hook load with oscillators', withUnit('force', sys, s.mean_hook_load_n), 'Time-average over the analysis window.'],
     ['Mean hook load without', withUnit('force', sys, s.mean_hook_load_no_osc_n), 'The same case with every amplitude set to zero.'],
     [
@@ -221,9 +235,9 @@ function renderSummary() {
     ],
     [
       'Peak alternating force (mean cycle)',
-      `${withUnit('force', sys, s.peak_cycle_force_n)} (${withUnit('stress', sys, s.peak_cycle_stress_pa)}) at ${withUnit('depth', sys, s.peak_cycle_md_m, 5)} MD`,
+      `${withUnit('force', sys, s.peak_cycle_force_n)} (${withUnit('stress', sys, s.peak_cycle_stress_pa)}) at ${withUnit('depth', sys, s.peak_cycle_md_m)} MD`,
       "The largest amplitude of the mean cycle of the axial force at the tools' frequency, its stress and where it is: it converges with the grid, and the fatigue check uses it.",
-      `window extremes: ${withUnit('force', sys, s.peak_alternating_force_n)} at ${withUnit('depth', sys, s.peak_alternating_md_m, 5)} MD, ${extremes}`,
+      `window extremes: ${withUnit('force', sys, s.peak_alternating_force_n)} at ${withUnit('depth', sys, s.peak_alternating_md_m)} MD, ${extremes}`,
     ],
     [
       'String avg. friction coefficient',
@@ -254,6 +268,63 @@ function renderSummary() {
       'wide',
     ],
   ];
+  renderSummaryRows(rows, s, sys, noOsc);
+}
+
+/** The paper's figure beside the headline, its reason in one line and the way to the Model section. */
+function paperNote() {
+  const link = el('button', { type: 'button', class: 'linkish', id: 'paper-note-link', text: 'Why (Model)' });
+  link.addEventListener('click', () => {
+    $('tab-model').click();
+    const target = $('paper-reduction');
+    target?.scrollIntoView({ block: 'start' });
+    target?.focus({ preventScroll: true });
+  });
+  const span = el('span', {
+    class: 'paper-note',
+    text: 'The paper reports 78.4 %: it gives no amplitude, x_s or friction transition, and the assumed ones keep almost the whole string moving. ',
+  });
+  span.append(link);
+  return span;
+}
+
+/** The summary of a case without oscillators: one run, no "with" and "without". */
+function summaryWithoutTools(r, s, sys) {
+  return [
+    [
+      'Friction reduction',
+      '–',
+      'The friction reduction compares runs with and without oscillators; this case has none.',
+      'no oscillators in this case',
+    ],
+    ['Mean hook load', withUnit('force', sys, s.mean_hook_load_no_osc_n), 'Time-average over the analysis window.'],
+    [
+      'Hook-load swing (window extremes)',
+      withUnit('force', sys, s.hook_load_swing_n),
+      'Largest minus smallest hook load in the analysis window (stick-slip shows here); it grows with a finer grid.',
+    ],
+    ['String avg. friction coefficient', formatReadout(s.string_avg_friction_coefficient_no_osc, 3), '∫F̄f ds / ∫N̄ ds over the window.'],
+    ['WOB', withUnit('force', sys, s.wob_n), 'Weight on bit held at the bit.'],
+    ['Bit advance', withUnit('displacement', sys, s.bit_advance_no_osc_m), 'How far the bit moved over the run.'],
+    [
+      'Settled',
+      [['this case', s.settled_no_osc, s.settled_at_no_osc_s, s.duration_no_osc_s]],
+      "Whether the run's analysis window settled: its two halves agree within 2 % and the bit keeps the hook's pace.",
+      '',
+      'wide',
+    ],
+    [
+      'Run',
+      `${s.n_nodes} nodes × ${s.n_steps.toLocaleString('en-US')} steps, Δs ${withUnit('depth', sys, s.ds_m, 4)}, Δt ${formatReadout(s.dt_s, 3)} s, ${(r.runMs / 1000).toFixed(2)} s`,
+      'Size of the computation and the time it took here.',
+      '',
+      'wide',
+    ],
+  ];
+}
+
+function renderSummaryRows(rows, s, sys, noOsc) {
+  const r = state.results;
   const dl = $('summary');
   dl.replaceChildren();
   for (const [k, v, tip, sub, cls] of rows) {
@@ -270,12 +341,14 @@ function renderSummary() {
     } else {
       dd.append(v);
     }
-    if (sub) dd.append(el('span', { class: 'sub', text: sub }));
+    if (sub instanceof Node) dd.append(sub);
+    else if (sub) dd.append(el('span', { class: 'sub', text: sub }));
     dl.append(el('div', { 'data-key': k, class: cls || null }, dt, dd));
   }
-  renderMargins(s, sys);
+  renderMargins(s, sys, noOsc);
   const ul = $('warnings');
-  ul.replaceChildren(...(s.warnings || []).map((w) => el('li', { text: w })));
+  // The solver writes its warnings with SI numbers; they are shown in the chosen units.
+  ul.replaceChildren(...(s.warnings || []).map((w) => el('li', { text: siTextToShown(w, sys, state.labelOf) })));
   $('stale').hidden = r.editVersion === state.editVersion;
 }
 
@@ -478,6 +551,35 @@ export function renderGrid(message) {
   details.hidden = false;
 }
 
+/**
+ * Where the last run really recorded its probes and snapshots: the solver puts a probe at the
+ * nearest node and a snapshot at the nearest step. Returns, per editor path, the words for the
+ * depths or times that moved ('' when every one is where it was asked).
+ * @returns {Record<string, string>}
+ */
+export function placementWords(r, sys) {
+  const moved = (asked, got) =>
+    (asked || []).map((a, i) => [a, got[i]]).filter(([a, g]) => Number.isFinite(g) && Math.abs(a - g) > 1e-9 * Math.max(1, Math.abs(a)));
+  const probes = moved(
+    r.case.numerics?.probe_md_m,
+    r.withRun.probes.map((p) => p.md_m),
+  );
+  const snaps = moved(
+    r.case.numerics?.snapshot_times_s,
+    r.withRun.snapshots.map((x) => x.time_s),
+  );
+  const depth = (x) => formatReadout(toDisplay('depth', sys, x), 4);
+  const time = (x) => formatReadout(x, 6);
+  return {
+    'numerics.probe_md_m': probes.length
+      ? `Recorded at the nearest node (every ${withUnit('depth', sys, r.summary.ds_m)}): ${probes.map(([a, g]) => `${depth(a)} → ${depth(g)}`).join(', ')} ${unitLabel('depth', sys)}.`
+      : '',
+    'numerics.snapshot_times_s': snaps.length
+      ? `Taken at the nearest time step (Δt ${formatReadout(r.summary.dt_s, 3)} s): ${snaps.map(([a, g]) => `${time(a)} → ${time(g)}`).join(', ')} s.`
+      : '',
+  };
+}
+
 export function renderChartControls() {
   const r = state.results;
   const sel = $('probe');
@@ -496,17 +598,54 @@ export function renderChartControls() {
   slider.value = String(state.snapshot);
   slider.disabled = r.withRun.snapshots.length < 2;
   const snap = r.withRun.snapshots[state.snapshot];
-  $('snapshot-time').textContent = snap ? `${formatReadout(snap.time_s, 4)} s` : '–';
+  const asked = r.case.numerics?.snapshot_times_s?.[state.snapshot];
+  const near = Number.isFinite(asked) && snap && Math.abs(asked - snap.time_s) > 1e-9 * Math.max(1, asked);
+  $('snapshot-time').textContent = snap
+    ? `${formatReadout(snap.time_s, 6)} s${near ? ` (the nearest step to ${formatReadout(asked, 6)} s)` : ''}`
+    : '–';
+}
+
+/** The embed's heading: the case name and a strip of its headline figures. */
+function renderEmbedHead() {
+  const r = state.results;
+  const s = r.summary;
+  const sys = state.system;
+  const noOsc = !r.case.oscillators?.length;
+  $('embed-name').textContent = r.case.name || 'SlideLab case';
+  const items = noOsc
+    ? [
+        ['Friction reduction', '– (no oscillators)'],
+        ['Mean hook load', withUnit('force', sys, s.mean_hook_load_no_osc_n)],
+        ['WOB', withUnit('force', sys, s.wob_n)],
+      ]
+    : [
+        ['Friction reduction', s.ratchet ? 'ratchet: not a reduction' : `${formatReadout(s.friction_reduction * 100, 3)} %`],
+        ['Mean hook load with oscillators', withUnit('force', sys, s.mean_hook_load_n)],
+        ['without', withUnit('force', sys, s.mean_hook_load_no_osc_n)],
+        ['WOB', withUnit('force', sys, s.wob_n)],
+      ];
+  $('embed-strip').replaceChildren(...items.map(([k, v]) => el('div', {}, el('dt', { text: k }), el('dd', { text: v }))));
+  $('embed-head').hidden = false;
+}
+
+/** An embed tells its host page how tall it is ({type: 'slidelab-size', height} to the parent). */
+export function postEmbedSize() {
+  if (!MODE.embed || window.parent === window) return;
+  const height = Math.ceil(document.documentElement.getBoundingClientRect().height);
+  window.parent.postMessage({ type: 'slidelab-size', height }, '*');
 }
 
 export function renderResults() {
   if (!state.results) return;
+  if (MODE.embed) renderEmbedHead();
   if (MODE.details) {
+    state.showPlacement?.(placementWords(state.results, state.system));
     renderSummary();
     renderGrid();
     renderChartControls();
   }
   drawCharts();
+  postEmbedSize();
 }
 
 function exportChart(id, fmt) {

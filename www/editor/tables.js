@@ -1,8 +1,9 @@
 // The case editor's tables and text areas: table rows, waveform cells, pairs and survey stations.
 // Each function takes the Editor (editor.js) whose case, unit system and error slots it uses.
 import { getPath, setPath } from '../casepath.js';
-import { el } from '../dom.js';
-import { formatNumber, fromDisplay, toDisplay, unitLabel } from '../units.js';
+import { el, helpButton } from '../dom.js';
+import { shownText } from '../numbers.js';
+import { fromDisplay, unitLabel } from '../units.js';
 import { MAX_SURVEY_FILE_BYTES, WAVEFORMS } from './groups.js';
 
 let uid = 0;
@@ -65,10 +66,18 @@ export function tableField(ed, f) {
     tr.append(actions);
     body.append(tr);
   });
+  // The table's help and every column's, reachable by tap and keyboard (titles show on hover only).
+  const help = el(
+    'dl',
+    { class: 'table-help', id: `${nextId(f.path)}-help`, hidden: true },
+    f.tip ? el('dt', { text: f.label }) : null,
+    f.tip ? el('dd', { text: f.tip }) : null,
+    ...f.columns.filter((c) => c.tip).flatMap((c) => [el('dt', { text: c.label }), el('dd', { text: c.tip })]),
+  );
   const table = el(
     'table',
     { class: 'grid', 'data-table': f.path },
-    el('caption', { text: f.label, title: f.tip }),
+    el('caption', { title: f.tip }, f.label, helpButton(help, f.label)),
     el('thead', {}, head),
     body,
   );
@@ -81,7 +90,7 @@ export function tableField(ed, f) {
   });
   const error = el('div', { class: 'field-error', id: `${nextId(f.path)}-err` });
   ed.register(f.path, add, error);
-  return el('div', { class: 'table-field', 'data-field': f.path }, el('div', { class: 'table-scroll' }, table), add, error);
+  return el('div', { class: 'table-field', 'data-field': f.path }, help, el('div', { class: 'table-scroll' }, table), add, error);
 }
 
 export function waveformCell(ed, path, wf, aria, tip, error) {
@@ -135,9 +144,7 @@ export function removeRow(ed, path, i) {
 export function pairsArea(ed, base, xKey, yKey, xKind, yKind, aria, tip) {
   const xs = getPath(ed.case, `${base}.${xKey}`) || [];
   const ys = getPath(ed.case, `${base}.${yKey}`) || [];
-  const lines = xs.map(
-    (x, i) => `${formatNumber(toDisplay(xKind, ed.system, x), 8)}, ${formatNumber(toDisplay(yKind, ed.system, ys[i]), 8)}`,
-  );
+  const lines = xs.map((x, i) => `${shownText(xKind, ed.system, x)}, ${shownText(yKind, ed.system, ys[i])}`);
   const area = el('textarea', { rows: Math.min(8, Math.max(3, lines.length)), 'aria-label': aria, title: tip, spellcheck: 'false' });
   area.value = lines.join('\n');
   area.dataset.path = `${base}.${xKey}`;
@@ -179,7 +186,7 @@ export function surveyField(ed, f) {
   const du = unitLabel('depth', ed.system);
   const lines = stations.map(
     (s) =>
-      `${formatNumber(toDisplay('depth', ed.system, s.md_m), 8)}, ${formatNumber(s.inclination_deg, 8)}, ${formatNumber(s.azimuth_deg, 8)}`,
+      `${shownText('depth', ed.system, s.md_m)}, ${shownText('angle', ed.system, s.inclination_deg)}, ${shownText('angle', ed.system, s.azimuth_deg)}`,
   );
   const area = el('textarea', { rows: 8, spellcheck: 'false', class: 'survey' });
   area.value = lines.join('\n');
