@@ -16,7 +16,7 @@ import {
 import { el } from './dom.js';
 import { download, fileStem } from './exporter.js';
 import { MODE } from './mode.js';
-import { siTextToShown } from './sitext.js';
+import { siTextToShown, warningShown } from './sitext.js';
 import { ALL_CRITERIA, CRITERIA } from './studies/limit.js';
 import { formatReadout, toDisplay, unitLabel, withUnit } from './units.js';
 
@@ -348,7 +348,12 @@ function renderSummaryRows(rows, s, sys, noOsc) {
   renderMargins(s, sys, noOsc);
   const ul = $('warnings');
   // The solver writes its warnings with SI numbers; they are shown in the chosen units.
-  ul.replaceChildren(...(s.warnings || []).map((w) => el('li', { text: siTextToShown(w, sys, state.labelOf) })));
+  // Warnings from their parts (numbers apart from the words); a summary without them (an older
+  // result) from its SI text.
+  const shown = s.warning_parts?.length
+    ? s.warning_parts.map((p) => warningShown(p, sys, state.labelOf))
+    : (s.warnings || []).map((w) => siTextToShown(w, sys, state.labelOf));
+  ul.replaceChildren(...shown.map((text) => el('li', { text })));
   $('stale').hidden = r.editVersion === state.editVersion;
 }
 

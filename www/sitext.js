@@ -1,8 +1,9 @@
 // @ts-check
 // Text from the solver in the chosen units: the one place that restates a message the Rust side
 // wrote with SI numbers ("up to 151 kN at 1101 m MD", "must be greater than 0 m, got -1.524").
-// A field error with structured numbers (value, limit, unit) is restated from those numbers;
-// anything else goes through siTextToShown, a parser of "<number> <SI unit>" in text.
+// A field error with structured numbers (value, limit, unit) is restated from those numbers, a
+// summary warning from its template and quantities (warningShown); anything else goes through
+// siTextToShown, a parser of "<number> <SI unit>" in text.
 import { formatReadout, withUnit } from './units.js';
 
 /** The quantity kind a number in SI units is shown as, by its SI unit. */
@@ -40,16 +41,37 @@ const EXTRA_LABELS = {
  * @param {(path: string) => string | undefined} [labelOf]
  */
 export function siTextToShown(text, system, labelOf = () => undefined) {
-  return String(text)
+  const converted = String(text)
     .replace(/(-?\d+(?:\.\d+)?(?:e[-+]?\d+)?) ?(kN|MPa|N|m|s)\b(?![/²³·])/g, (_all, num, unit) => {
       const kind = KIND_OF_SI_UNIT[unit];
       return withUnit(kind, system, Number(num) * (SCALE[unit] ?? 1));
     })
-    .replace(/-?\d+\.\d{5,}(?:e[-+]?\d+)?/g, (x) => formatReadout(Number(x), 4))
-    .replace(/\b(?:well|string|hole|fluid|friction|oscillators|operation|numerics)(?:\.[a-z_]+|\[\d+\])+/g, (path) => {
-      const label = labelOf(path) ?? EXTRA_LABELS[path];
-      return label ? `“${label}”` : path;
-    });
+    .replace(/-?\d+\.\d{5,}(?:e[-+]?\d+)?/g, (x) => formatReadout(Number(x), 4));
+  return pathsToLabels(converted, labelOf);
+}
+
+/** Schema paths in a text replaced by the labels `labelOf` gives (unknown paths stay). */
+function pathsToLabels(text, labelOf) {
+  return text.replace(/\b(?:well|string|hole|fluid|friction|oscillators|operation|numerics)(?:\.[a-z_]+|\[\d+\])+/g, (path) => {
+    const label = labelOf(path) ?? EXTRA_LABELS[path];
+    return label ? `“${label}”` : path;
+  });
+}
+
+/**
+ * A summary warning in the chosen units, from its parts (`Summary.warning_parts`): the template's
+ * `{0}`, `{1}`, … filled with each quantity's SI value shown in the system's unit.
+ * @param {{template: string, quantities: {value: number, unit: string}[]}} part
+ * @param {string} system
+ * @param {(path: string) => string | undefined} [labelOf]
+ */
+export function warningShown(part, system, labelOf = () => undefined) {
+  const filled = String(part.template).replace(/\{(\d+)\}/g, (all, k) => {
+    const q = part.quantities[Number(k)];
+    const kind = q && KIND_OF_SI_UNIT[q.unit];
+    return q && kind ? withUnit(kind, system, q.value) : all;
+  });
+  return pathsToLabels(filled, labelOf);
 }
 
 /**

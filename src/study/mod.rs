@@ -333,9 +333,15 @@ pub fn warnings(case: &Case, with: &RunDigest, without: &RunDigest) -> Vec<Warni
             continue;
         }
         if !d.settled {
+            // A case without tools has one run to speak of, not a "run without oscillators".
+            let run = if case.oscillators.is_empty() {
+                "The run".to_string()
+            } else {
+                format!("The run {label} oscillators")
+            };
             w.push(Warning::new(
-                format!("The run {label} oscillators has not settled by {{0}}: its mean hook load changed by {{1}} between the two halves of the analysis window, or the bit did not keep the hook's pace. Its means are not yet the steady sliding values: simulate longer (numerics.duration_s) or let the run go on until it settles (numerics.settle)."),
-                vec![Quantity::time_s(d.duration_s), force(d.hook_load_drift_n, 1)],
+                format!("{run} has not settled by {{0}}: its mean hook load changed by {{1}} between the two halves of the analysis window, or the bit did not keep the hook's pace. Its means are not yet the steady sliding values: simulate longer (numerics.duration_s) or let the run go on until it settles (numerics.settle)."),
+                vec![Quantity::time_s(d.duration_s), force(d.hook_load_drift_n.abs(), 1)],
             ));
         }
     }

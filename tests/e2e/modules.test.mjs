@@ -9,7 +9,7 @@ import { embedSnippet, embedUrl, fullPageUrl } from '../../www/embed.js';
 import { fileStem } from '../../www/exporter.js';
 import { MAX_PHYSICAL_SI, parseList, readNumber, shownText } from '../../www/numbers.js';
 import { decodeFragment, diff, encodeFragment, fingerprint, LinkError, MAX_JSON_BYTES, patch } from '../../www/share.js';
-import { fieldMessageShown, siTextToShown } from '../../www/sitext.js';
+import { fieldMessageShown, siTextToShown, warningShown } from '../../www/sitext.js';
 import { formatReadout, fromDisplay, KINDS, toDisplay } from '../../www/units.js';
 
 const base = {
@@ -212,6 +212,19 @@ test("the solver's texts and field errors read in the chosen units, with labels 
   );
   assert.doesNotMatch(shown, /kN|\d m\b|numerics\./);
   assert.equal(siTextToShown(w, 'si', (p) => labels[p]).slice(0, 60), 'The string is in compression in the curved hole (up to 151 k');
+  // A warning from its parts: the quantities come as numbers, in SI, and are shown in the units.
+  const part = {
+    template: 'The string is in compression in the curved hole (up to {0} at {1} MD): simulate longer (numerics.duration_s).',
+    quantities: [
+      { value: 150888.2, unit: 'N', si_text: '151 kN' },
+      { value: 1101.0, unit: 'm', si_text: '1101 m' },
+    ],
+  };
+  assert.equal(
+    warningShown(part, 'oilfield', (p) => labels[p]),
+    'The string is in compression in the curved hole (up to 33.92 klbf at 3,612 ft MD): simulate longer (“Simulated time”).',
+  );
+  assert.match(warningShown(part, 'si'), /up to 150\.9 kN at 1,101 m MD/);
   // Structured numbers are restated in the chosen units (never "got -1.5240000000000002").
   const td = { field: 'well.td_md_m', message: 'must be greater than 0 m, got -1.5240000000000002', value: -1.524, limit: 0, unit: 'm' };
   assert.equal(fieldMessageShown(td, 'oilfield'), 'must be greater than 0 ft, got -5 ft');
