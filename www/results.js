@@ -17,6 +17,7 @@ import { el } from './dom.js';
 import { download, fileStem } from './exporter.js';
 import { MODE } from './mode.js';
 import { siTextToShown, warningShown } from './sitext.js';
+import { drawSpaceTime, spaceTimeReadout, stateShares } from './spacetime.js';
 import { ALL_CRITERIA, CRITERIA } from './studies/limit.js';
 import { formatReadout, toDisplay, unitLabel, withUnit } from './units.js';
 
@@ -28,6 +29,7 @@ let state;
 /** Hand over the page state the results are drawn from. */
 export function initResults(pageState) {
   state = pageState;
+  initSpaceTime();
 }
 
 /** Forget the grid check of the results shown (a new run). */
@@ -650,7 +652,73 @@ export function renderResults() {
     renderChartControls();
   }
   drawCharts();
+  if (MODE.details) renderSpaceTime();
   postEmbedSize();
+}
+
+let spaceTimeLayout = null;
+let spaceTimeCursor = null;
+
+/** The space-time maps of the run and its twin, with the share of the string stuck in words. */
+function renderSpaceTime() {
+  const r = state.results;
+  const section = $('space-time');
+  const maps = r?.withRun.space_time && r.withoutRun.space_time;
+  section.hidden = !maps || !r.withRun.space_time.time_s.length;
+  if (section.hidden) return;
+  const c = r.case;
+  const hasTools = c.oscillators.some((o) => o.amplitude_n > 0);
+  const runs = hasTools
+    ? [
+        { label: 'with oscillators', map: r.withRun.space_time },
+        { label: 'without oscillators', map: r.withoutRun.space_time },
+      ]
+    : [{ label: 'the run', map: r.withRun.space_time }];
+  const kop = c.well.trajectory.kind === 'build_and_hold' ? c.well.trajectory.kop_md_m : null;
+  const canvas = $('space-time-canvas');
+  spaceTimeLayout = drawSpaceTime(canvas, runs, {
+    colour: $('space-time-colour').value === 'velocity' ? 'velocity' : 'state',
+    system: state.system,
+    tools: c.oscillators.filter((o) => o.amplitude_n > 0).map((o) => ({ md_m: o.md_m, name: o.name })),
+    kopMdM: kop,
+    tdMdM: c.well.td_md_m,
+  });
+  canvas.dataset.drawn = 'true';
+  const pct = (x) => `${Math.round(x * 100)} %`;
+  $('space-time-words').textContent = runs
+    .map((run) => {
+      const s = stateShares(run.map);
+      return `${run.label}: ${pct(s.stuck)} of the string stuck, ${pct(s.down)} sliding down, ${pct(s.up)} sliding up (second half of the run)`;
+    })
+    .join('; ')
+    .replace(/^./, (x) => x.toUpperCase());
+}
+
+/** Hover and arrow keys on the space-time map: the cell's time, MD and state in words. */
+function initSpaceTime() {
+  const canvas = $('space-time-canvas');
+  const read = $('space-time-readout');
+  const show = (x, y) => {
+    if (!spaceTimeLayout) return;
+    spaceTimeCursor = { x, y };
+    read.textContent = spaceTimeReadout(spaceTimeLayout, x, y, state.system);
+  };
+  canvas.addEventListener('mousemove', (ev) => show(ev.offsetX, ev.offsetY));
+  canvas.addEventListener('mouseleave', () => {
+    read.textContent = '';
+  });
+  canvas.addEventListener('keydown', (ev) => {
+    if (!spaceTimeLayout) return;
+    const l = spaceTimeLayout;
+    const p = spaceTimeCursor ?? { x: l.panels[0].x0 + 1, y: l.top + 1 };
+    const step = ev.shiftKey ? 20 : 4;
+    const moves = { ArrowLeft: [-step, 0], ArrowRight: [step, 0], ArrowUp: [0, -step], ArrowDown: [0, step] };
+    const d = moves[ev.key];
+    if (!d) return;
+    ev.preventDefault();
+    show(Math.max(0, Math.min(l.cssWidth - 1, p.x + d[0])), Math.max(l.top, Math.min(l.top + l.plotHeight - 1, p.y + d[1])));
+  });
+  $('space-time-colour').addEventListener('change', () => renderSpaceTime());
 }
 
 function exportChart(id, fmt) {

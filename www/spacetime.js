@@ -1,0 +1,178 @@
+// @ts-check
+// Where the string sticks: the run's space-time map (MD down the side, time across), each cell
+// coloured by the state most of its nodes were in (stuck, sliding down, sliding up) or by their
+// mean velocity, for the case and its twin without oscillators side by side, with the tools and
+// the kick-off point marked. Drawn straight into the canvas's pixels (a cell is a rectangle of
+// one colour; no chart library needed), with a hover and keyboard read-out.
+import { formatReadout, toDisplay, unitLabel } from './units.js';
+
+/** Colours of the three states (the map's legend says the same). */
+export const STATE_COLORS = Object.freeze({ stuck: '#9aa3ad', down: '#1f6fb4', up: '#e07b1a' });
+const STATE_RGB = { '-1': [224, 123, 26], 0: [154, 163, 173], 1: [31, 111, 180] };
+const STATE_WORDS = { '-1': 'sliding up', 0: 'stuck', 1: 'sliding down' };
+
+/** RGB of a velocity on a diverging ramp: blue down, orange up, white at rest. */
+function velocityRgb(v, scale) {
+  const t = Math.max(-1, Math.min(1, v / scale));
+  const [r, g, b] = t >= 0 ? [31, 111, 180] : [224, 123, 26];
+  const a = Math.abs(t);
+  return [255 + (r - 255) * a, 255 + (g - 255) * a, 255 + (b - 255) * a];
+}
+
+/**
+ * Draw the maps of `runs` (each `{label, map}`, map as `Run.result().space_time`) side by side.
+ * Returns the layout for read-outs.
+ * @param {HTMLCanvasElement} canvas
+ * @param {{label: string, map: {md_m: Float64Array, time_s: Float64Array, state: Int8Array, velocity_m_s: Float64Array}}[]} runs
+ * @param {{colour: 'state' | 'velocity', system: string, tools: {md_m: number, name: string}[], kopMdM: number | null, tdMdM: number}} o
+ */
+export function drawSpaceTime(canvas, runs, o) {
+  const ratio = Math.min(4, Math.max(1, globalThis.devicePixelRatio || 1));
+  const cssWidth = canvas.clientWidth || 640;
+  const cssHeight = canvas.clientHeight || 360;
+  canvas.width = Math.round(cssWidth * ratio);
+  canvas.height = Math.round(cssHeight * ratio);
+  const g = /** @type {CanvasRenderingContext2D} */ (canvas.getContext('2d'));
+  g.setTransform(ratio, 0, 0, ratio, 0, 0);
+  g.fillStyle = '#fff';
+  g.fillRect(0, 0, cssWidth, cssHeight);
+  const left = 64;
+  const top = 22;
+  const bottom = 30;
+  const gap = 14;
+  const panelWidth = (cssWidth - left - 8 - gap * (runs.length - 1)) / runs.length;
+  const plotHeight = cssHeight - top - bottom;
+  const depthUnit = unitLabel('depth', o.system);
+  let vScale = 0;
+  for (const r of runs) for (const v of r.map.velocity_m_s) vScale = Math.max(vScale, Math.abs(v));
+  vScale = vScale || 1;
+  const panels = [];
+  runs.forEach((r, k) => {
+    const m = r.map;
+    const bins = m.md_m.length;
+    const samples = m.time_s.length;
+    const x0 = left + k * (panelWidth + gap);
+    panels.push({ x0, width: panelWidth, run: r });
+    if (!bins || !samples) return;
+    // Cells into an image of samples × bins, scaled onto the panel.
+    const img = new ImageData(samples, bins);
+    for (let s = 0; s < samples; s++) {
+      for (let b = 0; b < bins; b++) {
+        const i = s * bins + b;
+        const rgb = o.colour === 'velocity' ? velocityRgb(m.velocity_m_s[i], vScale) : STATE_RGB[m.state[i]] || STATE_RGB[0];
+        const p = (b * samples + s) * 4;
+        img.data[p] = rgb[0];
+        img.data[p + 1] = rgb[1];
+        img.data[p + 2] = rgb[2];
+        img.data[p + 3] = 255;
+      }
+    }
+    const tile = document.createElement('canvas');
+    tile.width = samples;
+    tile.height = bins;
+    /** @type {CanvasRenderingContext2D} */ (tile.getContext('2d')).putImageData(img, 0, 0);
+    g.imageSmoothingEnabled = false;
+    g.drawImage(tile, x0, top, panelWidth, plotHeight);
+    g.fillStyle = '#222';
+    g.font = '600 12px system-ui, sans-serif';
+    g.textAlign = 'center';
+    g.fillText(r.label, x0 + panelWidth / 2, top - 7);
+    // Time axis: start and end.
+    g.font = '11px system-ui, sans-serif';
+    g.textAlign = 'left';
+    g.fillText(`${formatReadout(m.time_s[0], 3)} s`, x0, top + plotHeight + 14);
+    g.textAlign = 'right';
+    g.fillText(`${formatReadout(m.time_s[samples - 1], 3)} s`, x0 + panelWidth, top + plotHeight + 14);
+    g.textAlign = 'center';
+    g.fillText('time', x0 + panelWidth / 2, top + plotHeight + 26);
+  });
+  // MD axis (shared): top, KOP and TD, and the tools.
+  const md = runs[0]?.map.md_m;
+  if (md?.length) {
+    const mdTop = 0;
+    const mdBottom = o.tdMdM;
+    const yOf = (depth) => top + (plotHeight * (depth - mdTop)) / (mdBottom - mdTop);
+    g.fillStyle = '#222';
+    g.font = '11px system-ui, sans-serif';
+    g.textAlign = 'right';
+    const label = (depth, text) => g.fillText(text, left - 6, Math.min(top + plotHeight, Math.max(top + 9, yOf(depth) + 4)));
+    label(0, `0 ${depthUnit}`);
+    label(mdBottom, `${formatReadout(toDisplay('depth', o.system, mdBottom), 4)} ${depthUnit}`);
+    g.save();
+    g.translate(12, top + plotHeight / 2);
+    g.rotate(-Math.PI / 2);
+    g.textAlign = 'center';
+    g.fillText(`MD (${depthUnit}), down`, 0, 0);
+    g.restore();
+    const mark = (depth, dashed, colour) => {
+      g.strokeStyle = colour;
+      g.lineWidth = 1;
+      g.setLineDash(dashed ? [4, 3] : []);
+      for (const p of panels) {
+        g.beginPath();
+        g.moveTo(p.x0, yOf(depth));
+        g.lineTo(p.x0 + p.width, yOf(depth));
+        g.stroke();
+      }
+      g.setLineDash([]);
+    };
+    if (o.kopMdM !== null && o.kopMdM > 0) {
+      mark(o.kopMdM, true, '#444');
+      label(o.kopMdM, 'KOP');
+    }
+    for (const t of o.tools) {
+      mark(t.md_m, false, '#111');
+      g.fillStyle = '#111';
+      g.beginPath();
+      g.moveTo(left - 4, yOf(t.md_m));
+      g.lineTo(left, yOf(t.md_m) - 3);
+      g.lineTo(left, yOf(t.md_m) + 3);
+      g.fill();
+    }
+    return { panels, top, plotHeight, yOf, mdBottom, cssWidth, cssHeight };
+  }
+  return { panels, top, plotHeight, yOf: () => 0, mdBottom: 0, cssWidth, cssHeight };
+}
+
+/**
+ * The cell under a point of the canvas (CSS pixels) in words, or '' outside the maps.
+ * @param {ReturnType<typeof drawSpaceTime>} layout
+ * @param {number} x
+ * @param {number} y
+ * @param {string} system
+ */
+export function spaceTimeReadout(layout, x, y, system) {
+  const p = layout.panels.find((q) => x >= q.x0 && x < q.x0 + q.width);
+  if (!p || y < layout.top || y >= layout.top + layout.plotHeight) return '';
+  const m = p.run.map;
+  const bins = m.md_m.length;
+  const samples = m.time_s.length;
+  if (!bins || !samples) return '';
+  const s = Math.min(samples - 1, Math.floor(((x - p.x0) / p.width) * samples));
+  const b = Math.min(bins - 1, Math.floor(((y - layout.top) / layout.plotHeight) * bins));
+  const i = s * bins + b;
+  const depth = `${formatReadout(toDisplay('depth', system, m.md_m[b]), 4)} ${unitLabel('depth', system)} MD`;
+  const v = `${formatReadout(toDisplay('velocity', system, m.velocity_m_s[i]), 3)} ${unitLabel('velocity', system)}`;
+  return `${p.run.label}: ${formatReadout(m.time_s[s], 4)} s, ${depth}: ${STATE_WORDS[m.state[i]] ?? 'stuck'} (mean velocity ${v})`;
+}
+
+/**
+ * The share of cells in each state over the later half of a map's times (for the words under it).
+ * @param {{time_s: Float64Array, state: Int8Array, md_m: Float64Array}} map
+ */
+export function stateShares(map) {
+  const bins = map.md_m.length;
+  const samples = map.time_s.length;
+  const counts = { stuck: 0, down: 0, up: 0 };
+  const from = Math.floor(samples / 2);
+  for (let s = from; s < samples; s++) {
+    for (let b = 0; b < bins; b++) {
+      const x = map.state[s * bins + b];
+      if (x === 1) counts.down++;
+      else if (x === -1) counts.up++;
+      else counts.stuck++;
+    }
+  }
+  const n = counts.stuck + counts.down + counts.up || 1;
+  return { stuck: counts.stuck / n, down: counts.down / n, up: counts.up / n };
+}
