@@ -684,6 +684,10 @@ function renderSpaceTime() {
     tdMdM: c.well.td_md_m,
   });
   canvas.dataset.drawn = 'true';
+  // The legend of the colouring shown.
+  const byVelocity = $('space-time-colour').value === 'velocity';
+  $('space-time-legend').hidden = byVelocity;
+  $('space-time-legend-velocity').hidden = !byVelocity;
   const pct = (x) => `${Math.round(x * 100)} %`;
   $('space-time-words').textContent = runs
     .map((run) => {
