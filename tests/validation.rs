@@ -267,6 +267,8 @@ fn numeric_problems_carry_the_value_the_limit_and_the_unit() {
         (mu.value, mu.limit, mu.unit.as_deref()),
         (Some(2.0), Some(1.5), Some(""))
     );
+    assert_eq!(mu.range, Some([0.0, 1.5]));
+    assert_eq!(td.range, None);
 }
 
 #[test]

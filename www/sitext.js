@@ -78,7 +78,7 @@ export function warningShown(part, system, labelOf = () => undefined) {
  * One field error in words, in the chosen units. With its structured numbers (value and limit
  * in SI with their SI unit) the message is restated from them; `kind` (the editor's kind of the
  * field) wins over the kind of the SI unit, so a diameter's metres show in inches or mm.
- * @param {{field?: string, message: string, value?: number, limit?: number, unit?: string}} e
+ * @param {{field?: string, message: string, value?: number, limit?: number, unit?: string, range?: number[]}} e
  * @param {string} system
  * @param {{kind?: string, labelOf?: (path: string) => string | undefined}} [o]
  */
@@ -91,8 +91,13 @@ export function fieldMessageShown(e, system, { kind, labelOf } = {}) {
     const msg = String(e.message);
     if (/^must be greater than/.test(msg)) return `must be greater than ${l}, got ${v}`;
     if (/^must not be negative/.test(msg)) return `must not be negative, got ${v}`;
-    if (/^must be between/.test(msg))
+    if (/^must be between/.test(msg)) {
+      // The whole range where the solver gives both ends, else the end that was broken.
+      const [lo, hi] = Array.isArray(e.range) ? e.range : [];
+      if (Number.isFinite(lo) && Number.isFinite(hi))
+        return `must be between ${withUnit(k, system, lo)} and ${withUnit(k, system, hi)}, got ${v}`;
       return `must be ${/** @type {number} */ (value) < /** @type {number} */ (limit) ? 'at least' : 'at most'} ${l}, got ${v}`;
+    }
   }
   return siTextToShown(e.message, system, labelOf);
 }

@@ -17,6 +17,9 @@ pub struct FieldError {
     pub limit: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub unit: Option<String>,
+    /// For a range check, both of its ends (SI), so that the range can be restated whole.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub range: Option<[f64; 2]>,
 }
 
 impl FieldError {
@@ -27,6 +30,7 @@ impl FieldError {
             value: None,
             limit: None,
             unit: None,
+            range: None,
         }
     }
 
@@ -100,6 +104,9 @@ impl Checker {
             let message = format!("must be between {lo} and {hi} {unit}, got {x}");
             let limit = if x < lo { lo } else { hi };
             self.err_numbers(field, message, x, limit, unit);
+            if let Some(e) = self.errors.last_mut() {
+                e.range = Some([lo, hi]);
+            }
         }
     }
     fn table(&mut self, field: &str, xs: &[f64], ys: &[f64], x_name: &str, y_name: &str) {

@@ -236,6 +236,8 @@ test("the solver's texts and field errors read in the chosen units, with labels 
     unit: 'N',
   };
   assert.equal(fieldMessageShown(amp, 'oilfield'), 'must be at least 0 klbf, got -2 klbf');
+  // With both ends of the range the message keeps the whole range.
+  assert.equal(fieldMessageShown({ ...amp, range: [0, 1e6] }, 'oilfield'), 'must be between 0 klbf and 224.8 klbf, got -2 klbf');
   // The editor's kind of the field wins over the SI unit's: a diameter in metres shows in inches.
   const od = { field: 'string[0].outer_diameter_m', message: 'must be greater than 0 m, got -0.0254', value: -0.0254, limit: 0, unit: 'm' };
   assert.equal(fieldMessageShown(od, 'oilfield', { kind: 'diameter' }), 'must be greater than 0 in, got -1 in');

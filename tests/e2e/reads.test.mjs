@@ -96,7 +96,7 @@ test('oilfield units: rounded inputs, summary and every warning in oilfield unit
   // A message of the solver: its numbers in the chosen units, the field by its label.
   await type(page, 'oscillators[0].amplitude_n', '-2');
   assert.match(await page.textContent('td[data-field="oscillators[0].amplitude_n"] .field-error'), /got -2 klbf/);
-  assert.match(await page.textContent('#run-reason'), /first: Oscillator 1 Amplitude: must be at least 0 klbf, got -2 klbf/);
+  assert.match(await page.textContent('#run-reason'), /first: Oscillator 1 Amplitude: must be between 0 klbf and 224.8 klbf, got -2 klbf/);
   await type(page, 'oscillators[0].amplitude_n', '6.744');
   await type(page, 'well.td_md_m', '-5');
   assert.equal(await errorOf(page, 'well.td_md_m'), 'must be greater than 0 ft, got -5 ft');
