@@ -262,13 +262,7 @@ function renderSummary() {
       '',
       'wide',
     ],
-    [
-      'Run',
-      `${s.n_nodes} nodes × ${s.n_steps.toLocaleString('en-US')} steps, Δs ${withUnit('depth', sys, s.ds_m, 4)}, Δt ${formatReadout(s.dt_s, 3)} s, ${(r.runMs / 1000).toFixed(2)} s`,
-      'Size of the computation and the time it took here.',
-      '',
-      'wide',
-    ],
+    runRow(r, s, sys),
   ];
   renderSummaryRows(rows, s, sys, noOsc);
 }
@@ -288,6 +282,17 @@ function paperNote() {
   });
   span.append(link);
   return span;
+}
+
+/** The summary's row on the size of the computation and the time it took. */
+function runRow(r, s, sys) {
+  return [
+    'Run',
+    `${s.n_nodes} nodes × ${s.n_steps.toLocaleString('en-US')} steps, Δs ${withUnit('depth', sys, s.ds_m, 4)}, Δt ${formatReadout(s.dt_s, 3)} s, ${(r.runMs / 1000).toFixed(2)} s`,
+    'Size of the computation and the time it took here.',
+    '',
+    'wide',
+  ];
 }
 
 /** The summary of a case without oscillators: one run, no "with" and "without". */
@@ -315,13 +320,7 @@ function summaryWithoutTools(r, s, sys) {
       '',
       'wide',
     ],
-    [
-      'Run',
-      `${s.n_nodes} nodes × ${s.n_steps.toLocaleString('en-US')} steps, Δs ${withUnit('depth', sys, s.ds_m, 4)}, Δt ${formatReadout(s.dt_s, 3)} s, ${(r.runMs / 1000).toFixed(2)} s`,
-      'Size of the computation and the time it took here.',
-      '',
-      'wide',
-    ],
+    runRow(r, s, sys),
   ];
 }
 

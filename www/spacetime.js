@@ -4,10 +4,10 @@
 // mean velocity, for the case and its twin without oscillators side by side, with the tools and
 // the kick-off point marked. Drawn straight into the canvas's pixels (a cell is a rectangle of
 // one colour; no chart library needed), with a hover and keyboard read-out.
+import { pixelRatio } from './charts.js';
 import { formatReadout, toDisplay, unitLabel } from './units.js';
 
-/** Colours of the three states (the map's legend says the same). */
-export const STATE_COLORS = Object.freeze({ stuck: '#9aa3ad', down: '#1f6fb4', up: '#e07b1a' });
+/** Colours of the three states (style.css's legend swatches are the same). */
 const STATE_RGB = { '-1': [224, 123, 26], 0: [154, 163, 173], 1: [31, 111, 180] };
 const STATE_WORDS = { '-1': 'sliding up', 0: 'stuck', 1: 'sliding down' };
 
@@ -27,7 +27,7 @@ function velocityRgb(v, scale) {
  * @param {{colour: 'state' | 'velocity', system: string, tools: {md_m: number, name: string}[], kopMdM: number | null, tdMdM: number}} o
  */
 export function drawSpaceTime(canvas, runs, o) {
-  const ratio = Math.min(4, Math.max(1, globalThis.devicePixelRatio || 1));
+  const ratio = pixelRatio();
   const cssWidth = canvas.clientWidth || 640;
   const cssHeight = canvas.clientHeight || 360;
   canvas.width = Math.round(cssWidth * ratio);

@@ -39,7 +39,7 @@ impl Simulation {
 
         // Hook boundary (Eq. 12): node 0 follows the hook; its reaction is the hook load.
         let (hook_load_n, u0_next, v0_next) =
-            self.hook_node::<L, ACCUMULATE>(law, t, top_segment_n, self.displacement_m[0]);
+            self.hook_node::<L, ACCUMULATE>(law, t, top_segment_n);
 
         if recording {
             self.recorder.record(
@@ -71,13 +71,13 @@ impl Simulation {
         // Interior nodes, then the bit: Iwan friction (Eq. 7) and the velocity/position update,
         // from u^j into the second displacement buffer (so every node reads u^j of its
         // neighbours however the loop is cut into vectors).
-        self.sweep_nodes::<L, ACCUMULATE>(law, 1..n, wob, false);
+        self.sweep_nodes::<L, ACCUMULATE>(law, wob);
         std::mem::swap(&mut self.displacement_m, &mut self.displacement_next_m);
 
         // Oscillators (Eq. 13): a point force at the tool's node. The update is linear in the
         // force, so adding its share after the sweep equals including it in the sweep.
         for k in 0..self.drives.len() {
-            let work_j = self.drive(k, t, 0..n, false);
+            let work_j = self.drive(k, t);
             if ACCUMULATE {
                 self.recorder.window.oscillator_work_j += work_j;
             }
@@ -143,12 +143,11 @@ impl Simulation {
         law: L,
         t: f64,
         top_segment_n: f64,
-        u0: f64,
     ) -> (f64, f64, f64) {
         let dt = self.dt_s;
         let m = &self.model;
         let u0_next = self.hook.position_m(t + dt);
-        let v0_next = (u0_next - u0) / dt;
+        let v0_next = (u0_next - self.displacement_m[0]) / dt;
         let v0 = self.velocity_m_s[0];
         let tn = top_segment_n;
         let normal = m.normal_force_n(0, tn);
@@ -175,41 +174,22 @@ impl Simulation {
         (hook_load_n, u0_next, v0_next)
     }
 
-    /// Sweep the nodes of `range` (within 1..n; the bit when it reaches n − 1) one step: read
-    /// u^j from one displacement buffer, write u^{j+1} into the other (`from_next`: read the
-    /// second buffer and write the first).
+    /// Sweep every node below the hook one step, the interior nodes then the bit: read u^j
+    /// from the first displacement buffer, write u^{j+1} into the second.
     #[inline(always)]
-    fn sweep_nodes<L: TransitionLaw, const ACCUMULATE: bool>(
-        &mut self,
-        law: L,
-        range: std::ops::Range<usize>,
-        wob: f64,
-        from_next: bool,
-    ) {
+    fn sweep_nodes<L: TransitionLaw, const ACCUMULATE: bool>(&mut self, law: L, wob: f64) {
         let m = &self.model;
         let n = m.n_nodes();
         let bit = n - 1;
         let dt = self.dt_s;
         let k = &m.segment_stiffness_n_per_m[..n - 1];
         let c = &self.coefficients;
-        let (u, u_out) = if from_next {
-            (
-                &self.displacement_next_m[..n],
-                &mut self.displacement_m[..n],
-            )
-        } else {
-            (
-                &self.displacement_m[..n],
-                &mut self.displacement_next_m[..n],
-            )
-        };
+        let (u, u_out) = (
+            &self.displacement_m[..n],
+            &mut self.displacement_next_m[..n],
+        );
         let w = &mut self.recorder.window;
-        let interior = range.start.max(1)..range.end.min(bit);
-        let bit_part = range.start.max(bit)..range.end.min(n);
-        for (range, below_bit_n) in [(interior, None), (bit_part, Some(-wob))] {
-            if range.is_empty() {
-                continue;
-            }
+        for (range, below_bit_n) in [(1..bit, None), (bit..n, Some(-wob))] {
             let r = range.clone();
             let (a, b) = (r.start, r.end);
             let slices = Sweep {
@@ -246,26 +226,21 @@ impl Simulation {
         }
     }
 
-    /// Oscillator `k` (Eq. 13) at time `t`, if its node is in `nodes`: a point force at the
-    /// tool's node. The update is linear in the force, so adding its share after the node's
-    /// sweep equals including it there. `in_next`: the step's new displacements are in the
-    /// second buffer. Returns the tool's work over the step.
+    /// Oscillator `k` (Eq. 13) at time `t`: a point force at the tool's node, added to the
+    /// step's new velocity and displacement (after the swap, in the first buffer). The update
+    /// is linear in the force, so adding its share after the sweep equals including it there.
+    /// Returns the tool's work over the step.
     #[inline(always)]
-    fn drive(&mut self, k: usize, t: f64, nodes: std::ops::Range<usize>, in_next: bool) -> f64 {
+    fn drive(&mut self, k: usize, t: f64) -> f64 {
         let d = &self.drives[k];
         let ff = d.force_n(t);
-        if ff == 0.0 || !nodes.contains(&d.node) {
+        if ff == 0.0 {
             return 0.0;
         }
         let dt = self.dt_s;
         let dv = ff * self.coefficients.gain[d.node];
         self.velocity_m_s[d.node] += dv;
-        let u = if in_next {
-            &mut self.displacement_next_m
-        } else {
-            &mut self.displacement_m
-        };
-        u[d.node] += dt * dv;
+        self.displacement_m[d.node] += dt * dv;
         ff * self.velocity_m_s[d.node] * dt
     }
 }

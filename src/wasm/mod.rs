@@ -113,6 +113,18 @@ fn case_from_js(value: JsValue) -> Result<Case, JsValue> {
     case::from_value(json).map_err(throw)
 }
 
+/// Decode a case and check that it will run in the page (the page's size limits): the cases
+/// that go on to a run, a design's judgement or the buckling loads.
+fn runnable_case_from_js(value: JsValue) -> Result<Case, JsValue> {
+    let c = case_from_js(value)?;
+    let errors = crate::validate_with_limits(&c, &crate::PAGE_LIMITS);
+    if errors.is_empty() {
+        Ok(c)
+    } else {
+        Err(throw(errors))
+    }
+}
+
 /// Decode an object the page built (a digest, a summary, a search result); failing that is a
 /// bug of the page's, not the user's.
 fn decode<T: DeserializeOwned>(value: JsValue, what: &str) -> Result<T, JsValue> {

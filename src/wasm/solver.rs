@@ -2,7 +2,7 @@
 //! a run in chunks, the summary of a run and its twin, the grid check, the well's profile, and
 //! the CSV text of a run pair.
 
-use super::{case_from_js, decode, f64_field, f64_prop, throw, to_js};
+use super::{case_from_js, decode, f64_field, f64_prop, runnable_case_from_js, throw, to_js};
 use crate::case;
 use crate::dynamics::{ProbeSeries, RunDigest, RunOutput, Simulation, Snapshot};
 use crate::study::Summary;
@@ -76,11 +76,7 @@ impl Run {
     pub fn new(
         #[wasm_bindgen(unchecked_param_type = "Case")] value: JsValue,
     ) -> Result<Run, JsValue> {
-        let c = case_from_js(value)?;
-        let errors = crate::validate_with_limits(&c, &crate::PAGE_LIMITS);
-        if !errors.is_empty() {
-            return Err(throw(errors));
-        }
+        let c = runnable_case_from_js(value)?;
         Ok(Run {
             sim: Some(Simulation::new(&c)),
             output: None,

@@ -3,7 +3,7 @@
 //! the CSV text of the studies' tables. The page only schedules the planned runs on its
 //! workers and draws.
 
-use super::{case_from_js, decode, decode_input, f64_field, throw, to_js};
+use super::{case_from_js, decode, decode_input, f64_field, runnable_case_from_js, throw, to_js};
 use crate::dynamics::RunDigest;
 use crate::study::design::{self, Candidate, Design};
 use crate::study::limit;
@@ -153,12 +153,8 @@ pub fn evaluate_design(
     let spacing_m = Reflect::get(&design_case, &"spacing_m".into())?
         .as_f64()
         .unwrap_or(0.0);
-    let c = case_from_js(Reflect::get(&design_case, &"case".into())?)?;
     // The grid is built below: only for a case that fits in one.
-    let errors = crate::validate_with_limits(&c, &crate::PAGE_LIMITS);
-    if !errors.is_empty() {
-        return Err(throw(errors));
-    }
+    let c = runnable_case_from_js(Reflect::get(&design_case, &"case".into())?)?;
     let digest: RunDigest = decode(Reflect::get(&result, &"digest".into())?, "a run digest")?;
     let twin: RunDigest = decode(twin_digest, "a run digest")?;
     let model = crate::string::StringModel::new(&c);
@@ -216,11 +212,7 @@ pub fn design_csv(
 pub fn buckling_limits(
     #[wasm_bindgen(unchecked_param_type = "Case")] case_value: JsValue,
 ) -> Result<JsValue, JsValue> {
-    let c = case_from_js(case_value)?;
-    let errors = crate::validate_with_limits(&c, &crate::PAGE_LIMITS);
-    if !errors.is_empty() {
-        return Err(throw(errors));
-    }
+    let c = runnable_case_from_js(case_value)?;
     let model = crate::string::StringModel::new(&c);
     let b = crate::statics::buckling::limits(&c, &model);
     let o = Object::new();
