@@ -743,7 +743,7 @@ fn quick_design(base: &Case) -> Design {
         case: Some(serde_json::to_value(base).unwrap()),
         preset: None,
         pressure_budget_pa: 6e6,
-        pressure_drop_per_tool_pa: 3e6,
+        pressure_drop_per_tool_pa: Some(3e6),
         endurance_limit_pa: 200e6,
         ultimate_strength_pa: 931e6,
         stress_concentration_factor: 2.0,
@@ -1063,7 +1063,7 @@ fn no_input_reaches_a_panic() {
             ),
             (
                 "pressure_drop_per_tool_pa",
-                design_with(&|d| d.pressure_drop_per_tool_pa = x),
+                design_with(&|d| d.pressure_drop_per_tool_pa = Some(x)),
             ),
             (
                 "endurance_limit_pa",

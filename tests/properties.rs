@@ -24,7 +24,7 @@ fn waveform() -> impl Strategy<Value = Waveform> {
 prop_compose! {
     fn oscillator(td: f64)(md in 0.05f64..1.0, amp in 0.0f64..50e3, f in 1.0f64..20.0,
                            start in 0.0f64..0.4, w in waveform()) -> Oscillator {
-        Oscillator { name: String::new(), md_m: md * td, amplitude_n: amp, frequency_hz: f,
+        Oscillator { name: String::new(), md_m: md * td, amplitude_n: amp, frequency_hz: f, spec: None,
                      start_time_s: start, waveform: w }
     }
 }

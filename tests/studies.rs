@@ -147,7 +147,7 @@ fn design(budget_tools: f64, endurance_pa: f64) -> Design {
         }),
         preset: None,
         pressure_budget_pa: budget_tools * 3e6,
-        pressure_drop_per_tool_pa: 3e6,
+        pressure_drop_per_tool_pa: Some(3e6),
         endurance_limit_pa: endurance_pa,
         ultimate_strength_pa: 931e6,
         stress_concentration_factor: 2.5,

@@ -7,7 +7,7 @@ mod presets;
 mod survey;
 mod validate;
 
-pub use presets::{paper_case, preset, preset_names};
+pub use presets::{example_tools, paper_case, preset, preset_names, ExampleTool};
 pub use survey::{parse_survey_csv, MAX_SURVEY_BYTES, MAX_SURVEY_ROWS};
 pub use validate::{validate_fields, FieldError, MAX_OSCILLATORS};
 
@@ -277,21 +277,85 @@ pub enum WobSchedule {
 #[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
 #[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
+#[schemars(extend("anyOf" = [
+    { "required": ["amplitude_n", "frequency_hz"] },
+    { "required": ["spec"] }
+]))]
 pub struct Oscillator {
     /// A label for the tool.
     #[serde(default)]
     pub name: String,
     /// Measured depth of the tool, m.
     pub md_m: f64,
-    /// Force amplitude, N.
+    /// Force amplitude, N. For a tool given by its `spec` this is what the spec gives (ΔP ×
+    /// pump-open area), and a file may leave it out.
+    #[serde(default)]
     pub amplitude_n: f64,
-    /// Frequency, Hz.
+    /// Frequency, Hz. For a tool given by its `spec` this is what the spec's law gives at the
+    /// fluid's flow rate, and a file may leave it out.
+    #[serde(default)]
     pub frequency_hz: f64,
     /// When the tool starts, s.
     #[serde(default)]
     pub start_time_s: f64,
     /// The shape of the force over one period.
     pub waveform: Waveform,
+    /// The tool by its spec (pressure pulse, pump-open area, frequency against flow rate)
+    /// instead of by force and frequency: when given, it sets `amplitude_n` and `frequency_hz`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spec: Option<ToolSpec>,
+}
+
+/// An oscillator as its maker states it: a valve that adds a pressure pulse ΔP at a frequency
+/// set by the flow through it, and a shock sub whose pump-open area turns that pulse into an
+/// axial force. The force amplitude is ΔP × area; the frequency follows the fluid's flow rate.
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ToolSpec {
+    /// Pressure pulse ΔP of the tool, Pa: also the pressure drop the pumps pay for it.
+    pub pressure_pulse_pa: f64,
+    /// Pump-open area of the shock sub, m².
+    pub pump_open_area_m2: f64,
+    /// The frequency against the flow rate through the tool.
+    pub frequency: FrequencyLaw,
+}
+
+/// How a tool's frequency follows the flow rate through it.
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum FrequencyLaw {
+    /// Frequency proportional to the flow rate: f = k·Q.
+    Linear {
+        /// k: frequency per unit of flow rate, Hz per m³/s (1 Hz per L/s is 1000).
+        hz_per_m3_per_s: f64,
+    },
+    /// Frequency against flow rate, linear between points, held beyond the ends.
+    Table {
+        /// Flow rates, m³/s, increasing.
+        flow_rate_m3_per_s: Vec<f64>,
+        /// Frequencies at those flow rates, Hz.
+        frequency_hz: Vec<f64>,
+    },
+}
+
+impl ToolSpec {
+    /// The force amplitude, N: the pressure pulse on the pump-open area.
+    pub fn amplitude_n(&self) -> f64 {
+        self.pressure_pulse_pa * self.pump_open_area_m2
+    }
+
+    /// The frequency at a flow rate through the tool, Hz.
+    pub fn frequency_hz(&self, flow_rate_m3_per_s: f64) -> f64 {
+        match &self.frequency {
+            FrequencyLaw::Linear { hz_per_m3_per_s } => hz_per_m3_per_s * flow_rate_m3_per_s,
+            FrequencyLaw::Table {
+                flow_rate_m3_per_s: q,
+                frequency_hz,
+            } => table_value(q, frequency_hz, flow_rate_m3_per_s),
+        }
+    }
 }
 
 #[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
@@ -414,9 +478,25 @@ impl Case {
     pub fn without_oscillators(&self) -> Case {
         let mut twin = self.clone();
         for tool in &mut twin.oscillators {
+            // A spec would give the force back; the twin keeps the frequency it gave.
+            tool.spec = None;
             tool.amplitude_n = 0.0;
         }
         twin
+    }
+
+    /// Set every spec-form tool's `amplitude_n` and `frequency_hz` to what its spec gives at
+    /// the fluid's flow rate. This is the one place a spec becomes a force and a frequency:
+    /// decoding a case ends with it, so the command line, the page and the studies (which
+    /// decode every case they change) run the same numbers.
+    pub fn resolve_tool_specs(&mut self) {
+        let flow = self.fluid.flow_rate_m3_per_s;
+        for tool in &mut self.oscillators {
+            if let Some(spec) = &tool.spec {
+                tool.amplitude_n = spec.amplitude_n();
+                tool.frequency_hz = spec.frequency_hz(flow);
+            }
+        }
     }
 
     /// The case as the studies run it: settling on, unless the case already sets it.
@@ -592,7 +672,42 @@ pub fn from_value(mut value: serde_json::Value) -> Result<Case, Vec<FieldError>>
         }
     }
     migrate(&mut value)?;
-    serde_path_to_error::deserialize(value).map_err(|e| vec![FieldError::from_serde(e)])
+    require_force_or_spec(&value)?;
+    let mut case: Case =
+        serde_path_to_error::deserialize(value).map_err(|e| vec![FieldError::from_serde(e)])?;
+    case.resolve_tool_specs();
+    Ok(case)
+}
+
+/// A tool needs its force and frequency or its spec: serde's defaults for `amplitude_n` and
+/// `frequency_hz` are there for spec-form tools only, so a tool with neither is refused here
+/// with serde's own words for a missing field.
+fn require_force_or_spec(value: &serde_json::Value) -> Result<(), Vec<FieldError>> {
+    let Some(tools) = value.get("oscillators").and_then(|t| t.as_array()) else {
+        return Ok(());
+    };
+    let mut errors = Vec::new();
+    for (k, tool) in tools.iter().enumerate() {
+        let Some(tool) = tool.as_object() else {
+            continue;
+        };
+        if tool.contains_key("spec") {
+            continue;
+        }
+        for key in ["amplitude_n", "frequency_hz"] {
+            if !tool.contains_key(key) {
+                errors.push(FieldError::new(
+                    format!("oscillators[{k}]"),
+                    format!("missing field `{key}` (give it, or the tool's `spec`)"),
+                ));
+            }
+        }
+    }
+    if errors.is_empty() {
+        Ok(())
+    } else {
+        Err(errors)
+    }
 }
 
 /// Bring an older case up to `SCHEMA_VERSION`. Version 1 is the first; each later version adds

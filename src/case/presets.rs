@@ -21,6 +21,7 @@ fn sine_tool(name: &str, md_m: f64) -> Oscillator {
         frequency_hz: 5.0,
         start_time_s: 0.0,
         waveform: Waveform::Sine,
+        spec: None,
     }
 }
 
@@ -99,6 +100,49 @@ pub fn paper_case() -> Case {
     }
 }
 
+/// A generic example tool by its spec: a size class and typical figures for such a tool, stated
+/// as examples for a first case. They are round numbers of the usual order for the class, not
+/// any maker's data; a real tool's ΔP, pump-open area and frequency come from its data sheet.
+#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+pub struct ExampleTool {
+    /// A short key: `generic_4_75_in`, …
+    pub id: String,
+    /// What the page lists, saying that it is a generic example.
+    pub label: String,
+    /// Outer diameter of the class, m.
+    pub outer_diameter_m: f64,
+    pub spec: ToolSpec,
+}
+
+/// The generic example tools, smallest first.
+pub fn example_tools() -> Vec<ExampleTool> {
+    const INCH_M: f64 = 0.0254;
+    // (id, label, OD in inches, ΔP in Pa, pump-open area in m², Hz per L/s)
+    let rows = [
+        ("generic_4_75_in", "4¾ in", 4.75, 3.4e6, 0.0045, 0.9),
+        ("generic_6_75_in", "6¾ in", 6.75, 3.8e6, 0.0097, 0.45),
+        ("generic_8_in", "8 in", 8.0, 4.1e6, 0.0155, 0.3),
+    ];
+    rows.iter()
+        .map(
+            |&(id, size, od_in, dp_pa, area_m2, hz_per_l_s)| ExampleTool {
+                id: id.into(),
+                label: format!("Generic {size} class (example figures)"),
+                outer_diameter_m: od_in * INCH_M,
+                spec: ToolSpec {
+                    pressure_pulse_pa: dp_pa,
+                    pump_open_area_m2: area_m2,
+                    frequency: FrequencyLaw::Linear {
+                        // Hz per L/s to Hz per m³/s.
+                        hz_per_m3_per_s: hz_per_l_s * 1e3,
+                    },
+                },
+            },
+        )
+        .collect()
+}
+
 /// Names of the teaching presets, in the order the page lists them.
 pub fn preset_names() -> &'static [(&'static str, &'static str)] {
     &[
@@ -106,6 +150,7 @@ pub fn preset_names() -> &'static [(&'static str, &'static str)] {
         ("no_oscillators", "Paper well without oscillators"),
         ("one_tool_near_bit", "One oscillator near the bit"),
         ("long_lateral", "4000 m lateral: cannot slide without tools"),
+        ("tools_by_spec", "Paper well, 4 generic 6¾ in tools by spec"),
     ]
 }
 
@@ -134,6 +179,20 @@ pub fn preset(name: &str) -> Option<Case> {
             // The longer string takes longer to settle from its static state.
             case.numerics.duration_s = 60.0;
             case.numerics.snapshot_times_s = vec![8.0, 30.0, 60.0];
+        }
+        "tools_by_spec" => {
+            case.name = "Paper well, 4 generic 6¾ in tools given by ΔP and flow rate".into();
+            // 30 L/s (about 475 gpm) through the string: the example tool runs at 13.5 Hz and
+            // pushes 36.9 kN (3.8 MPa on 0.0097 m²).
+            case.fluid.flow_rate_m3_per_s = 0.030;
+            let example = example_tools()
+                .into_iter()
+                .find(|t| t.id == "generic_6_75_in")
+                .expect("the 6¾ in example exists");
+            for tool in &mut case.oscillators {
+                tool.spec = Some(example.spec.clone());
+            }
+            case.resolve_tool_specs();
         }
         _ => return None,
     }

@@ -109,6 +109,102 @@ impl Checker {
             }
         }
     }
+    /// A spec-form tool: the spec's own numbers, then the force and frequency they give
+    /// against the same limits as a tool given by force and frequency, and that the tool
+    /// carries those (a case changed in code without `resolve_tool_specs` would not).
+    fn tool_spec(&mut self, f: &str, o: &Oscillator, spec: &ToolSpec, flow: f64) {
+        let sf = format!("{f}.spec");
+        // 1 GPa and 1 m² bound any downhole valve and shock sub many times over.
+        self.range(
+            &format!("{sf}.pressure_pulse_pa"),
+            spec.pressure_pulse_pa,
+            0.0,
+            1e9,
+            "Pa",
+        );
+        self.range(
+            &format!("{sf}.pump_open_area_m2"),
+            spec.pump_open_area_m2,
+            0.0,
+            1.0,
+            "m²",
+        );
+        match &spec.frequency {
+            FrequencyLaw::Linear { hz_per_m3_per_s } => self.range(
+                &format!("{sf}.frequency.hz_per_m3_per_s"),
+                *hz_per_m3_per_s,
+                0.0,
+                1e5,
+                "Hz/(m³/s)",
+            ),
+            FrequencyLaw::Table {
+                flow_rate_m3_per_s,
+                frequency_hz,
+            } => {
+                let tf = format!("{sf}.frequency");
+                self.table(
+                    &tf,
+                    flow_rate_m3_per_s,
+                    frequency_hz,
+                    "flow_rate_m3_per_s",
+                    "frequency_hz",
+                );
+                for (k, q) in flow_rate_m3_per_s.iter().enumerate() {
+                    if q.is_finite() && *q < 0.0 {
+                        let message = format!("must not be negative, got {q} m³/s");
+                        let field = format!("{tf}.flow_rate_m3_per_s[{k}]");
+                        self.err_numbers(&field, message, *q, 0.0, "m³/s");
+                    }
+                }
+            }
+        }
+        if self.errors.iter().any(|e| e.field.starts_with(&sf)) {
+            return;
+        }
+        let amplitude = spec.amplitude_n();
+        if !(0.0..=1e6).contains(&amplitude) {
+            let message = format!(
+                "ΔP × pump-open area gives {} N: must be between 0 and 1000000 N",
+                number_text(amplitude)
+            );
+            let limit = if amplitude < 0.0 { 0.0 } else { 1e6 };
+            self.err_numbers(&format!("{f}.amplitude_n"), message, amplitude, limit, "N");
+            if let Some(e) = self.errors.last_mut() {
+                e.range = Some([0.0, 1e6]);
+            }
+        }
+        let frequency = spec.frequency_hz(flow);
+        if !(0.01..=200.0).contains(&frequency) {
+            let message = format!(
+                "the spec gives {} Hz at the flow rate of {} m³/s: must be between 0.01 and 200 Hz",
+                number_text(frequency),
+                number_text(flow)
+            );
+            let limit = if frequency < 0.01 { 0.01 } else { 200.0 };
+            self.err_numbers(
+                &format!("{f}.frequency_hz"),
+                message,
+                frequency,
+                limit,
+                "Hz",
+            );
+            if let Some(e) = self.errors.last_mut() {
+                e.range = Some([0.01, 200.0]);
+            }
+        }
+        if o.amplitude_n.to_bits() != amplitude.to_bits()
+            || o.frequency_hz.to_bits() != frequency.to_bits()
+        {
+            self.err(
+                f,
+                format!(
+                    "carries {} N and {} Hz, not the {} N and {} Hz its spec gives",
+                    o.amplitude_n, o.frequency_hz, amplitude, frequency
+                ),
+            );
+        }
+    }
+
     fn table(&mut self, field: &str, xs: &[f64], ys: &[f64], x_name: &str, y_name: &str) {
         if xs.is_empty() {
             self.err(format!("{field}.{x_name}"), "needs at least one point");
@@ -482,14 +578,19 @@ pub fn validate_fields(case: &Case) -> Vec<FieldError> {
                 format!("{} m is outside the string (0 to {td} m)", o.md_m),
             );
         }
-        c.range(&format!("{f}.amplitude_n"), o.amplitude_n, 0.0, 1e6, "N");
-        c.range(
-            &format!("{f}.frequency_hz"),
-            o.frequency_hz,
-            0.01,
-            200.0,
-            "Hz",
-        );
+        match &o.spec {
+            None => {
+                c.range(&format!("{f}.amplitude_n"), o.amplitude_n, 0.0, 1e6, "N");
+                c.range(
+                    &format!("{f}.frequency_hz"),
+                    o.frequency_hz,
+                    0.01,
+                    200.0,
+                    "Hz",
+                );
+            }
+            Some(spec) => c.tool_spec(&f, o, spec, case.fluid.flow_rate_m3_per_s),
+        }
         c.non_negative(&format!("{f}.start_time_s"), o.start_time_s, "s");
         if o.start_time_s.is_finite() && o.start_time_s >= case.numerics.duration_s {
             c.err(

@@ -24,8 +24,11 @@ pub struct Design {
     pub preset: Option<String>,
     /// Pressure the pumps can spare for the tools (Pa).
     pub pressure_budget_pa: f64,
-    /// Pressure drop of one tool (Pa); 2–4 MPa for the tools in the paper.
-    pub pressure_drop_per_tool_pa: f64,
+    /// Pressure drop of one tool (Pa); 2–4 MPa for the tools in the paper. Left out when the
+    /// case's first tool (the one every design copies) is given by its spec: its ΔP is then
+    /// the pressure drop of each tool.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pressure_drop_per_tool_pa: Option<f64>,
     /// Fatigue endurance limit of the pipe body (Pa).
     pub endurance_limit_pa: f64,
     /// Ultimate tensile strength for the Goodman correction (Pa).
@@ -116,7 +119,16 @@ fn within(field: &str, x: f64, lo: f64, hi: f64, unit: &str) -> Option<FieldErro
     })
 }
 
-fn check_inputs(d: &Design) -> Vec<FieldError> {
+/// The pressure drop of one tool: its spec's ΔP when it is given by its spec, else the design
+/// file's figure (checked by `check_inputs` to be there for such a tool).
+pub fn tool_pressure_drop_pa(d: &Design, tool: &Oscillator) -> f64 {
+    match &tool.spec {
+        Some(spec) => spec.pressure_pulse_pa,
+        None => d.pressure_drop_per_tool_pa.unwrap_or(f64::NAN),
+    }
+}
+
+fn check_inputs(d: &Design, template: Option<&Oscillator>) -> Vec<FieldError> {
     let mut e = Vec::new();
     // The bounds keep the pressures and the Goodman utilisation finite and physical.
     e.extend(positive(
@@ -125,12 +137,27 @@ fn check_inputs(d: &Design) -> Vec<FieldError> {
         1e9,
         "Pa",
     ));
-    e.extend(positive(
-        "pressure_drop_per_tool_pa",
-        d.pressure_drop_per_tool_pa,
-        1e9,
-        "Pa",
-    ));
+    let field = "pressure_drop_per_tool_pa";
+    match (template.and_then(|t| t.spec.as_ref()), d.pressure_drop_per_tool_pa) {
+        (Some(spec), Some(_)) => e.push(FieldError::new(
+            field,
+            format!(
+                "the case's tools are given by their spec, whose ΔP ({} Pa) is each tool's pressure drop: leave this out",
+                spec.pressure_pulse_pa
+            ),
+        )),
+        (Some(spec), None) => e.extend(positive(
+            "case.oscillators[0].spec.pressure_pulse_pa",
+            spec.pressure_pulse_pa,
+            1e9,
+            "Pa",
+        )),
+        (None, Some(x)) => e.extend(positive(field, x, 1e9, "Pa")),
+        (None, None) => e.push(FieldError::new(
+            field,
+            "needed: the case's tools are given by force, not by a spec with a ΔP",
+        )),
+    }
     e.extend(within(
         "endurance_limit_pa",
         d.endurance_limit_pa,
@@ -260,7 +287,7 @@ pub fn expand(d: &Design) -> Result<(Case, Vec<DesignCase>), Vec<FieldError>> {
         parameters: vec![],
     };
     let base = sweep::base_case(&study_like)?;
-    let mut errors = check_inputs(d);
+    let mut errors = check_inputs(d, base.oscillators.first());
     if base.oscillators.is_empty() {
         errors.push(FieldError::new(
             "case.oscillators",
@@ -302,7 +329,13 @@ pub fn evaluate(
 ) -> Candidate {
     let reduction = super::friction_reduction(digest.string_friction_n, twin_string_friction_n);
     let (u, u_md) = fatigue_utilisation(envelope, d);
-    let pressure = dc.count as f64 * d.pressure_drop_per_tool_pa;
+    // Each tool's own pressure drop: the same ΔP that gives a spec-form tool its force.
+    let pressure: f64 = dc
+        .case
+        .oscillators
+        .iter()
+        .map(|o| tool_pressure_drop_pa(d, o))
+        .sum();
     Candidate {
         count: dc.count,
         spacing_m: dc.spacing_m,

@@ -307,10 +307,12 @@ fn apply(c: &mut Case, p: &Parameter, i: usize) -> Result<(), String> {
     match p {
         Parameter::Field { path, values } => {
             let mut v = serde_json::to_value(&*c).map_err(|e| e.to_string())?;
+            let before = v.clone();
             let hits = set_path(&mut v, path, values[i])?;
             if hits == 0 {
                 return Err(format!("{path} matches no field of the case"));
             }
+            drop_overridden_specs(&before, &mut v);
             *c = case::from_value(v).map_err(|e| format!("{path}: {}", e[0].message))?;
         }
         Parameter::OscillatorCount {
@@ -346,6 +348,8 @@ fn apply(c: &mut Case, p: &Parameter, i: usize) -> Result<(), String> {
             }
             let amplitude = impulse * form.frequency_hz / factor;
             for o in &mut c.oscillators {
+                // The form sets force and frequency: a spec would give its own back.
+                o.spec = None;
                 o.waveform = form.waveform.clone();
                 o.frequency_hz = form.frequency_hz;
                 o.amplitude_n = amplitude;
@@ -353,6 +357,28 @@ fn apply(c: &mut Case, p: &Parameter, i: usize) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// A swept force or frequency is what the tool runs at. A tool given by its spec whose
+/// `amplitude_n` or `frequency_hz` the sweep set becomes a tool given by force and frequency:
+/// the swept number, and for the other one what its spec gave at the case's flow rate (decoding
+/// would otherwise put the spec's numbers back). Sweeping the spec's own fields or the fluid's
+/// flow rate keeps the spec, and the force and frequency follow them.
+fn drop_overridden_specs(before: &Value, after: &mut Value) {
+    let Some(tools) = after.get_mut("oscillators").and_then(Value::as_array_mut) else {
+        return;
+    };
+    for (k, tool) in tools.iter_mut().enumerate() {
+        let was = &before["oscillators"][k];
+        let swept = ["amplitude_n", "frequency_hz"]
+            .iter()
+            .any(|key| tool.get(key) != was.get(key));
+        if swept {
+            if let Some(obj) = tool.as_object_mut() {
+                obj.remove("spec");
+            }
+        }
+    }
 }
 
 /// Set every number at `path` (dots, `[k]` indices and `[*]` wildcards) to `x`; returns how
