@@ -8,6 +8,7 @@ import { ancestors, getPath, setPath } from './casepath.js';
 import { el, helpButton } from './dom.js';
 import { GROUPS } from './editor/groups.js';
 import { nextId, pairsField, surveyField, tableField } from './editor/tables.js';
+import { refreshToolReadouts } from './editor/tools.js';
 import { parseList, readNumber, shownText } from './numbers.js';
 import { fieldMessageShown } from './sitext.js';
 import { fromDisplay, unitLabel } from './units.js';
@@ -15,7 +16,9 @@ import { fromDisplay, unitLabel } from './units.js';
 export class Editor {
   /**
    * @param root   the element to fill
-   * @param app    {getCase(), getSystem(), onEdit(structural: boolean, path: string)}
+   * @param app    {getCase(), getSystem(), onEdit(structural: boolean, path: string), parseSurvey?,
+   *                exampleTools?(), normalizeCase?(case)}: the last two from the solver, for
+   *                tools given by their spec
    */
   constructor(root, app) {
     this.root = root;
@@ -318,6 +321,8 @@ export class Editor {
       target.input.classList?.add('invalid');
     }
     this.general.replaceChildren(...unplaced.map((e) => el('li', { text: this.problemText(e) })));
+    // Each check follows an edit: the force and frequency a spec gives are shown again with it.
+    refreshToolReadouts(this);
     return unplaced;
   }
 

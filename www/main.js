@@ -309,6 +309,8 @@ async function main() {
     getSystem: () => state.system,
     onEdit,
     parseSurvey: (text) => solver.parseSurveyCsv(text),
+    exampleTools: () => solver.exampleTools(),
+    normalizeCase: (c) => solver.normalizeCase(c),
   });
   // Every field error the page prints names the field by its label, in the chosen units; a
   // study's case fields are "case.…", its own parameters "parameters[k]".

@@ -20,6 +20,8 @@ const KIND_OF_SI_UNIT = {
   'm/s': 'velocity',
   Pa·s: 'viscosity',
   'm³/s': 'flow_rate',
+  'm²': 'area',
+  'Hz/(m³/s)': 'frequency_per_flow',
   Hz: 'frequency',
   '°': 'angle',
   '': 'ratio',

@@ -68,6 +68,9 @@ export const presetList = () => call(() => wasm.presetList());
 export const presetCase = (id) => call(() => wasm.presetCase(id));
 /** The case with every default filled in; throws an 'invalid' SolverError. @returns {Case} */
 export const normalizeCase = (obj) => call(() => wasm.normalizeCase(obj));
+/** The generic example tools by their spec ([{id, label, outer_diameter_m, typical_flow_rate_m3_per_s, spec}]). */
+let examples = null;
+export const exampleTools = () => (examples ??= call(() => wasm.exampleTools()));
 /** The case's problems (an empty list when it can run). @returns {FieldError[]} */
 export const validateCase = (c) => call(() => wasm.validateCase(c) || []);
 /** Survey stations from CSV text; throws an 'invalid' SolverError naming the bad cells. */

@@ -24,6 +24,9 @@ export const KINDS = {
   hook_speed: { si: ['m/h', 3600], oilfield: ['ft/h', 3600 / FT] },
   velocity: { si: ['m/s', 1], oilfield: ['ft/s', 1 / FT] },
   flow_rate: { si: ['L/s', 1e3], oilfield: ['gpm', 60 / GAL] },
+  // A tool's pump-open area, and how its frequency follows the flow rate (SI: Hz per m³/s).
+  area: { si: ['cm²', 1e4], oilfield: ['in²', 1 / (IN * IN)] },
+  frequency_per_flow: { si: ['Hz per L/s', 1e-3], oilfield: ['Hz per gpm', GAL / 60] },
   pressure: { si: ['MPa', 1e-6], oilfield: ['psi', 1 / (LBF / (IN * IN))] },
   stress: { si: ['MPa', 1e-6], oilfield: ['ksi', 1 / ((1e3 * LBF) / (IN * IN))] },
   modulus: { si: ['GPa', 1e-9], oilfield: ['Mpsi', 1 / ((1e6 * LBF) / (IN * IN))] },

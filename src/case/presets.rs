@@ -112,6 +112,9 @@ pub struct ExampleTool {
     pub label: String,
     /// Outer diameter of the class, m.
     pub outer_diameter_m: f64,
+    /// A flow rate such a tool is typically run at, m³/s (what the page sets when a case has
+    /// no flow yet).
+    pub typical_flow_rate_m3_per_s: f64,
     pub spec: ToolSpec,
 }
 

@@ -33,6 +33,12 @@ pub fn preset_list() -> JsValue {
     to_js(&case::preset_names())
 }
 
+/// The generic example tools by their spec, for the editor's oscillator table.
+#[wasm_bindgen(js_name = exampleTools, unchecked_return_type = "ExampleTool[]")]
+pub fn example_tools() -> JsValue {
+    to_js(&case::example_tools())
+}
+
 /// Every problem of a case as `[{field, message, value?, limit?, unit?}]` (returned, not
 /// thrown); empty when the case will run in the page.
 #[wasm_bindgen(js_name = validateCase, unchecked_return_type = "FieldError[]")]

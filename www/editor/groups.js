@@ -264,8 +264,26 @@ export const GROUPS = [
         columns: [
           { key: 'name', label: 'Name', type: 'text', tip: 'A name for the tool.' },
           { key: 'md_m', label: 'MD', kind: 'depth', tip: 'Measured depth of the tool.' },
-          { key: 'amplitude_n', label: 'Amplitude', kind: 'force', tip: 'Peak axial force of the tool (pressure pulse × pump-open area).' },
-          { key: 'frequency_hz', label: 'Frequency', kind: 'frequency', tip: 'Oscillation frequency (tools run at about 3 to 26 Hz).' },
+          {
+            key: 'spec',
+            label: 'Given by',
+            type: 'tool-source',
+            tip: 'Force and frequency, or the tool’s spec: a pressure pulse ΔP on the shock sub’s pump-open area (force = ΔP × area) and a frequency that follows the flow rate (Hole and fluid). The generic example tools carry typical figures for their size, not any maker’s data.',
+          },
+          {
+            key: 'amplitude_n',
+            label: 'Amplitude',
+            kind: 'force',
+            specCell: 'amplitude',
+            tip: 'Peak axial force of the tool: pressure pulse × pump-open area (given, or from the spec).',
+          },
+          {
+            key: 'frequency_hz',
+            label: 'Frequency',
+            kind: 'frequency',
+            specCell: 'frequency',
+            tip: 'Oscillation frequency (tools run at about 3 to 26 Hz): given, or from the spec at the flow rate.',
+          },
           { key: 'start_time_s', label: 'Start', kind: 'time', tip: 'Time at which the tool starts.' },
           { key: 'waveform', label: 'Waveform', type: 'waveform', tip: 'Shape of the force over one cycle.' },
         ],

@@ -5,6 +5,7 @@ import { el, helpButton } from '../dom.js';
 import { shownText } from '../numbers.js';
 import { fromDisplay, unitLabel } from '../units.js';
 import { MAX_SURVEY_FILE_BYTES, WAVEFORMS } from './groups.js';
+import { sourceCell, specAmplitudeCell, specFrequencyCell } from './tools.js';
 
 let uid = 0;
 /** A unique element id for a field path. */
@@ -41,11 +42,17 @@ export function tableField(ed, f) {
         });
       } else if (c.type === 'waveform') {
         input = waveformCell(ed, path, row[c.key] || { kind: 'sine' }, aria, c.tip, error);
+      } else if (c.type === 'tool-source') {
+        input = sourceCell(ed, rowPath, row, aria, c.tip);
+      } else if (c.specCell && row.spec) {
+        // A spec-form tool: the spec's inputs in place of the number, and what they give.
+        const who = `${f.rowName} ${i + 1}`;
+        input = c.specCell === 'amplitude' ? specAmplitudeCell(ed, rowPath, row, who, error) : specFrequencyCell(ed, rowPath, row, who, error);
       } else {
         input = ed.numInput(path, c.kind, c.optional, aria, c.tip);
       }
       if (input.dataset) input.dataset.path = path;
-      const cellInput = input.querySelector?.('select') || input;
+      const cellInput = input.querySelector?.('select, input, textarea') || input;
       const eid = nextId(path);
       error.id = `${eid}-err`;
       cellInput.setAttribute('aria-describedby', error.id);

@@ -43,7 +43,7 @@ export class DesignStudy {
       );
     this.tab.$('design-setup').replaceChildren(
       n('pressure_budget_pa', 'Pump-pressure budget for the tools', 'pressure', { min: 0 }),
-      n('pressure_drop_per_tool_pa', 'Pressure drop per tool', 'pressure', { min: 0 }),
+      n('pressure_drop_per_tool_pa', 'Pressure drop per tool (tools given by force; a spec brings its ΔP)', 'pressure', { min: 0 }),
       n('endurance_limit_pa', 'Endurance limit (pipe body)', 'stress', { min: 0 }),
       n('ultimate_strength_pa', 'Ultimate tensile strength (Goodman)', 'stress', { min: 0 }),
       n('stress_concentration_factor', 'Stress concentration factor', 'ratio', { min: 1 }),
@@ -68,11 +68,14 @@ export class DesignStudy {
 
   designFile() {
     const v = this.values;
+    const c = structuredClone(this.tab.app.getCase());
+    // Tools given by their spec bring their own ΔP: the search counts it for each tool.
+    const bySpec = !!c.oscillators?.[0]?.spec;
     return {
       schema_version: 1,
-      case: structuredClone(this.tab.app.getCase()),
+      case: c,
       pressure_budget_pa: v.design_pressure_budget_pa,
-      pressure_drop_per_tool_pa: v.design_pressure_drop_per_tool_pa,
+      ...(bySpec ? {} : { pressure_drop_per_tool_pa: v.design_pressure_drop_per_tool_pa }),
       endurance_limit_pa: v.design_endurance_limit_pa,
       ultimate_strength_pa: v.design_ultimate_strength_pa,
       stress_concentration_factor: v.design_stress_concentration_factor,
@@ -260,7 +263,8 @@ export class DesignStudy {
       );
       plot.addSeries('fatigue limit', new Float64Array([xs[0], xs[xs.length - 1]]), new Float64Array([100, 100]), PALETTE.grey, true);
     }
-    const budgetTools = D.design.pressure_budget_pa / D.design.pressure_drop_per_tool_pa;
+    const perTool = D.design.pressure_drop_per_tool_pa ?? D.design.case.oscillators[0].spec.pressure_pulse_pa;
+    const budgetTools = D.design.pressure_budget_pa / perTool;
     plot.addMarker(budgetTools, `pressure budget: ${formatReadout(budgetTools, 3)} tools`);
     if (D.result.best) plot.addMarker(D.result.best.count, 'best');
     try {
