@@ -121,18 +121,20 @@ pub struct ExampleTool {
 /// The generic example tools, smallest first.
 pub fn example_tools() -> Vec<ExampleTool> {
     const INCH_M: f64 = 0.0254;
-    // (id, label, OD in inches, ΔP in Pa, pump-open area in m², Hz per L/s)
+    // (id, size, OD in inches, ΔP in Pa, pump-open area in m², Hz per L/s, typical L/s): each
+    // runs at 13.5 Hz at its typical flow rate.
     let rows = [
-        ("generic_4_75_in", "4¾ in", 4.75, 3.4e6, 0.0045, 0.9),
-        ("generic_6_75_in", "6¾ in", 6.75, 3.8e6, 0.0097, 0.45),
-        ("generic_8_in", "8 in", 8.0, 4.1e6, 0.0155, 0.3),
+        ("generic_4_75_in", "4¾ in", 4.75, 3.4e6, 0.0045, 0.9, 15.0),
+        ("generic_6_75_in", "6¾ in", 6.75, 3.8e6, 0.0097, 0.45, 30.0),
+        ("generic_8_in", "8 in", 8.0, 4.1e6, 0.0155, 0.3, 45.0),
     ];
     rows.iter()
         .map(
-            |&(id, size, od_in, dp_pa, area_m2, hz_per_l_s)| ExampleTool {
+            |&(id, size, od_in, dp_pa, area_m2, hz_per_l_s, flow_l_s)| ExampleTool {
                 id: id.into(),
                 label: format!("Generic {size} class (example figures)"),
                 outer_diameter_m: od_in * INCH_M,
+                typical_flow_rate_m3_per_s: flow_l_s * 1e-3,
                 spec: ToolSpec {
                     pressure_pulse_pa: dp_pa,
                     pump_open_area_m2: area_m2,
