@@ -44,7 +44,7 @@ const EXTRA_LABELS = {
  */
 export function siTextToShown(text, system, labelOf = () => undefined) {
   const converted = String(text)
-    .replace(/(-?\d+(?:\.\d+)?(?:e[-+]?\d+)?) ?(kN|MPa|N|m|s)\b(?![/²³·])/g, (_all, num, unit) => {
+    .replace(/(-?\d+(?:\.\d+)?(?:e[-+]?\d+)?) ?(kN|MPa|N|m³\/s|m|s)(?:(?<=m³\/s)|\b(?![/²³·]))/g, (_all, num, unit) => {
       const kind = KIND_OF_SI_UNIT[unit];
       return withUnit(kind, system, Number(num) * (SCALE[unit] ?? 1));
     })

@@ -698,7 +698,9 @@ pub fn validate_fields(case: &Case) -> Vec<FieldError> {
 
 /// A number for a message: three decimals in the everyday range, scientific notation outside.
 fn number_text(x: f64) -> String {
-    if (1e-3..1e6).contains(&x.abs()) {
+    if x == 0.0 {
+        "0".into()
+    } else if (1e-3..1e6).contains(&x.abs()) {
         format!("{x:.3}")
     } else {
         format!("{x:.3e}")

@@ -47,7 +47,8 @@ export function tableField(ed, f) {
       } else if (c.specCell && row.spec) {
         // A spec-form tool: the spec's inputs in place of the number, and what they give.
         const who = `${f.rowName} ${i + 1}`;
-        input = c.specCell === 'amplitude' ? specAmplitudeCell(ed, rowPath, row, who, error) : specFrequencyCell(ed, rowPath, row, who, error);
+        input =
+          c.specCell === 'amplitude' ? specAmplitudeCell(ed, rowPath, row, who, error) : specFrequencyCell(ed, rowPath, row, who, error);
       } else {
         input = ed.numInput(path, c.kind, c.optional, aria, c.tip);
       }
@@ -56,7 +57,8 @@ export function tableField(ed, f) {
       const eid = nextId(path);
       error.id = `${eid}-err`;
       cellInput.setAttribute('aria-describedby', error.id);
-      ed.register(path, cellInput, error);
+      // A spec cell's first input is one of the spec's: the cell's field keeps the column's name.
+      ed.register(path, cellInput, error, c.specCell && row.spec ? aria : undefined);
       tr.append(el('td', { 'data-field': path, class: `col-${c.key}` }, input, error));
     }
     const actions = el('td', { class: 'row-actions' });

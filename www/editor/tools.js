@@ -37,7 +37,10 @@ function specFromForce(ed, row) {
 /** The "Given by" cell: force and frequency, a spec, or one of the generic example tools. */
 export function sourceCell(ed, rowPath, row, aria, tip) {
   const select = el('select', { 'aria-label': aria, title: tip, class: 'tool-source' });
-  select.append(el('option', { value: 'force', text: 'force and frequency' }), el('option', { value: 'spec', text: 'spec: ΔP, flow rate' }));
+  select.append(
+    el('option', { value: 'force', text: 'force and frequency' }),
+    el('option', { value: 'spec', text: 'spec: ΔP, flow rate' }),
+  );
   for (const t of examples(ed)) select.append(el('option', { value: `example:${t.id}`, text: t.label }));
   select.value = sourceOf(ed, row);
   select.addEventListener('change', () => {
@@ -70,8 +73,20 @@ const frequencyText = (ed, hz) => `= ${withUnit('frequency', ed.system, hz)}`;
 /** The amplitude cell of a spec-form tool: ΔP and pump-open area, and the force they give. */
 export function specAmplitudeCell(ed, rowPath, row, aria, error) {
   const sp = `${rowPath}.spec`;
-  const dp = ed.numInput(`${sp}.pressure_pulse_pa`, 'pressure', false, `${aria}: pressure pulse ΔP`, 'Pressure pulse ΔP of the tool (also its pressure drop in the design search).');
-  const area = ed.numInput(`${sp}.pump_open_area_m2`, 'area', false, `${aria}: pump-open area`, 'Pump-open area of the shock sub: ΔP on it is the force amplitude.');
+  const dp = ed.numInput(
+    `${sp}.pressure_pulse_pa`,
+    'pressure',
+    false,
+    `${aria}: pressure pulse ΔP`,
+    'Pressure pulse ΔP of the tool (also its pressure drop in the design search).',
+  );
+  const area = ed.numInput(
+    `${sp}.pump_open_area_m2`,
+    'area',
+    false,
+    `${aria}: pump-open area`,
+    'Pump-open area of the shock sub: ΔP on it is the force amplitude.',
+  );
   ed.register(`${sp}.pressure_pulse_pa`, dp, error);
   ed.register(`${sp}.pump_open_area_m2`, area, error);
   ed.register(sp, dp, error);
@@ -98,7 +113,11 @@ export function specFrequencyCell(ed, rowPath, row, aria, error) {
     tool.spec.frequency =
       select.value === 'linear'
         ? { kind: 'linear', hz_per_m3_per_s: flow > 0 ? tool.frequency_hz / flow : 450 }
-        : { kind: 'table', flow_rate_m3_per_s: [0.5 * flow || 0.015, flow * 1.5 || 0.045], frequency_hz: [tool.frequency_hz * 0.5 || 5, tool.frequency_hz * 1.5 || 15] };
+        : {
+            kind: 'table',
+            flow_rate_m3_per_s: [0.5 * flow || 0.015, flow * 1.5 || 0.045],
+            frequency_hz: [tool.frequency_hz * 0.5 || 5, tool.frequency_hz * 1.5 || 15],
+          };
     ed.app.onEdit(true, lp);
   });
   ed.register(`${lp}.kind`, select, error);
@@ -119,7 +138,13 @@ export function specFrequencyCell(ed, rowPath, row, aria, error) {
     ed.register(`${lp}.frequency_hz`, table, error);
     wrap.append(table);
   } else {
-    const k = ed.numInput(`${lp}.hz_per_m3_per_s`, 'frequency_per_flow', false, `${aria}: frequency per flow rate`, 'Frequency per unit of flow rate through the tool.');
+    const k = ed.numInput(
+      `${lp}.hz_per_m3_per_s`,
+      'frequency_per_flow',
+      false,
+      `${aria}: frequency per flow rate`,
+      'Frequency per unit of flow rate through the tool.',
+    );
     ed.register(`${lp}.hz_per_m3_per_s`, k, error);
     wrap.append(el('label', { class: 'inline', text: `${unitLabel('frequency_per_flow', ed.system)} ` }, k));
   }
