@@ -214,7 +214,7 @@ export async function fuzzLinks({ seconds = 60, runs = Number.MAX_SAFE_INTEGER, 
 async function makeSeeds() {
   const { execFileSync } = await import('node:child_process');
   const bin = path.join(ROOT, 'target', 'release', 'slidelab');
-  const names = ['paper', 'no_oscillators', 'one_tool_near_bit', 'long_lateral'];
+  const names = ['paper', 'no_oscillators', 'one_tool_near_bit', 'long_lateral', 'tools_by_spec'];
   fs.mkdirSync(path.join(SEED_DIR, 'presets'), { recursive: true });
   const presets = {};
   for (const n of names) {
@@ -222,6 +222,8 @@ async function makeSeeds() {
       ? execFileSync(bin, ['preset', n], { encoding: 'utf8' })
       : execFileSync('cargo', ['run', '--release', '-q', '--', 'preset', n], { encoding: 'utf8', cwd: ROOT });
     presets[n] = JSON.parse(text);
+    // The page's presets have no pointer at the schema (the command line adds it for editors).
+    delete presets[n].$schema;
     fs.writeFileSync(path.join(SEED_DIR, 'presets', `${n}.json`), `${JSON.stringify(presets[n], null, 2)}\n`);
   }
   const edits = [
@@ -260,6 +262,23 @@ async function makeSeeds() {
     }),
     (c) => ({ ...c, numerics: { ...c.numerics, dt: 'auto', analysis_start_s: 12, probe_md_m: [600, 1500, 2900] } }),
     (c) => ({ ...c, operation: { ...c.operation, wob: { kind: 'table', time_s: [0, 10, 30], force_n: [30000, 40000, 40000] } } }),
+    // A tool given by its spec, its frequency from a table of flow rates.
+    (c) => ({
+      ...c,
+      fluid: { ...c.fluid, flow_rate_m3_per_s: 0.025 },
+      oscillators: c.oscillators.map((o, k) =>
+        k
+          ? o
+          : {
+              ...o,
+              spec: {
+                pressure_pulse_pa: 3.4e6,
+                pump_open_area_m2: 0.0045,
+                frequency: { kind: 'table', flow_rate_m3_per_s: [0.01, 0.04], frequency_hz: [6, 20] },
+              },
+            },
+      ),
+    }),
   ];
   const lines = ['// Share links of the presets and typical edits, made by `node scripts/fuzz-links.mjs --make-seeds`.'];
   for (const n of names) for (const e of edits) lines.push(await encodeFragment(n, presets[n], e(structuredClone(presets[n]))));
