@@ -157,3 +157,30 @@ test('a spec-form tool runs as the same tool given by force and frequency, in oi
   assert.deepEqual(page.errors, []);
   await page.close();
 });
+
+test('the design search counts each spec-form tool its own ΔP against the pump-pressure budget', async () => {
+  const page = await b.newPage();
+  await page.addInitScript(clearUnits);
+  await page.goto(b.url);
+  await waitForRun(page, 'done');
+  await page.selectOption('#preset', 'tools_by_spec');
+  await page.waitForFunction(() => window.slidelab.case().oscillators[0]?.spec?.pressure_pulse_pa === 3.8e6);
+  await page.fill('[data-path="numerics.duration_s"]', '4');
+  await page.waitForFunction(() => !document.getElementById('run').disabled);
+  await page.click('#tab-studies');
+  await page.waitForFunction(() => !document.getElementById('design-run').disabled);
+  await page.fill('#study-design-counts', '1, 2, 3');
+  await page.fill('#study-design-spacings', '400');
+  await page.fill('#study-design-pressure_budget_pa', '8');
+  // The design's own drop per tool is for tools given by force: the spec's 3.8 MPa counts here.
+  await page.fill('#study-design-pressure_drop_per_tool_pa', '1');
+  await page.click('#design-run');
+  await page.waitForFunction(() => ['done', 'invalid', 'failed'].includes(document.body.dataset.studyState), null, { timeout: 120000 });
+  assert.equal(await page.evaluate(() => document.body.dataset.studyState), 'done', await page.textContent('#study-status'));
+  const words = await page.textContent('#design-words');
+  assert.match(words, /^Best design: 2 tools, 400 m apart/);
+  assert.match(words, /pump pressure 7\.6 MPa of a 8 MPa budget/);
+  assert.match(words, /3 tools would need 11\.4 MPa, over the pressure budget/);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
