@@ -161,8 +161,41 @@ fn f64_slots(c: &mut Case) -> Vec<(String, &mut f64)> {
     for (k, o) in c.oscillators.iter_mut().enumerate() {
         let f = format!("oscillators[{k}]");
         s.push((format!("{f}.md_m"), &mut o.md_m));
-        s.push((format!("{f}.amplitude_n"), &mut o.amplitude_n));
-        s.push((format!("{f}.frequency_hz"), &mut o.frequency_hz));
+        match &mut o.spec {
+            // A spec-form tool's force and frequency are derived: its inputs are the spec's.
+            Some(spec) => {
+                s.push((
+                    format!("{f}.spec.pressure_pulse_pa"),
+                    &mut spec.pressure_pulse_pa,
+                ));
+                s.push((
+                    format!("{f}.spec.pump_open_area_m2"),
+                    &mut spec.pump_open_area_m2,
+                ));
+                match &mut spec.frequency {
+                    FrequencyLaw::Linear { hz_per_m3_per_s } => s.push((
+                        format!("{f}.spec.frequency.hz_per_m3_per_s"),
+                        hz_per_m3_per_s,
+                    )),
+                    FrequencyLaw::Table {
+                        flow_rate_m3_per_s,
+                        frequency_hz,
+                    } => {
+                        let lf = format!("{f}.spec.frequency");
+                        push_list(
+                            &mut s,
+                            &format!("{lf}.flow_rate_m3_per_s"),
+                            flow_rate_m3_per_s,
+                        );
+                        push_list(&mut s, &format!("{lf}.frequency_hz"), frequency_hz);
+                    }
+                }
+            }
+            None => {
+                s.push((format!("{f}.amplitude_n"), &mut o.amplitude_n));
+                s.push((format!("{f}.frequency_hz"), &mut o.frequency_hz));
+            }
+        }
         s.push((format!("{f}.start_time_s"), &mut o.start_time_s));
         match &mut o.waveform {
             Waveform::HalfSinePulse { duty } => s.push((format!("{f}.waveform.duty"), duty)),
@@ -234,6 +267,16 @@ fn number_paths(v: &Value, prefix: &str, out: &mut Vec<String>) {
 fn numeric_fields(c: &Case) -> Vec<String> {
     let mut out = Vec::new();
     number_paths(&serde_json::to_value(c).unwrap(), "", &mut out);
+    // A spec-form tool's force and frequency are written out but derived on reading: not inputs.
+    for (k, o) in c.oscillators.iter().enumerate() {
+        if o.spec.is_some() {
+            let derived = [
+                format!("oscillators[{k}].amplitude_n"),
+                format!("oscillators[{k}].frequency_hz"),
+            ];
+            out.retain(|p| !derived.contains(p));
+        }
+    }
     out
 }
 
@@ -295,6 +338,17 @@ fn every_variant_case() -> Case {
     };
     c.oscillators[2].waveform = Waveform::Square;
     c.oscillators[3].start_time_s = 0.01;
+    // A tool by its spec, its frequency from a table of flow rates.
+    c.fluid.flow_rate_m3_per_s = 0.03;
+    c.oscillators[3].spec = Some(ToolSpec {
+        pressure_pulse_pa: 3e6,
+        pump_open_area_m2: 0.01,
+        frequency: FrequencyLaw::Table {
+            flow_rate_m3_per_s: vec![0.01, 0.04],
+            frequency_hz: vec![4.0, 16.0],
+        },
+    });
+    c.resolve_tool_specs();
     c.numerics.dt = TimeStep::Keyword("auto".into());
     c.numerics.analysis_start_s = Some(10.0);
     c.numerics.analysis_end_s = Some(30.0);
@@ -401,6 +455,18 @@ const LIMITS: &[(&str, Option<f64>, Option<f64>)] = &[
     ("oscillators[].amplitude_n", Some(0.0), Some(1e6)),
     ("oscillators[].frequency_hz", Some(0.01), Some(200.0)),
     ("oscillators[].start_time_s", Some(0.0), None),
+    ("oscillators[].spec.pressure_pulse_pa", Some(0.0), Some(1e9)),
+    ("oscillators[].spec.pump_open_area_m2", Some(0.0), Some(1.0)),
+    (
+        "oscillators[].spec.frequency.hz_per_m3_per_s",
+        Some(0.0),
+        Some(1e5),
+    ),
+    (
+        "oscillators[].spec.frequency.flow_rate_m3_per_s[]",
+        Some(0.0),
+        None,
+    ),
     ("oscillators[].waveform.duty", Some(0.01), Some(1.0)),
     ("oscillators[].waveform.phase[]", Some(0.0), None),
     (

@@ -205,6 +205,29 @@ fn validation_names_the_spec_field_and_the_flow_rate_that_leaves_no_frequency() 
         (Some(-0.01), Some("m²"))
     );
 
+    // A NaN flow rate (which no file can carry, but code can set) is refused, not interpolated.
+    let mut c = decode(case_json(
+        0.03,
+        four(spec_tool(
+            json!({"kind": "table", "flow_rate_m3_per_s": [0.02, 0.04], "frequency_hz": [9.0, 17.0]}),
+        )),
+    ));
+    c.fluid.flow_rate_m3_per_s = f64::NAN;
+    c.resolve_tool_specs();
+    assert!(c.oscillators[0].frequency_hz.is_nan());
+    let fields: Vec<String> = slidelab::validate(&c)
+        .into_iter()
+        .map(|e| e.field)
+        .collect();
+    assert!(
+        fields.contains(&"fluid.flow_rate_m3_per_s".to_string()),
+        "{fields:?}"
+    );
+    assert!(
+        fields.contains(&"oscillators[0].frequency_hz".to_string()),
+        "{fields:?}"
+    );
+
     // A case changed in code and not resolved again is refused rather than run on stale numbers.
     let mut c = decode(case_json(
         0.03,

@@ -600,13 +600,19 @@ pub fn table_value(xs: &[f64], ys: &[f64], x: f64) -> f64 {
     if n == 0 {
         return 0.0;
     }
-    if x <= xs[0] {
+    // A NaN argument (a NaN flow rate, say) has no place in the table: its value is NaN, for
+    // validation to report.
+    if x.is_nan() {
+        return f64::NAN;
+    }
+    if n == 1 || x <= xs[0] {
         return ys[0];
     }
     if x >= xs[n - 1] {
         return ys[n - 1];
     }
-    let k = xs[..n].partition_point(|&p| p <= x);
+    // Clamped: a table validation refuses (NaN or unordered points) must not index out of it.
+    let k = xs[..n].partition_point(|&p| p <= x).clamp(1, n - 1);
     let (x0, x1, y0, y1) = (xs[k - 1], xs[k], ys[k - 1], ys[k]);
     if x1 - x0 <= 0.0 {
         return y1;
