@@ -19,7 +19,8 @@ pub fn parse_survey_csv(text: &str) -> Result<JsValue, JsValue> {
         .map_err(throw)
 }
 
-/// A preset case by name ("paper", "no_oscillators", "one_tool_near_bit", "long_lateral").
+/// A preset case by name ("paper", "no_oscillators", "one_tool_near_bit", "long_lateral",
+/// "tools_by_spec").
 #[wasm_bindgen(js_name = presetCase, unchecked_return_type = "Case")]
 pub fn preset_case(name: &str) -> Result<JsValue, JsValue> {
     case::preset(name)

@@ -78,6 +78,10 @@ test('an example tool shows the force and frequency its spec gives at the case f
 test('a typed spec and a frequency table give the derived figures; no flow is refused by name', async () => {
   const page = await freshPage();
   await page.selectOption('select[data-path="oscillators[1].spec"]', 'spec');
+  // A tool turned into a spec keeps its force and frequency; the case without flow gets one.
+  await page.waitForFunction(() => window.slidelab.case().fluid.flow_rate_m3_per_s === 0.03);
+  assert.equal(await derived(page, 'oscillators[1].amplitude_n'), '= 30 kN');
+  assert.equal(await derived(page, 'oscillators[1].frequency_hz'), '= 5 Hz');
   await page.fill('[data-path="oscillators[1].spec.pressure_pulse_pa"]', '4');
   await page.fill('[data-path="oscillators[1].spec.pump_open_area_m2"]', '80');
   await page.fill('[data-path="fluid.flow_rate_m3_per_s"]', '30');

@@ -22,15 +22,20 @@ function sourceOf(ed, row) {
   return ex ? `example:${ex.id}` : 'spec';
 }
 
-/** A spec that gives the row's present force and frequency at the case's flow rate (area from the mid-size example). */
+/**
+ * A spec that gives the row's present force and frequency at the case's flow rate, with the
+ * mid-size example's pump-open area. A case without flow gets that example's typical flow rate
+ * first, as choosing an example does: a spec's frequency needs one.
+ */
 function specFromForce(ed, row) {
-  const mid = examples(ed)[1]?.spec;
-  const area = mid?.pump_open_area_m2 ?? 0.01;
-  const flow = ed.case.fluid?.flow_rate_m3_per_s || 0;
+  const mid = examples(ed)[1];
+  const area = mid?.spec.pump_open_area_m2 ?? 0.01;
+  if (!(ed.case.fluid.flow_rate_m3_per_s > 0)) setPath(ed.case, 'fluid.flow_rate_m3_per_s', mid?.typical_flow_rate_m3_per_s ?? 0.03);
+  const flow = ed.case.fluid.flow_rate_m3_per_s;
   return {
     pressure_pulse_pa: row.amplitude_n / area,
     pump_open_area_m2: area,
-    frequency: { kind: 'linear', hz_per_m3_per_s: flow > 0 ? row.frequency_hz / flow : (mid?.frequency?.hz_per_m3_per_s ?? 450) },
+    frequency: { kind: 'linear', hz_per_m3_per_s: row.frequency_hz / flow },
   };
 }
 
