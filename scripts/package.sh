@@ -2,26 +2,56 @@
 # Build the solver as an npm package in pkg/: the WebAssembly, its JavaScript glue (ES module,
 # for browsers and Node) and TypeScript declarations whose case, summary and result types come
 # from the Rust serde types. `npm run package` runs it; `npm publish pkg/` would publish it.
+# The page is built from this same package (scripts/build.sh copies it into dist/pkg/), so
+# there is one build of the solver.
 #
-# Uses wasm-pack ($WASM_PACK, or wasm-pack on PATH, or ~/.cargo/bin/wasm-pack) with the
-# wasm-bindgen on PATH (the version pinned in Cargo.toml, which scripts/setup.sh installs), and
-# the same target folder as scripts/build.sh, so a build of the page and of the package share
-# one compile. The page's own build (dist/pkg/) is unchanged by this.
+# On rustup's route it uses wasm-pack ($WASM_PACK, or wasm-pack on PATH, or ~/.cargo/bin/wasm-pack)
+# with the wasm-bindgen on PATH (the version pinned in Cargo.toml, which scripts/setup.sh
+# installs). On Debian's route (rustc-web, see scripts/setup.sh) wasm-pack cannot drive the
+# compiler without downloading tools, so the same two steps it takes (cargo for
+# wasm32-unknown-unknown, then wasm-bindgen --target web) run directly; the package is the same.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 START=$(date +%s)
+STATE=target/slidelab-setup.env
+[ -f "$STATE" ] || { echo "package: run scripts/setup.sh first (npm start and npm test do)" >&2; exit 1; }
+# shellcheck disable=SC1090
+. "$STATE"
+ROUTE=${SLIDELAB_WASM_ROUTE:-rustup}
 
-WP=${WASM_PACK:-$(command -v wasm-pack || true)}
-[ -n "$WP" ] || WP="$HOME/.cargo/bin/wasm-pack"
-[ -x "$WP" ] || {
-    echo "package: wasm-pack is not installed: cargo install wasm-pack (or set WASM_PACK=/path/to/wasm-pack)" >&2
+case "$ROUTE" in
+rustup)
+    WP=${WASM_PACK:-$(command -v wasm-pack || true)}
+    [ -n "$WP" ] || WP="$HOME/.cargo/bin/wasm-pack"
+    [ -x "$WP" ] || {
+        echo "package: wasm-pack is not installed: cargo install wasm-pack (or set WASM_PACK=/path/to/wasm-pack)" >&2
+        exit 1
+    }
+    echo "package: building with $("$WP" --version)"
+    # --mode no-install: use the wasm-bindgen on PATH, never download one.
+    "$WP" --quiet build --release --target web --mode no-install --out-dir pkg --out-name slidelab \
+        -- --target-dir target/wasm-rustup
+    ;;
+debian)
+    echo "package: building with Debian's cargo and wasm-bindgen $(wasm-bindgen --version | awk '{print $2}')"
+    PATH=/usr/bin:$PATH RUSTC_BOOTSTRAP=1 /usr/bin/cargo build --lib --release \
+        --target wasm32-unknown-unknown -Zbuild-std=std,panic_abort --target-dir target/wasm-debian
+    rm -rf pkg
+    wasm-bindgen --target web --out-dir pkg --out-name slidelab \
+        target/wasm-debian/wasm32-unknown-unknown/release/slidelab.wasm
+    node -e 'const c = require("fs").readFileSync("Cargo.toml", "utf8");
+const field = (k) => c.match(new RegExp(`^${k} = "(.*)"`, "m"))[1];
+const p = { name: field("name"), version: field("version"), description: field("description"),
+  license: field("license"), type: "module", main: "slidelab.js", types: "slidelab.d.ts" };
+require("fs").writeFileSync("pkg/package.json", JSON.stringify(p, null, 2));'
+    ;;
+*)
+    echo "package: unknown route '$ROUTE' in $STATE; run scripts/setup.sh again" >&2
     exit 1
-}
-
-echo "package: building with $("$WP" --version)"
-# --mode no-install: use the wasm-bindgen on PATH, never download one.
-"$WP" --quiet build --release --target web --mode no-install --out-dir pkg --out-name slidelab \
-    -- --target-dir target/wasm-rustup
+    ;;
+esac
+# The name section only serves debuggers; without it the download is about a tenth smaller.
+node scripts/strip-wasm.mjs pkg/slidelab_bg.wasm
 
 # The package's own README (not the repository's), and the fields a user of it needs.
 cp docs/package/README.md pkg/README.md

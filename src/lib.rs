@@ -6,6 +6,9 @@
 //! [`study`] runs what users ask (with/without comparison, sweeps, limits); [`plot`] draws charts
 //! on any plotters backend. Only `wasm.rs` knows about the browser.
 
+// Unit tests compare with tolerances and may use the platform's sin and exp (clippy.toml).
+#![cfg_attr(test, allow(clippy::disallowed_methods))]
+
 pub mod case;
 pub mod dynamics;
 pub mod error;

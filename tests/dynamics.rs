@@ -1,5 +1,8 @@
 //! The explicit solver against analytic results and conservation laws.
 
+// Closed forms with tolerances: the platform's sin and cos are fine here (clippy.toml).
+#![allow(clippy::disallowed_methods)]
+
 mod common;
 use common::*;
 use slidelab::case::*;

@@ -126,10 +126,17 @@ fn a_settling_run_goes_on_until_its_window_settles() {
             d.settled_at_s.map(|t| (t - d.duration_s).abs() < 1e-6),
             Some(true)
         );
-        // The window ends with the run and keeps its length.
+        // The window ends with the run and keeps its length, to the time steps its ends fall
+        // on: each extension moves the start by half a window and puts the end on the last step.
         let (w0, w1) = d.analysis_window_s;
         assert!((w1 - d.duration_s).abs() < 1e-6);
-        assert!((w1 - w0 - 0.5 * case.numerics.duration_s).abs() < 1e-6);
+        assert!(
+            (w1 - w0 - 0.5 * case.numerics.duration_s).abs() < 2.0 * d.dt_s,
+            "window {:?}, duration {} s, step {} s",
+            d.analysis_window_s,
+            case.numerics.duration_s,
+            d.dt_s
+        );
     } else {
         assert!((d.duration_s - case.max_duration_s()).abs() < 1.0);
     }

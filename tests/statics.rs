@@ -1,5 +1,8 @@
 //! Soft-string statics against closed-form results.
 
+// Closed forms with tolerances: the platform's exp is fine here (clippy.toml).
+#![allow(clippy::disallowed_methods)]
+
 mod common;
 use common::*;
 use slidelab::statics::{solve, Motion};

@@ -99,11 +99,15 @@ impl SurveyStation {
     pub fn dogleg_to_rad(&self, next: &SurveyStation) -> f64 {
         let tangent = |s: &SurveyStation| {
             let (i, a) = (s.inclination_deg.to_radians(), s.azimuth_deg.to_radians());
-            [i.sin() * a.cos(), i.sin() * a.sin(), i.cos()]
+            [
+                libm::sin(i) * libm::cos(a),
+                libm::sin(i) * libm::sin(a),
+                libm::cos(i),
+            ]
         };
         let (t1, t2) = (tangent(self), tangent(next));
         let chord = (0..3).map(|k| (t2[k] - t1[k]).powi(2)).sum::<f64>().sqrt();
-        2.0 * (0.5 * chord).min(1.0).asin()
+        2.0 * libm::asin((0.5 * chord).min(1.0))
     }
 }
 
@@ -449,10 +453,10 @@ impl Waveform {
     pub fn fraction_at(&self, phase: f64) -> f64 {
         use std::f64::consts::PI;
         match self {
-            Waveform::Sine => (2.0 * PI * phase).sin(),
+            Waveform::Sine => libm::sin(2.0 * PI * phase),
             Waveform::HalfSinePulse { duty } => {
                 if phase < *duty {
-                    (PI * phase / duty).sin()
+                    libm::sin(PI * phase / duty)
                 } else {
                     0.0
                 }

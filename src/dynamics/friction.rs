@@ -32,7 +32,7 @@ pub struct Exponential {
 impl TransitionLaw for Exponential {
     #[inline(always)]
     fn mu(self, mu_static: f64, mu_dynamic: f64, speed_m_s: f64) -> f64 {
-        mu_dynamic + (mu_static - mu_dynamic) * (-speed_m_s * self.inv_critical_velocity).exp()
+        mu_dynamic + (mu_static - mu_dynamic) * libm::exp(-speed_m_s * self.inv_critical_velocity)
     }
 }
 

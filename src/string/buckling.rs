@@ -69,7 +69,7 @@ pub fn onset_load_n(c: f64, w_sin_n_per_m: f64, build_rad_per_m: f64, walk_rad_p
     let g = |f: f64| {
         f * f - c * lateral_load_n_per_m(w_sin_n_per_m, build_rad_per_m, walk_rad_per_m, f)
     };
-    let kappa = build_rad_per_m.hypot(walk_rad_per_m);
+    let kappa = libm::hypot(build_rad_per_m, walk_rad_per_m);
     if c.is_nan() || c <= 0.0 || (w_sin_n_per_m <= 0.0 && kappa == 0.0) {
         return 0.0;
     }
@@ -117,10 +117,10 @@ pub fn limits(case: &Case, model: &StringModel) -> BucklingLimits {
             bending_stiffness_n_m2(s.youngs_modulus_pa, s.outer_diameter_m, s.inner_diameter_m);
         let w = model.buoyed_weight_n_per_m[i];
         let r = 0.5 * (model.hole_diameter_m[i] - model.outer_diameter_m[i]);
-        let w_sin = w * model.inclination_rad[i].sin();
+        let w_sin = w * libm::sin(model.inclination_rad[i]);
         let (build, walk) = (model.build_rate_rad_per_m[i], model.walk_rate_rad_per_m[i]);
-        let curved = build.hypot(walk) > 1e-9;
-        let vertical_floor = (ei * w * w).abs().cbrt();
+        let curved = libm::hypot(build, walk) > 1e-9;
+        let vertical_floor = libm::cbrt((ei * w * w).abs());
         let sin = onset_load_n(4.0 * ei / r, w_sin, build, walk);
         let hel = onset_load_n(8.0 * ei / r, w_sin, build, walk);
         out.sinusoidal_n.push(sin.max(2.55 * vertical_floor));
@@ -238,7 +238,7 @@ mod tests {
         let ei =
             bending_stiffness_n_m2(s.youngs_modulus_pa, s.outer_diameter_m, s.inner_diameter_m);
         let r = b.clearance_m[dropping];
-        let w_sin = model.buoyed_weight_n_per_m[dropping] * inc.sin();
+        let w_sin = model.buoyed_weight_n_per_m[dropping] * libm::sin(inc);
         let straight_here = 2.0 * SQRT_2 * (ei * w_sin / r).sqrt();
         assert!(b.helical_n[dropping] < straight_here);
         assert!(b.helical_n[dropping] < b.helical_n[tangent]);

@@ -216,12 +216,12 @@ impl StringModel {
                 od_len += sp.od_m * h;
                 // Eq. 6: C = 2ζλ / (D_o ln(D_w/D_o)); drag per length π D_o C (u̇ + v).
                 let c = 2.0 * case.fluid.viscosity_pa_s * case.fluid.eccentricity_coefficient
-                    / (sp.od_m * (d_hole / sp.od_m).ln());
+                    / (sp.od_m * libm::log(d_hole / sp.od_m));
                 visc += PI * sp.od_m * c * h;
             }
             let od = od_len / len;
             let sec = &sections[section_at(md.min(td - 1e-9))];
-            let (sin_t, cos_t) = p.inclination_rad.sin_cos();
+            let (sin_t, cos_t) = libm::sincos(p.inclination_rad);
             m.tributary_m[i] = len;
             m.mass_kg[i] = mass;
             m.axial_weight_n[i] = q_e * cos_t;

@@ -32,9 +32,9 @@ pub struct WellPath {
 
 fn tangent(inclination_rad: f64, azimuth_rad: f64) -> [f64; 3] {
     [
-        inclination_rad.sin() * azimuth_rad.cos(),
-        inclination_rad.sin() * azimuth_rad.sin(),
-        inclination_rad.cos(),
+        libm::sin(inclination_rad) * libm::cos(azimuth_rad),
+        libm::sin(inclination_rad) * libm::sin(azimuth_rad),
+        libm::cos(inclination_rad),
     ]
 }
 
@@ -50,7 +50,7 @@ fn normalise(a: [f64; 3]) -> [f64; 3] {
 /// Dogleg angle between two unit tangents, robust for tiny angles.
 fn dogleg(t1: [f64; 3], t2: [f64; 3]) -> f64 {
     let d = [t2[0] - t1[0], t2[1] - t1[1], t2[2] - t1[2]];
-    2.0 * (0.5 * dot(d, d).sqrt()).min(1.0).asin()
+    2.0 * libm::asin((0.5 * dot(d, d).sqrt()).min(1.0))
 }
 
 /// Tangent and position a distance `length` along the arc from (t1, p1) towards tangent t2,
@@ -68,9 +68,9 @@ fn along_arc(
         0.0
     };
     let (t, sub_beta) = if beta > 1e-9 {
-        let s = beta.sin();
-        let a = ((1.0 - f) * beta).sin() / s;
-        let b = (f * beta).sin() / s;
+        let s = libm::sin(beta);
+        let a = libm::sin((1.0 - f) * beta) / s;
+        let b = libm::sin(f * beta) / s;
         (
             normalise([
                 a * t1[0] + b * t2[0],
@@ -91,7 +91,7 @@ fn along_arc(
     };
     // Minimum curvature ratio factor for the sub-arc.
     let rf = if sub_beta > 1e-9 {
-        2.0 / sub_beta * (0.5 * sub_beta).tan()
+        2.0 / sub_beta * libm::tan(0.5 * sub_beta)
     } else {
         1.0
     };
@@ -215,9 +215,9 @@ impl WellPath {
             ];
             (a.tangent, p, 0.0, [0.0; 3])
         };
-        let inclination_rad = t[2].clamp(-1.0, 1.0).acos();
-        let sin_inc = inclination_rad.sin();
-        let azimuth_rad = t[1].atan2(t[0]);
+        let inclination_rad = libm::acos(t[2].clamp(-1.0, 1.0));
+        let sin_inc = libm::sin(inclination_rad);
+        let azimuth_rad = libm::atan2(t[1], t[0]);
         // θ = acos(t_z) so dθ/ds = −(dt_z/ds)/sin θ; at vertical the whole curvature is build.
         let build_rate_rad_per_m = if sin_inc > 1e-9 {
             -dt_ds[2] / sin_inc

@@ -1,7 +1,7 @@
 // The npm package in pkg/ (`npm run package`), used the way a user of it would: packed with
 // `npm pack`, installed into a new project, imported by name from a script of that project. It
-// runs the paper case and its twin and compares the summary with the command line's: the
-// figures fixed before the time loop to the bit, the others to a relative 1e-4.
+// runs the paper case and its twin and compares the summary with the command line's, every
+// number to the bit; and checks that the page (dist/, scripts/build.sh) serves this same build.
 
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
@@ -73,12 +73,9 @@ function pairs(a, b, at = 'summary', out = []) {
   return out;
 }
 
-// The figures fixed before the first time step (grid, time step, statics, the tools' impulse):
-// these are the command line's to the bit. The time loop's figures differ in their last digits
-// between the native and the WebAssembly build (see the README's package section); they must
-// agree to RELATIVE.
+// The figures fixed before the first time step (grid, time step, statics, the tools' impulse),
+// named so that the test can say they are there.
 const SETUP = /^summary\.(static_hook_load_n|wob_n|dt_s|ds_m|n_steps|n_nodes|analysis_window_s\.\d|oscillator_impulse_per_cycle_n_s\.\d+)$/;
-const RELATIVE = 1e-4;
 
 test('the package installs, declares its types, runs the paper case and its twin, and matches the command line', (t) => {
   assert.ok(
@@ -167,19 +164,15 @@ test('the package installs, declares its types, runs the paper case and its twin
     const paper = sh('cargo', ['run', '--release', '--quiet', '--', 'preset', 'paper']);
     const cli = JSON.parse(sh('cargo', ['run', '--release', '--quiet', '--', 'run', '-'], { input: paper }));
 
+    // Native and WebAssembly run the same arithmetic in the same order, and the crate takes its
+    // sines and exponentials from the libm crate rather than the platform's: the same bits.
     const all = pairs(out.summary, cli);
-    let same = 0;
-    let worst = ['', 0];
-    for (const [at, a, b] of all) {
-      if (Object.is(a, b)) {
-        same++;
-        continue;
-      }
-      assert.ok(!SETUP.test(at), `${at}: package ${a}, command line ${b} (a setup figure, expected the same bits)`);
-      const rel = Math.abs(a - b) / Math.max(Math.abs(a), Math.abs(b));
-      assert.ok(rel <= RELATIVE, `${at}: package ${a}, command line ${b}, relative difference ${rel}`);
-      if (rel > worst[1]) worst = [at, rel];
-    }
+    const differing = all.filter(([, a, b]) => !Object.is(a, b));
+    assert.deepEqual(
+      differing.map(([at, a, b]) => `${at}: package ${a}, command line ${b}`),
+      [],
+      "every summary number is the command line's to the bit",
+    );
     assert.ok(all.filter(([at]) => SETUP.test(at)).length >= 7, 'the setup figures are missing');
     assert.ok(out.seriesIsFloat64 && out.series > 100, `hook-load series of ${out.series} samples`);
     assert.equal(out.thrown?.kind, 'invalid');
@@ -195,10 +188,17 @@ test('the package installs, declares its types, runs the paper case and its twin
     );
     t.diagnostic(
       `paper case and twin in the package: ${out.ms.toFixed(0)} ms; friction reduction ${out.summary.friction_reduction} ` +
-        `(command line ${cli.friction_reduction}); ${same} of ${all.length} summary numbers the same bits, ` +
-        `the largest relative difference ${worst[1].toExponential(2)} (${worst[0]})`,
+        `(command line ${cli.friction_reduction}); all ${all.length} summary numbers the same bits`,
     );
   } finally {
     fs.rmSync(work, { recursive: true, force: true });
+  }
+});
+
+test("the page serves the package's build of the solver, not a second one", () => {
+  const dist = path.join(ROOT, 'dist', 'pkg');
+  assert.ok(fs.existsSync(dist), 'dist/ is missing: run scripts/build.sh first (npm test does)');
+  for (const f of ['slidelab_bg.wasm', 'slidelab.js', 'slidelab.d.ts']) {
+    assert.ok(fs.readFileSync(path.join(dist, f)).equals(fs.readFileSync(path.join(PKG, f))), `dist/pkg/${f} differs from pkg/${f}`);
   }
 });
