@@ -166,7 +166,7 @@ done
 if command -v wasm-pack >/dev/null 2>&1 || [ -x "$HOME/.cargo/bin/wasm-pack" ]; then
     say "wasm-pack: present"
 else
-    say "installing wasm-pack with cargo install (builds the solver's npm package; takes about 4 minutes)"
+    say "installing wasm-pack with cargo install (builds the solver's npm package, from which the page is built; takes about 4 minutes)"
     cargo install wasm-pack || fail "cargo install wasm-pack failed (see the messages above)."
 fi
 
