@@ -126,7 +126,8 @@ impl Simulation {
             &self.friction_n,
             &self.velocity_before_m_s,
         );
-        self.space_time.offer(t, &self.velocity_m_s, |i| {
+        // v^j, the velocity at `t` (the probe series record the same), not the step's result.
+        self.space_time.offer(t, v_before, |i| {
             let tn = super::recorder::node_force(seg, i, wob);
             let normal = m.normal_force_n(i, tn);
             let limit = law.mu(m.mu_static[i], m.mu_dynamic[i], v_before[i].abs()) * normal;
