@@ -11,6 +11,7 @@ import { Editor } from './editor.js';
 import { fullPageUrl } from './embed.js';
 import { renderMarkdown } from './markdown.js';
 import { FAULT, MODE, UNKNOWN_CHARTS, URL_UNITS } from './mode.js';
+import { PaperView } from './paper.js';
 import { buildChartFrames, drawCharts, initResults, postEmbedSize, renderChartControls, renderResults } from './results.js';
 import { cancelRun, checkGrid, initRuns, runCase } from './runs.js';
 import { diff, LinkError } from './share.js';
@@ -73,6 +74,7 @@ const state = {
 };
 let editor;
 let studies;
+let paper;
 
 // ------------------------------------------------------------------ small helpers
 
@@ -253,6 +255,7 @@ function setupTabs() {
   const tabs = [
     ['tab-calc', 'view-calc'],
     ['tab-studies', 'view-studies'],
+    ['tab-paper', 'view-paper'],
     ['tab-model', 'view-model'],
   ];
   for (const [tab, view] of tabs) {
@@ -263,6 +266,7 @@ function setupTabs() {
       }
       if (view === 'view-calc') drawCharts();
       else if (view === 'view-studies') studies?.shown();
+      else if (view === 'view-paper') paper?.shown();
       else loadModelDoc();
     });
   }
@@ -374,6 +378,7 @@ async function main() {
       validateNow();
       if (state.results) renderResults();
       studies?.render();
+      paper?.render();
     });
   }
   $('probe').addEventListener('change', () => {
@@ -407,6 +412,7 @@ async function main() {
       drawCharts();
       postEmbedSize();
       if (!$('view-studies').hidden) studies?.shown();
+      if (!$('view-paper').hidden) paper?.shown();
     }, 150);
   });
   if (MODE.tabs) {
@@ -416,13 +422,26 @@ async function main() {
       getResults: () => state.results,
       runBlockReason,
     });
+    paper = new PaperView({
+      getResults: () => state.results,
+      getSystem: () => state.system,
+      studies,
+      // The paper's preset, changed or not, in the editor; the edited case stays one Undo away.
+      useCase: async (c, what) => {
+        if (state.presetId === 'paper' && JSON.stringify(state.case) === JSON.stringify(c)) return;
+        await replaceCase({ presetId: 'paper', presetCase: solver.presetCase('paper'), case: structuredClone(c) }, what);
+      },
+      runCase,
+      busy: () => (state.run ? 'A run is going on the Calculator tab.' : studies.job ? 'A study is running on the Studies tab.' : ''),
+      showTab: (id) => $(id).click(),
+    });
     setupTabs();
     setupExport();
     writeUrlSoon();
   }
   // Read-only view of the current case for tests and the browser console.
   // validateNow runs the (otherwise debounced) validation at once, for quick input tests.
-  window.slidelab = { case: () => JSON.parse(JSON.stringify(state.case)), state, validateNow, studies };
+  window.slidelab = { case: () => JSON.parse(JSON.stringify(state.case)), state, validateNow, studies, paper };
   setStatus('Ready.');
   if (!runBlockReason()) runCase();
   else setStatus('Fix the marked inputs, then press Run.');

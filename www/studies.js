@@ -116,6 +116,8 @@ export class Studies {
     if (fraction === null) bar.removeAttribute('value');
     else bar.value = fraction;
     this.$('study-progress-text').textContent = text;
+    // The Paper view shows a study it started with its own progress line.
+    this.onProgress?.(fraction, text);
   }
 
   setStatus(text) {

@@ -83,9 +83,29 @@ export class SweepStudy {
     }
     if (spec.type === 'forms') {
       p.forms = new Set(Object.keys(FORMS));
-      p.frequency = this.tab.app.getCase()?.oscillators?.[0]?.frequency_hz ?? 5;
+      p.frequencies = [this.tab.app.getCase()?.oscillators?.[0]?.frequency_hz ?? 5];
     }
     return p;
+  }
+
+  /**
+   * Set up a one-parameter sweep from outside the tab (the Paper view): the parameter `id` with
+   * its defaults, overridden by the given fields (as defaultParam names them; `forms` a list of
+   * FORMS keys).
+   */
+  configure({ id, forms, ...fields }) {
+    const p = { ...this.defaultParam(id), ...fields };
+    if (forms) p.forms = new Set(forms);
+    this.params = [p, { id: 'none' }];
+    this.renderSetup();
+    this.tab.updateButtons();
+  }
+
+  /** The forms of an equal-impulse parameter in the order the sweep runs them: each checked waveform at each frequency. */
+  formList(p) {
+    return Object.keys(FORMS)
+      .filter((id) => p.forms.has(id))
+      .flatMap((id) => p.frequencies.map((f) => ({ id, frequency_hz: f })));
   }
 
   // -------------------------------------------------------------- setup
@@ -121,17 +141,18 @@ export class SweepStudy {
         });
         forms.append(el('label', { class: 'inline' }, cb, ` ${f.label}`));
       }
+      // Each waveform runs at every frequency listed: the paper's Fig. 15 pairs larger
+      // amplitudes with higher frequencies at the same impulse.
       box.append(
         forms,
-        inputs.num(
+        inputs.list(
           `p${k}-freq`,
-          'Frequency',
+          'Frequencies',
           'frequency',
-          () => p.frequency,
+          () => p.frequencies,
           (v) => {
-            p.frequency = v;
+            p.frequencies = v;
           },
-          { min: 0 },
         ),
       );
       return box;
@@ -183,7 +204,7 @@ export class SweepStudy {
     const spec = SWEEP_PARAMS[p.id];
     const values = p.mode === 'range' && spec.range ? linspace(p.start, p.stop, p.count) : p.list;
     if (spec.type === 'forms') {
-      return { kind: 'equal_impulse', forms: [...p.forms].map((id) => ({ waveform: FORMS[id].waveform, frequency_hz: p.frequency })) };
+      return { kind: 'equal_impulse', forms: this.formList(p).map((f) => ({ waveform: FORMS[f.id].waveform, frequency_hz: f.frequency_hz })) };
     }
     if (spec.type === 'count')
       return { kind: 'oscillator_count', values: p.list.map((x) => Math.round(x)), from_md_m: p.fromMd, to_md_m: p.toMd };
@@ -217,7 +238,7 @@ export class SweepStudy {
       .map((p) => ({
         ...SWEEP_PARAMS[p.id],
         id: p.id,
-        formLabels: p.forms ? [...p.forms].map((f) => `${FORMS[f].label}, ${formatReadout(p.frequency)} Hz`) : null,
+        formLabels: p.forms ? this.formList(p).map((f) => `${FORMS[f.id].label}, ${formatReadout(f.frequency_hz)} Hz`) : null,
       }));
     // Each point needs its twin without oscillators; the plan runs equal cases (the twins of an
     // amplitude sweep, or a point that has no oscillators) once.

@@ -1,0 +1,742 @@
+// @ts-check
+// The paper's Figs. 4-21, one entry each: its caption, what its text says about it (quoted, with
+// the section), what SlideLab runs to draw its own version, and how SlideLab's result is judged
+// against the paper's words. The judgement is computed from the run or the study each time it is
+// shown; nothing here states a verdict in advance. Where the model is known to part from the
+// paper (docs/model.md, docs/paper-case.md), the reason is given beside the computed figures.
+//
+// Pure data and functions of SI results: no DOM, no solver (paper.js runs and draws).
+import { withUnit } from '../units.js';
+import {
+  detrendedRms,
+  extremes,
+  integral,
+  jumpAcross,
+  lineFit,
+  mean,
+  nearestIndex,
+  raggedness,
+  relDiff,
+  rmsAboutMean,
+  share,
+  signChanges,
+  trend,
+  windowRange,
+} from './analysis.js';
+
+/** The paper's friction reduction for its case (Section 4.2) and the field range it cites. */
+export const PAPER_REDUCTION = 0.784;
+export const FIELD_REDUCTION = [0.75, 0.8];
+
+// ------------------------------------------------------------------ what SlideLab runs
+
+/**
+ * The runs behind the figures. `case`: the paper's case and its twin on the Calculator tab (one
+ * run serves Figs. 4-14); the others: a parameter sweep on the Studies tab, from the paper's case.
+ * `sweep` is the Studies tab's setup (SweepStudy.configure).
+ */
+export const RUNS = {
+  case: {
+    what: "the paper's case (preset) with its twin without oscillators, on the Calculator tab; one run draws Figs. 4–14",
+    // Snapshots at 8 s (the paper's) and a quarter cycle later: at 8 s itself the tools' sine is
+    // at zero (40 whole cycles of 5 Hz), at 8.05 s it pushes with its full amplitude.
+    caseFrom: (preset) => {
+      const c = structuredClone(preset);
+      c.numerics.snapshot_times_s = [8, 8.05, 15, 30];
+      return c;
+    },
+  },
+  forms: {
+    what: "a sweep of the paper's case on the Studies tab: sine waveforms of equal impulse per cycle (that of the 30 kN, 5 Hz sine) at 2.5, 5, 10 and 20 Hz, so 15, 30, 60 and 120 kN; draws Figs. 15–17",
+    sweep: { id: 'equal_impulse', forms: ['sine'], frequencies: [2.5, 5, 10, 20] },
+  },
+  amplitude: {
+    what: "a sweep of the paper's case on the Studies tab: every tool's amplitude at 10, 20, 30, 40 and 50 kN; draws Figs. 18–19",
+    sweep: { id: 'amplitude', mode: 'list', list: [10e3, 20e3, 30e3, 40e3, 50e3] },
+  },
+  count: {
+    what: "a sweep of the paper's case on the Studies tab: 1 to 6 tools spread evenly from 800 to 2700 m MD; draws Figs. 20–21",
+    sweep: { id: 'count', list: [1, 2, 3, 4, 5, 6], fromMd: 800, toMd: 2700 },
+  },
+};
+
+// ------------------------------------------------------------------ wording
+
+/** Formatting in the page's units: q(kind, si) → "12.3 kN". */
+const units = (sys) => ({
+  q: (kind, si, digits = 4) => withUnit(kind, sys, si, digits),
+  pct: (x, digits = 1) => `${(x * 100).toFixed(digits)} %`,
+  signedPct: (x, digits = 1) => `${x >= 0 ? '+' : '−'}${Math.abs(x * 100).toFixed(digits)} %`,
+  n: (x, digits = 3) => (Number.isFinite(x) ? String(Number(x.toPrecision(digits))) : '–'),
+});
+
+/** A list of numbers in words: "1, 2 and 3". */
+const listed = (items) => (items.length < 2 ? items.join('') : `${items.slice(0, -1).join(', ')} and ${items[items.length - 1]}`);
+
+/**
+ * A judgement: verdict 'agrees', 'partly' (one part agrees, another does not) or 'disagrees';
+ * `text` says what SlideLab computed, and `reason` why it parts from the paper where known.
+ * @typedef {{verdict: 'agrees' | 'partly' | 'disagrees', text: string, reason?: string}} Judgement
+ */
+
+const verdictOf = (parts) => (parts.every(Boolean) ? 'agrees' : parts.some(Boolean) ? 'partly' : 'disagrees');
+
+// ------------------------------------------------------------------ the run's figures
+
+/** Everything a run-based judgement needs, from the page's results. */
+function runFacts(ctx) {
+  const { withRun: w, withoutRun: o, summary: s } = ctx;
+  const t = w.time_s;
+  const [i0, i1] = windowRange(t, s.analysis_window_s);
+  return { w, o, s, t, i0, i1, im: (i0 + i1) >> 1 };
+}
+
+const probeAt = (run, md) => run.probes.reduce((a, p) => (Math.abs(p.md_m - md) < Math.abs(a.md_m - md) ? p : a));
+const snapAt = (run, time) => run.snapshots.reduce((a, p) => (Math.abs(p.time_s - time) < Math.abs(a.time_s - time) ? p : a));
+const hookSpeed = (c) => (c.operation.hook.kind === 'constant_speed' ? c.operation.hook.speed_m_per_s : NaN);
+const toolFrequency = (c) => c.oscillators.find((x) => x.amplitude_n > 0)?.frequency_hz ?? NaN;
+
+/** The build section of a build-and-hold well, [KOP, end of build] in MD. */
+function buildSection(c) {
+  const tr = c.well.trajectory;
+  if (tr.kind !== 'build_and_hold') return [NaN, NaN];
+  return [tr.kop_md_m, tr.kop_md_m + tr.final_inclination_deg / tr.build_rate_deg_per_m];
+}
+
+/**
+ * Force of a tool at time t as a fraction of its amplitude (the solver's Waveform::fraction_at,
+ * src/case/mod.rs, for the page's drawings and the jump expected at a snapshot).
+ */
+export function waveformFraction(waveform, phase) {
+  const p = phase - Math.floor(phase);
+  switch (waveform.kind) {
+    case 'sine':
+      return Math.sin(2 * Math.PI * p);
+    case 'half_sine_pulse':
+      return p < waveform.duty ? Math.sin((Math.PI * p) / waveform.duty) : 0;
+    case 'square':
+      return p < 0.5 ? 1 : -1;
+    default:
+      return NaN;
+  }
+}
+
+export const toolForce = (o, t) => (t < o.start_time_s ? 0 : o.amplitude_n * waveformFraction(o.waveform, (t - o.start_time_s) * o.frequency_hz));
+
+function fig4(ctx, sys) {
+  const u = units(sys);
+  const { w, t, i0, i1 } = runFacts(ctx);
+  const p = probeAt(w, 600);
+  const v = hookSpeed(ctx.case);
+  const [, e1] = windowRange(t, [0, 1]);
+  const early = p.displacement_m[e1 - 1];
+  const { slope } = lineFit(t, p.displacement_m, i0, i1);
+  const wobble = detrendedRms(t, p.displacement_m, i0, i1);
+  const fastStart = early > 3 * v * t[e1 - 1];
+  const steady = Math.abs(slope / v - 1) < 0.2 && wobble > 0;
+  return {
+    verdict: verdictOf([fastStart, steady]),
+    text:
+      `at ${u.q('depth', p.md_m)} MD the pipe moves ${u.q('displacement', early, 3)} in the first second (the hook ${u.q('displacement', v * t[e1 - 1], 3)}) as the string starts to slide, ` +
+      `then ${steady ? 'steadily' : 'unsteadily'} at ${u.pct(slope / v, 0)} of the hook's pace over the window, oscillating ${u.q('displacement', wobble, 2)} rms about that trend`,
+  };
+}
+
+function fig5(ctx, sys) {
+  const u = units(sys);
+  const { w, t, i0, i1 } = runFacts(ctx);
+  const p = probeAt(w, 600);
+  const f = ctx.case.friction;
+  const cycles = (t[i1 - 1] - t[i0]) * toolFrequency(ctx.case);
+  const flips = signChanges(p.friction_coefficient, i0, i1, 0.005);
+  const [lo, hi] = extremes(p.friction_coefficient, i0, i1);
+  const vc = f.transition.critical_velocity_m_s;
+  const sliding = share(p.velocity_m_s, (x) => Math.abs(x) > vc, i0, i1);
+  const reciprocates = flips / cycles >= 1.5;
+  const spans = Math.max(-lo, hi) > f.mu_dynamic;
+  return {
+    verdict: verdictOf([reciprocates, spans]),
+    text:
+      `at ${u.q('depth', p.md_m)} MD the friction coefficient changes direction ${flips} times in ${Math.round(cycles)} tool cycles (${u.n(flips / cycles, 2)} per cycle), ranging ${u.n(lo)} to ${u.n(hi)}: ` +
+      `at μd = ${u.n(f.mu_dynamic)} while the pipe slides faster than ${u.q('velocity', vc)} (${u.pct(sliding, 0)} of the window), rising along the ${f.transition.kind} law towards μs = ${u.n(f.mu_static)} as it slows to reverse`,
+  };
+}
+
+function fig6(ctx, sys) {
+  const u = units(sys);
+  const { w, t, i0, i1, im } = runFacts(ctx);
+  const p = probeAt(w, 600);
+  const v = p.velocity_m_s;
+  const [, e1] = windowRange(t, [0, 3]);
+  const early = rmsAboutMean(v, 0, e1);
+  const [a, b] = [rmsAboutMean(v, i0, im), rmsAboutMean(v, im, i1)];
+  const m = mean(v, i0, i1);
+  const stable = Math.abs(relDiff(b, a)) < 0.1;
+  const aboutZero = Math.abs(m) < 0.2 * b;
+  return {
+    verdict: verdictOf([stable, aboutZero]),
+    text:
+      `at ${u.q('depth', p.md_m)} MD the velocity swings ${u.q('velocity', early, 3)} rms over the first 3 s, then ${u.q('velocity', a, 3)} and ${u.q('velocity', b, 3)} rms in the two halves of the window ` +
+      `(${stable ? 'steady' : 'not steady'}: ${u.signedPct(relDiff(b, a))}), reciprocating about a mean of ${u.q('velocity', m, 2)} (the hook's pace), ${aboutZero ? 'small' : 'not small'} beside the swing`,
+  };
+}
+
+function fig7(ctx, sys) {
+  const u = units(sys);
+  const { w, t, i0, i1, im } = runFacts(ctx);
+  const h = w.hook_load_n;
+  const m = mean(h, i0, i1);
+  let k = 0;
+  while (k < h.length && h[k] < 0.9 * m) k++;
+  const halves = relDiff(mean(h, im, i1), mean(h, i0, im));
+  const swing = ctx.summary.hook_load_cycle_swing_n;
+  const rises = h[0] < 0.5 * m && k < h.length;
+  const stable = Math.abs(halves) < 0.02 && swing > 0;
+  return {
+    verdict: verdictOf([rises, stable]),
+    text:
+      `the hook load starts at ${u.q('force', h[0])} (the static state), reaches 90 % of its mean at ${u.n(t[Math.min(k, t.length - 1)], 2)} s ` +
+      `and then oscillates about ${u.q('force', m)} (mean-cycle swing ${u.q('force', swing)}); the window's two halves differ by ${u.signedPct(halves, 2)}`,
+  };
+}
+
+/** The jumps of a snapshot quantity across every tool, and the tools' own force at that time. */
+function jumps(run, c, snap, key) {
+  const ds = c.numerics.ds_m;
+  return c.oscillators.map((o) => ({
+    md: o.md_m,
+    force: toolForce(o, snap.time_s),
+    ...jumpAcross(run.md_m, snap[key], o.md_m, 2 * ds, 10 * ds),
+  }));
+}
+
+function fig8(ctx, sys) {
+  const u = units(sys);
+  const { w } = runFacts(ctx);
+  const snap = snapAt(w, 8.05);
+  const [b0, b1] = buildSection(ctx.case);
+  const build = raggedness(w.md_m, snap.contact_force_n_per_m, b0, b1);
+  const rest = raggedness(w.md_m, snap.contact_force_n_per_m, b1 + ctx.case.numerics.ds_m, ctx.case.well.td_md_m);
+  const js = jumps(w, ctx.case, snap, 'contact_force_n_per_m');
+  const marked = js.filter((j) => Math.abs(j.jump) > 5 * j.roughness && Math.abs(j.jump) > 1);
+  const inBuild = js.filter((j) => j.md >= b0 && j.md <= b1);
+  const uneven = build > 2 * rest;
+  const atTools = marked.length === js.length;
+  const missing = js.filter((j) => !marked.includes(j));
+  return {
+    verdict: verdictOf([uneven, atTools]),
+    text:
+      `at ${u.n(snap.time_s, 3)} s the contact force is ${uneven ? 'uneven in the build section' : 'not especially uneven in the build'} (mean change ${u.q('force_per_length', build, 2)} from node to node between ${u.q('depth', b0)} and ${u.q('depth', b1)} MD, ${u.q('force_per_length', rest, 2)} in the straight hole below); ` +
+      `it jumps at ${marked.length} of ${js.length} tools${marked.length ? ` (${listed(marked.map((j) => `${u.q('force_per_length', Math.abs(j.jump), 2)} at ${u.q('depth', j.md)}`))})` : ''}` +
+      (missing.length ? `, not at ${listed(missing.map((j) => u.q('depth', j.md)))}` : ''),
+    reason:
+      missing.length && inBuild.length < js.length
+        ? 'In straight hole the soft-string contact force is the pipe’s buoyed weight alone, whatever the axial force, so only a tool in the build, where tension lifts the pipe off the low side, marks the contact force.'
+        : undefined,
+  };
+}
+
+function fig9(ctx, sys) {
+  const u = units(sys);
+  const { w } = runFacts(ctx);
+  const snap = snapAt(w, 8.05);
+  const js = jumps(w, ctx.case, snap, 'axial_force_n');
+  const close = js.filter((j) => Math.abs(Math.abs(j.jump) - Math.abs(j.force)) < 0.3 * Math.abs(j.force) + 5 * j.roughness);
+  const allJump = js.every((j) => Math.abs(j.jump) > 5 * j.roughness);
+  return {
+    verdict: verdictOf([allJump, close.length === js.length]),
+    text:
+      `at ${u.n(snap.time_s, 3)} s the axial force jumps at ${js.filter((j) => Math.abs(j.jump) > 5 * j.roughness).length} of ${js.length} tools by ${listed(js.map((j) => u.q('force', Math.abs(j.jump), 3)))} ` +
+      `(at ${listed(js.map((j) => u.q('depth', j.md)))}), against the tools' push of ${listed([...new Set(js.map((j) => u.q('force', Math.abs(j.force), 3)))])} at that instant; its node-to-node change elsewhere is about ${u.q('force', mean(js.map((j) => j.roughness)), 2)}`,
+  };
+}
+
+function fig10(ctx, sys) {
+  const u = units(sys);
+  const { w, o, t, i0, i1 } = runFacts(ctx);
+  const [p, q] = [probeAt(w, 600), probeAt(o, 600)];
+  const end = t.length - 1;
+  const [dw, dn] = [p.displacement_m[end], q.displacement_m[end]];
+  const [rw, rn] = [detrendedRms(t, p.displacement_m, i0, i1), detrendedRms(t, q.displacement_m, i0, i1)];
+  const stuck = share(q.velocity_m_s, (x) => Math.abs(x) < 1e-3, i0, i1);
+  const further = dw > 1.2 * dn;
+  const stillWithout = dn < 0.2 * dw && rn < rw;
+  return {
+    verdict: verdictOf([further, stillWithout, rw > rn]),
+    text:
+      `at ${u.q('depth', p.md_m)} MD the pipe moves ${u.q('displacement', dw, 3)} over the run with the tools and ${u.q('displacement', dn, 3)} without (${u.signedPct(relDiff(dw, dn), 0)}); ` +
+      `without them it is not still but slides in stick-slip (stuck ${u.pct(stuck, 0)} of the window), straying ${u.q('displacement', rn, 2)} rms from a steady advance against ${u.q('displacement', rw, 2)} rms with the tools`,
+    reason:
+      'Without tools the hook still lowers the string at the ROP, and velocity-weakening friction at creep speed (μs above μd) makes it slide in stick-slip rather than stay put (docs/model.md, Findings).',
+  };
+}
+
+function fig11(ctx, sys) {
+  const u = units(sys);
+  const { w, o, i0, i1 } = runFacts(ctx);
+  const s = ctx.summary;
+  const [lo, hi] = extremes(o.hook_load_n, i0, i1);
+  const [lw, hw] = extremes(w.hook_load_n, i0, i1);
+  const rises = s.mean_hook_load_n > 1.2 * s.mean_hook_load_no_osc_n;
+  const stableWithout = hi - lo < 0.1 * s.mean_hook_load_no_osc_n;
+  return {
+    verdict: verdictOf([rises, stableWithout]),
+    text:
+      `mean hook load ${u.q('force', s.mean_hook_load_n)} with the tools against ${u.q('force', s.mean_hook_load_no_osc_n)} without (${u.signedPct(relDiff(s.mean_hook_load_n, s.mean_hook_load_no_osc_n), 0)}), swinging ${u.q('force', hw - lw)} with them; ` +
+      `without them it is ${stableWithout ? 'stable' : 'not stable'}: ${u.q('force', lo)} to ${u.q('force', hi)} in the window (stick-slip)`,
+    reason: stableWithout
+      ? undefined
+      : 'Without tools SlideLab’s string slides in stick-slip (velocity-weakening friction at creep speed), which the hook load shows as a swing of tens of kN (docs/model.md, Findings).',
+  };
+}
+
+function fig12(ctx, sys) {
+  const u = units(sys);
+  const { w, o } = runFacts(ctx);
+  const [b0, b1] = buildSection(ctx.case);
+  const within = (r, lo, hi) => {
+    const idx = [];
+    for (let i = 0; i < r.md_m.length; i++) if (r.md_m[i] >= lo && r.md_m[i] <= hi) idx.push(i);
+    return integral(
+      idx.map((i) => r.md_m[i]),
+      idx.map((i) => r.mean_contact_n_per_m[i]),
+    );
+  };
+  const [cw, cn] = [integral(w.md_m, w.mean_contact_n_per_m), integral(o.md_m, o.mean_contact_n_per_m)];
+  const [bw, bn] = [within(w, b0, b1), within(o, b0, b1)];
+  const snapO = snapAt(o, 8.05);
+  const smoothWithout = jumps(o, ctx.case, snapO, 'contact_force_n_per_m').every((j) => Math.abs(j.jump) < 5 * j.roughness + 1);
+  const increased = cw > 1.05 * cn;
+  return {
+    verdict: verdictOf([smoothWithout, increased]),
+    text:
+      `without the tools the contact force is ${smoothWithout ? 'continuous, with no jump at the tools' : 'not smooth'}; with them the string's total contact force (window mean, ∫N ds) is ${u.q('force', cw)} against ${u.q('force', cn)} without ` +
+      `(${u.signedPct(relDiff(cw, cn), 0)}), ${u.signedPct(relDiff(bw, bn), 0)} in the build section: ${increased ? 'increased' : 'not increased'}`,
+    reason: increased
+      ? undefined
+      : 'SlideLab’s contact force follows the axial force in the build (soft string: tension lifts the pipe off the low side, compression presses it down); the tools turn the build’s compression into tension, so the contact force there falls. In straight hole it is the weight alone, with and without tools. The paper’s Eq. (1) contact term, ρs·As·g·sin θ, does not change with the axial force either, so its equations do not explain a rise.',
+  };
+}
+
+function fig13(ctx, sys) {
+  const u = units(sys);
+  const { w, o } = runFacts(ctx);
+  const L = ctx.case.well.td_md_m;
+  const [mw, mn] = [integral(w.md_m, w.axial_force_mean_n) / L, integral(o.md_m, o.axial_force_mean_n) / L];
+  const snapO = snapAt(o, 8.05);
+  const jo = jumps(o, ctx.case, snapO, 'axial_force_n');
+  const smoothWithout = jo.every((j) => Math.abs(j.jump) < 5 * j.roughness + 0.05 * Math.abs(mn));
+  const increased = mw > mn + 0.1 * Math.abs(mn);
+  return {
+    verdict: verdictOf([smoothWithout, increased]),
+    text:
+      `without the tools the axial force is ${smoothWithout ? 'continuous' : 'not continuous'} (at most ${u.q('force', Math.max(...jo.map((j) => Math.abs(j.jump))), 2)} across any tool position); ` +
+      `with them the string's mean axial force (window mean, averaged along MD) is ${u.q('force', mw)} against ${u.q('force', mn)} without (tension positive): the tools ${increased ? 'raise it' : 'do not raise it'}, and the hook load with it`,
+  };
+}
+
+function fig14(ctx, sys) {
+  const u = units(sys);
+  const { w } = runFacts(ctx);
+  const s = ctx.summary;
+  const ds = ctx.case.numerics.ds_m;
+  const af = w.avg_friction_coefficient;
+  // "Especially at the tools": the coefficient at each tool against the string's beside it.
+  const local = ctx.case.oscillators.map((osc) => {
+    const k = nearestIndex(w.md_m, osc.md_m);
+    const r = Math.round(90 / ds);
+    const g = Math.round(6 / ds);
+    const around = [...af.slice(Math.max(0, k - r), Math.max(0, k - g)), ...af.slice(k + g + 1, k + r + 1)];
+    return { md: osc.md_m, at: af[k], around: mean(around) };
+  });
+  const lowerAt = local.filter((l) => l.at < l.around);
+  const reduced = s.string_avg_friction_coefficient < 0.5 * s.string_avg_friction_coefficient_no_osc;
+  const d = relDiff(s.friction_reduction, PAPER_REDUCTION);
+  const sameNumber = Math.abs(d) < 0.05;
+  const especially = lowerAt.length === local.length;
+  return {
+    verdict: verdictOf([reduced, especially, sameNumber]),
+    text:
+      `average friction coefficient ${u.n(s.string_avg_friction_coefficient)} with the tools against ${u.n(s.string_avg_friction_coefficient_no_osc)} without; ` +
+      `at the tools it is lower than along the string beside them (±90 m) at ${lowerAt.length} of ${local.length} (${listed(local.map((l) => `${u.n(l.at, 2)} at ${u.q('depth', l.md)} against ${u.n(l.around, 2)}`))}); ` +
+      `friction reduction ${u.pct(s.friction_reduction)} against the paper's ${u.pct(PAPER_REDUCTION)} (${u.signedPct(d, 0)}; field data ${u.pct(FIELD_REDUCTION[0], 0)}–${u.pct(FIELD_REDUCTION[1], 0)})`,
+    reason: sameNumber
+      ? undefined
+      : 'The paper gives neither the tools’ amplitude, nor the Iwan slip displacement x_s, nor the friction transition law; with the assumed ones (30 kN, 0.1 mm, parabolic over 0.05 m/s) the oscillators keep almost the whole string moving (docs/model.md, Findings).',
+  };
+}
+
+// ------------------------------------------------------------------ the studies' figures
+
+/** The finished points of a sweep, in the order of their swept value: {x, row, case, summary, label}. */
+const pointsOf = (ctx) => ctx.points.filter((p) => p.row).sort((a, b) => a.x - b.x);
+
+/** "0.162, 0.0219 and 0.0131 at 10, 20 and 30 kN". */
+function series(u, pts, yOf, yKind, xOf) {
+  const ys = pts.map((p) => (yKind ? u.q(yKind, yOf(p)) : u.n(yOf(p))));
+  return `${listed(ys)} at ${listed(pts.map(xOf))}`;
+}
+
+/**
+ * A trend in words: whether ys move `want` ('up' or 'down') over the points, a step under 2 % of
+ * its larger end counting as level; {ok, at, text}. The first step against the trend is named
+ * (`at` is the point it starts from), and where the trend stops and the values stay level.
+ */
+function trendWords(u, pts, yOf, want, yKind, xOf, name) {
+  const ys = pts.map(yOf);
+  const { firstAgainst, lastWith } = trend(ys, want, 0.02);
+  const show = (y) => (yKind ? u.q(yKind, y) : u.n(y));
+  const dir = want === 'up' ? 'rises' : 'falls';
+  const last = ys.length - 1;
+  if (firstAgainst < 0) {
+    const k = lastWith || last;
+    const level = k < last ? `, then stays within 2 % (${show(ys[last])} at ${xOf(pts[last])})` : '';
+    return { ok: true, at: -1, text: `${name} ${dir} from ${show(ys[0])} at ${xOf(pts[0])} to ${show(ys[k])} at ${xOf(pts[k])}${level}` };
+  }
+  const k = firstAgainst;
+  const back = want === 'up' ? 'falls again' : 'rises again';
+  return {
+    ok: false,
+    at: k,
+    text: `${name} ${dir} from ${show(ys[0])} at ${xOf(pts[0])} to ${show(ys[k])} at ${xOf(pts[k])}, then ${back}: ${series(u, pts.slice(k), yOf, yKind, xOf)}`,
+  };
+}
+
+const formName = (u, p) => `${u.q('force', p.case.oscillators[0].amplitude_n, 3)} at ${u.n(p.case.oscillators[0].frequency_hz)} Hz`;
+
+function fig15(ctx, sys) {
+  const u = units(sys);
+  const pts = pointsOf(ctx);
+  const imp = pts.map((p) => p.summary.oscillator_impulse_per_cycle_n_s[0]);
+  const spread = (Math.max(...imp) - Math.min(...imp)) / mean(imp);
+  return {
+    verdict: spread < 1e-6 ? 'agrees' : 'disagrees',
+    text: `the ${pts.length} forms (${listed(pts.map((p) => formName(u, p)))}) push ${u.n(mean(imp), 4)} N·s each per cycle (spread ${u.pct(spread, 4)}), as the solver reports for each run`,
+  };
+}
+
+function fig16(ctx, sys) {
+  const u = units(sys);
+  const pts = pointsOf(ctx);
+  const amp = (p) => p.case.oscillators[0].amplitude_n;
+  const byAmp = [...pts].sort((a, b) => amp(a) - amp(b));
+  const swing = trendWords(u, byAmp, (p) => p.row.hook_load_cycle_swing_n, 'up', 'force', (p) => formName(u, p), 'the mean-cycle hook-load swing');
+  const hooks = pts.map((p) => p.row.mean_hook_load_n);
+  const median = [...hooks].sort((a, b) => a - b)[Math.floor(hooks.length / 2)];
+  const close = pts.filter((p) => Math.abs(relDiff(p.row.mean_hook_load_n, median)) < 0.1);
+  const outliers = pts.filter((p) => !close.includes(p));
+  const spreadOf = (ps) => {
+    const h = ps.map((p) => p.row.mean_hook_load_n);
+    return (Math.max(...h) - Math.min(...h)) / mean(h);
+  };
+  const base = pts.find((p) => p.case.oscillators[0].frequency_hz === 5) ?? pts[0];
+  const text =
+    `${swing.text}; mean hook load ${series(
+      u,
+      pts,
+      (p) => p.row.mean_hook_load_n,
+      'force',
+      (p) => formName(u, p),
+    )}: ` +
+    (outliers.length
+      ? `within ${u.pct(spreadOf(close))} for ${listed(close.map((p) => formName(u, p)))}, but ${listed(outliers.map((p) => `${u.signedPct(relDiff(p.row.mean_hook_load_n, base.row.mean_hook_load_n), 0)} at ${formName(u, p)} (friction reduction ${u.pct(p.row.friction_reduction, 0)})`))}`
+      : `all within ${u.pct(spreadOf(pts))}`);
+  return {
+    verdict: verdictOf([swing.ok, outliers.length === 0]),
+    text,
+    reason: outliers.length
+      ? 'Equal impulse is not enough for equal effect: the weakest form’s force is too small to break static friction along much of the string, which then stays stuck (docs/model.md, Findings).'
+      : undefined,
+  };
+}
+
+function fig17(ctx, sys) {
+  const u = units(sys);
+  const pts = pointsOf(ctx);
+  const amp = (p) => p.case.oscillators[0].amplitude_n;
+  const byAmp = [...pts].sort((a, b) => amp(a) - amp(b));
+  const mu = byAmp.map((p) => p.row.string_avg_friction_coefficient);
+  const best = byAmp[mu.indexOf(Math.min(...mu))];
+  const firstDrop = mu[0] - mu[1];
+  const after = mu.slice(1);
+  const laterSpread = Math.max(...after) - Math.min(...after);
+  const falls = firstDrop > 0;
+  const stabilises = laterSpread < 0.25 * firstDrop;
+  return {
+    verdict: verdictOf([falls, stabilises]),
+    text:
+      `average friction coefficient ${series(u, byAmp, (p) => p.row.string_avg_friction_coefficient, null, (p) => formName(u, p))}: ` +
+      `it falls by ${u.n(firstDrop)} from the weakest form to the next and then ${stabilises ? 'stays low' : 'keeps changing'} (within ${u.n(laterSpread)}), lowest at ${formName(u, best)}. ` +
+      'At equal impulse a sine’s amplitude grows with its frequency (A = π·f·impulse), so larger amplitude comes with higher, not smaller, frequency here',
+  };
+}
+
+const ampName = (u) => (p) => u.q('force', p.x, 3);
+const countName = (p) => `${p.x} tool${p.x === 1 ? '' : 's'}`;
+
+function fig18(ctx, sys) {
+  const u = units(sys);
+  const pts = pointsOf(ctx);
+  const hook = trendWords(u, pts, (p) => p.row.mean_hook_load_n, 'up', 'force', ampName(u), 'the mean hook load');
+  const swing = trendWords(u, pts, (p) => p.row.hook_load_cycle_swing_n, 'up', 'force', ampName(u), 'the mean-cycle hook-load swing');
+  return { verdict: verdictOf([hook.ok, swing.ok]), text: `${hook.text}; ${swing.text}` };
+}
+
+function fig19(ctx, sys) {
+  const u = units(sys);
+  const pts = pointsOf(ctx);
+  const mu = trendWords(u, pts, (p) => p.row.string_avg_friction_coefficient, 'down', null, ampName(u), 'the average friction coefficient');
+  return {
+    verdict: mu.ok ? 'agrees' : mu.at > 0 ? 'partly' : 'disagrees',
+    text: mu.text,
+    reason: mu.ok
+      ? undefined
+      : 'With the soft-string contact force, the contact in the build follows the axial force, which swings in phase with the velocity, and that rectifies into a net drag at large amplitudes; with the paper’s tension-free contact force (Normal force: paper) it keeps falling (docs/model.md, Findings).',
+  };
+}
+
+function fig20(ctx, sys) {
+  const u = units(sys);
+  const pts = pointsOf(ctx);
+  const hook = trendWords(u, pts, (p) => p.row.mean_hook_load_n, 'up', 'force', countName, 'the mean hook load');
+  const swing = trendWords(u, pts, (p) => p.row.hook_load_cycle_swing_n, 'up', 'force', countName, 'the mean-cycle hook-load swing');
+  // How far apart in time the neighbouring tools' waves reach the hook, in tool cycles.
+  const lags = pts
+    .filter((p) => p.case.oscillators.length > 1)
+    .map((p) => {
+      const [a, b] = p.case.oscillators;
+      const pipe = p.case.string[0];
+      const c = Math.sqrt(pipe.youngs_modulus_pa / pipe.density_kg_m3);
+      return `${u.n(((b.md_m - a.md_m) / c) * a.frequency_hz, 2)} with ${p.x}`;
+    });
+  return {
+    verdict: verdictOf([hook.ok, swing.ok]),
+    text: `${hook.text}; ${swing.text}`,
+    reason: swing.ok
+      ? undefined
+      : `Not established; a likely one: the tools push in phase, but the wave of each reaches the hook later than its neighbour's by their spacing over the wave speed, ${listed(lags)} tools (in tool cycles), so at the hook they add where that is near a whole cycle and partly cancel near half a cycle.`,
+  };
+}
+
+function fig21(ctx, sys) {
+  const u = units(sys);
+  const pts = pointsOf(ctx);
+  const mu = trendWords(u, pts, (p) => p.row.string_avg_friction_coefficient, 'down', null, countName, 'the average friction coefficient');
+  const knee = mu.ok ? null : pts[mu.at];
+  return {
+    verdict: mu.ok ? 'agrees' : mu.at > 0 ? 'partly' : 'disagrees',
+    text: mu.text,
+    reason: knee
+      ? `With ${countName(knee)} the friction reduction is already ${u.pct(knee.row.friction_reduction, 0)}: nearly the whole string slides, and more tools have little friction left to remove; what sets the number is then the paper’s trade-off, hydraulic power loss and fatigue growing with every tool (Conclusion 3), which the Oscillator design study on the Studies tab searches.`
+      : undefined,
+  };
+}
+
+// ------------------------------------------------------------------ the list
+
+/**
+ * chart: what SlideLab draws. {kind: 'run', id, probeMd?, snapshotTime?, twin}: a chart of the
+ * Calculator tab (charts.js), with the twin's curve or not; {kind: 'sweep', outputs}: outputs of
+ * the sweep's points against the swept value; {kind: 'forms'}: the forms' force over a cycle.
+ */
+export const FIGURES = [
+  {
+    n: 4,
+    caption: 'Displacement change of drillstring at 600 m hole depth in sliding drilling operations.',
+    section: '4.1 Vibration behavior',
+    quote:
+      'when the drill bit breaks rock at the set drilling speed, the axial displacement of the drillstring increases. When the drillstring starts to move, the displacement increases more rapidly. As the time increases, the movement of the drillstring enters a stable state, the displacement oscillates around its average value.',
+    run: 'case',
+    compares: 'the displacement at the 600 m probe, with the tools: its start, its pace against the hook and its oscillation',
+    chart: { kind: 'run', id: 'displacement', probeMd: 600, twin: false },
+    judge: fig4,
+  },
+  {
+    n: 5,
+    caption: 'Friction coefficient change of drillstring at 600 m hole depth in sliding drilling operations.',
+    section: '4.1 Vibration behavior',
+    quote:
+      'When the drillstring moves in the positive direction, it always transitions from the static friction coefficient to the dynamic friction coefficient in the form of a parabola, and then returns to the static friction coefficient with the same law, and finally changes the direction of movement and reciprocates with the same law.',
+    run: 'case',
+    compares: 'the friction coefficient at the 600 m probe, with the tools: how often it changes direction and between which values',
+    chart: { kind: 'run', id: 'probefriction', probeMd: 600, twin: false, lastCycles: 3 },
+    judge: fig5,
+  },
+  {
+    n: 6,
+    caption: 'Velocity change of drillstring at 600 m hole depth in sliding drilling operations.',
+    section: '4.1 Vibration behavior',
+    quote:
+      'the drillstring is in an unstable state at the beginning of the movement, and the fluctuation of the drillstring velocity is not stable. With an increase in time, the velocity change amplitude gradually stabilizes, and the velocity always reciprocates around the zero point.',
+    run: 'case',
+    compares: 'the velocity at the 600 m probe, with the tools: its swing early and in the two halves of the analysis window, and its mean',
+    chart: { kind: 'run', id: 'velocity', probeMd: 600, twin: false },
+    judge: fig6,
+  },
+  {
+    n: 7,
+    caption: 'Change of hook load in sliding drilling operations.',
+    section: '4.1 Vibration behavior',
+    quote:
+      'At the beginning of drilling, the hook load is relatively small. With an increase in time, combined with the action of the down-hole oscillator, the hook load increases rapidly and reaches a stable state. The load always oscillates around an average value.',
+    run: 'case',
+    compares: 'the hook load with the tools: where it starts, how soon it rises, and whether it settles about a mean',
+    chart: { kind: 'run', id: 'hook', twin: false },
+    judge: fig7,
+  },
+  {
+    n: 8,
+    caption: 'Change of drillstring contact force during sliding drilling operations of 8 s time.',
+    section: '4.1 Vibration behavior',
+    quote:
+      'due to the excitation of the oscillator, the contact force of the drillstring is particularly unstable in the bending section, the curve change is not smooth. But it can be found that where oscillators are installed are several obvious mutation points',
+    run: 'case',
+    compares:
+      'the contact force along the string at 8.05 s (a quarter cycle after 8 s, when the tools push with their full amplitude; at 8 s their sine is at zero): how ragged it is in the build, and its jumps at the tools',
+    chart: { kind: 'run', id: 'contact', snapshotTime: 8.05, twin: false },
+    judge: fig8,
+  },
+  {
+    n: 9,
+    caption: 'Change of drillstring axial force during sliding drilling operation of 8 s time.',
+    section: '4.1 Vibration behavior',
+    quote:
+      'the axial force of the drillstring jumps to varying degrees at the oscillator installation position, resulting in a discontinuous axial force.',
+    run: 'case',
+    compares: "the axial force along the string at 8.05 s: its jump across each tool against the tool's force at that instant",
+    chart: { kind: 'run', id: 'axial', snapshotTime: 8.05, twin: false },
+    judge: fig9,
+  },
+  {
+    n: 10,
+    caption: 'Change of drillstring displacement in sliding drilling operations.',
+    section: '4.2 Drag reduction of oscillator',
+    quote:
+      'when the oscillator is installed on the drillstring, the displacement of the drillstring and the hook load increase greatly, showing a more severe fluctuation pattern. But the displacement of the drillstring and the hook load without the oscillator basically have no change, only a slight jump at the beginning of the movement, and then it is stable.',
+    run: 'case',
+    compares: 'the displacement at the 600 m probe with and without the tools: how far it goes and how much it fluctuates',
+    chart: { kind: 'run', id: 'displacement', probeMd: 600, twin: true },
+    judge: fig10,
+  },
+  {
+    n: 11,
+    caption: 'Change of hook load in sliding drilling operation.',
+    section: '4.2 Drag reduction of oscillator',
+    quote:
+      'when the oscillator is installed on the drillstring, the displacement of the drillstring and the hook load increase greatly, showing a more severe fluctuation pattern. But the displacement of the drillstring and the hook load without the oscillator basically have no change, only a slight jump at the beginning of the movement, and then it is stable.',
+    run: 'case',
+    compares: 'the hook load with and without the tools: the means, and the swing without them',
+    chart: { kind: 'run', id: 'hook', twin: true },
+    judge: fig11,
+  },
+  {
+    n: 12,
+    caption: 'Change of drillstring contract force in sliding drilling operations.',
+    section: '4.2 Drag reduction of oscillator',
+    quote:
+      'when the oscillator is not installed on the drillstring, the contact force and axial force are continuous, and the curve changes relatively smoothly. The contact force and axial force of the drillstring installed with the oscillator are greatly increased',
+    run: 'case',
+    compares: "the contact force along the string with and without the tools (8.05 s drawn): its smoothness without them, and the string's total contact force (window means)",
+    chart: { kind: 'run', id: 'contact', snapshotTime: 8.05, twin: true },
+    judge: fig12,
+  },
+  {
+    n: 13,
+    caption: 'Change of drillstring axial force in sliding drilling operations.',
+    section: '4.2 Drag reduction of oscillator',
+    quote:
+      'when the oscillator is not installed on the drillstring, the contact force and axial force are continuous, and the curve changes relatively smoothly. The contact force and axial force of the drillstring installed with the oscillator are greatly increased',
+    run: 'case',
+    compares: "the axial force along the string with and without the tools (8.05 s drawn): its continuity without them, and the string's mean axial force (window means)",
+    chart: { kind: 'run', id: 'axial', snapshotTime: 8.05, twin: true },
+    judge: fig13,
+  },
+  {
+    n: 14,
+    caption: 'Change of average friction coefficient of drillstring in sliding drilling operations.',
+    section: '4.2 Drag reduction of oscillator',
+    quote:
+      'The average friction coefficient of the drillstring with the oscillator will be greatly reduced, especially at the installation location of the oscillator. … The results of the model in this paper show that the friction of drillstring is reduced by 78.4%, which is basically consistent with the field data',
+    run: 'case',
+    compares: "the average friction coefficient along the string with and without the tools, at the tools against beside them, and the friction reduction against the paper's 78.4 %",
+    chart: { kind: 'run', id: 'friction', twin: true },
+    judge: fig14,
+  },
+  {
+    n: 15,
+    caption: 'The action form of the oscillator with excitation force.',
+    section: '4.3 Oscillator optimization',
+    quote:
+      'oscillators with different amplitudes and vibration frequencies generate the same impulse in one cycle to ensure that the oscillator can provide the same load in the same cycle.',
+    run: 'forms',
+    compares: "each form's force over one cycle of the slowest, and the pushing impulse per cycle the solver reports for each run",
+    chart: { kind: 'forms' },
+    judge: fig15,
+  },
+  {
+    n: 16,
+    caption: 'Effect of the excitation force form on hook load.',
+    section: '4.3 Oscillator optimization',
+    quote:
+      'the vibration force of larger amplitude has a greater impact on the hook load. The vibration function form has basically no effect on the average hook loads, because the oscillator can generate the same vibration impulse in the same period.',
+    run: 'forms',
+    compares: 'the mean hook load and the mean-cycle hook-load swing of each form',
+    chart: { kind: 'sweep', outputs: ['mean_hook_load_n', 'hook_load_cycle_swing_n'] },
+    judge: fig16,
+  },
+  {
+    n: 17,
+    caption: 'Effect of the excitation force form on the average friction coefficient.',
+    section: '4.3 Oscillator optimization',
+    quote:
+      'when the vibration impulse is the same, the vibration function form with larger amplitude and smaller frequency has the most obvious effect on reducing the average friction coefficient. But when the amplitude increases and the frequency decreases to a certain degree, the drag reduction effect stabilizes in a good state.',
+    run: 'forms',
+    compares: "the string's average friction coefficient of each form, against its amplitude",
+    chart: { kind: 'sweep', outputs: ['string_avg_friction_coefficient'] },
+    judge: fig17,
+  },
+  {
+    n: 18,
+    caption: 'Effect of vibration amplitude on hook load.',
+    section: '4.3 Oscillator optimization',
+    quote:
+      'the larger the vibration force amplitude, the larger the average hook load and the fluctuation amplitude of hook load, indicating that large vibration force amplitude is the key factor improving the axial force transfer along the drillstring',
+    run: 'amplitude',
+    compares: 'the mean hook load and the mean-cycle hook-load swing against the amplitude',
+    chart: { kind: 'sweep', outputs: ['mean_hook_load_n', 'hook_load_cycle_swing_n'] },
+    judge: fig18,
+  },
+  {
+    n: 19,
+    caption: 'Effect of vibration amplitude on average friction coefficient.',
+    section: '4.3 Oscillator optimization',
+    quote:
+      'the amplitude increases, the average friction coefficient decreases, indicating that the large vibration force amplitude has a significant effect on reducing the average friction coefficient.',
+    run: 'amplitude',
+    compares: "the string's average friction coefficient against the amplitude",
+    chart: { kind: 'sweep', outputs: ['string_avg_friction_coefficient'] },
+    judge: fig19,
+  },
+  {
+    n: 20,
+    caption: 'Effect of the oscillator number on hook load.',
+    section: '4.3 Oscillator optimization',
+    quote:
+      'the more oscillators there are, the more severe the hook loads fluctuation are, and the average hook load increases significantly, indicating that the number of oscillators is crucial to the transmission of axial force of the drillstring.',
+    run: 'count',
+    compares: 'the mean hook load and the mean-cycle hook-load swing against the number of tools',
+    chart: { kind: 'sweep', outputs: ['mean_hook_load_n', 'hook_load_cycle_swing_n'] },
+    judge: fig20,
+  },
+  {
+    n: 21,
+    caption: 'Effect of the oscillator number on average friction coefficient.',
+    section: '4.3 Oscillator optimization',
+    quote:
+      'the more oscillators, the lower the average friction coefficient of the drillstring, indicating that multiple oscillators can significantly decrease the average friction coefficient. However, too many oscillators may lead to large hydraulic power loss and high risk of drillstring fatigue.',
+    run: 'count',
+    compares: "the string's average friction coefficient against the number of tools",
+    chart: { kind: 'sweep', outputs: ['string_avg_friction_coefficient'] },
+    judge: fig21,
+  },
+];
