@@ -48,7 +48,6 @@ export class PaperView {
   build() {
     const list = this.$('paper-figures');
     for (const fig of FIGURES) {
-      const run = RUNS[fig.run];
       const button = el('button', { type: 'button', class: 'paper-run', text: `Run Fig. ${fig.n}` });
       button.addEventListener('click', () => this.runKey(fig.run));
       const open = el('button', {
@@ -69,8 +68,13 @@ export class PaperView {
           'div',
           { class: 'paper-text' },
           el('h3', { text: `Fig. ${fig.n}. ${fig.caption}` }),
-          el('blockquote', { class: 'paper-quote' }, el('p', { text: `“${fig.quote}”` }), el('cite', { text: `The paper, Section ${fig.section}` })),
-          el('p', { class: 'paper-runs' }, el('strong', { text: 'SlideLab runs ' }), `${run.what}, and compares ${fig.compares}.`),
+          el(
+            'blockquote',
+            { class: 'paper-quote' },
+            el('p', { text: `“${fig.quote}”` }),
+            el('cite', { text: `The paper, Section ${fig.section}` }),
+          ),
+          el('p', { class: 'paper-runs' }),
           el('div', { class: 'share-row' }, button, open),
           verdict,
           reason,
@@ -78,7 +82,7 @@ export class PaperView {
         figure,
       );
       list.append(li);
-      this.entries.set(fig.n, { fig, li, button, open, canvas, figure, verdict, reason });
+      this.entries.set(fig.n, { fig, li, button, open, canvas, figure, verdict, reason, runs: li.querySelector('.paper-runs') });
     }
     this.render();
   }
@@ -86,8 +90,9 @@ export class PaperView {
   /** Words, states and buttons of every entry from what has run (charts only when shown). */
   render() {
     const sys = this.system;
-    for (const { fig, li, button, open, verdict, reason } of this.entries.values()) {
+    for (const { fig, li, button, open, verdict, reason, runs } of this.entries.values()) {
       const state = this.runState[fig.run];
+      runs.replaceChildren(el('strong', { text: 'SlideLab runs ' }), `${RUNS[fig.run].what(sys)}. It compares ${fig.compares}.`);
       li.dataset.state = state;
       button.disabled = !!this.running;
       button.textContent = state === 'done' ? `Run Fig. ${fig.n} again` : `Run Fig. ${fig.n}`;
@@ -237,8 +242,18 @@ export class PaperView {
         ...data,
         withoutRun: ch.twin ? data.withoutRun : null,
         system: sys,
-        probe: ch.probeMd ? nearest(data.withRun.probes.map((p) => p.md_m), ch.probeMd) : 0,
-        snapshot: ch.snapshotTime ? nearest(data.withRun.snapshots.map((s) => s.time_s), ch.snapshotTime) : 0,
+        probe: ch.probeMd
+          ? nearest(
+              data.withRun.probes.map((p) => p.md_m),
+              ch.probeMd,
+            )
+          : 0,
+        snapshot: ch.snapshotTime
+          ? nearest(
+              data.withRun.snapshots.map((s) => s.time_s),
+              ch.snapshotTime,
+            )
+          : 0,
         profile: null,
       };
       const { plot } = buildChart(ch.id, ctx);
@@ -268,7 +283,11 @@ export class PaperView {
     plot.setXInteger(xKind === 'count');
     ch.outputs.forEach((key, i) => {
       const [name, kind] = SWEEP_OUTPUTS[key];
-      const ys = seriesToDisplay(kind, sys, Float64Array.from(sorted, (p) => p.row[key]));
+      const ys = seriesToDisplay(
+        kind,
+        sys,
+        Float64Array.from(sorted, (p) => p.row[key]),
+      );
       plot.addSeries(ch.outputs.length > 1 ? name : '', xs, ys, CURVE_COLORS[i], false);
     });
     return plot;

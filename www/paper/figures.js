@@ -28,16 +28,19 @@ import {
 export const PAPER_REDUCTION = 0.784;
 export const FIELD_REDUCTION = [0.75, 0.8];
 
+/** A list in words: "1, 2 and 3". */
+const listed = (items) => (items.length < 2 ? items.join('') : `${items.slice(0, -1).join(', ')} and ${items[items.length - 1]}`);
+
 // ------------------------------------------------------------------ what SlideLab runs
 
 /**
  * The runs behind the figures. `case`: the paper's case and its twin on the Calculator tab (one
  * run serves Figs. 4-14); the others: a parameter sweep on the Studies tab, from the paper's case.
- * `sweep` is the Studies tab's setup (SweepStudy.configure).
+ * `sweep` is the Studies tab's setup (SweepStudy.configure); `what(system)` says it in words.
  */
 export const RUNS = {
   case: {
-    what: "the paper's case (preset) with its twin without oscillators, on the Calculator tab; one run draws Figs. 4–14",
+    what: () => "the paper's case (preset) with its twin without oscillators, on the Calculator tab; one run draws Figs. 4–14",
     // Snapshots at 8 s (the paper's) and a quarter cycle later: at 8 s itself the tools' sine is
     // at zero (40 whole cycles of 5 Hz), at 8.05 s it pushes with its full amplitude.
     caseFrom: (preset) => {
@@ -47,15 +50,18 @@ export const RUNS = {
     },
   },
   forms: {
-    what: "a sweep of the paper's case on the Studies tab: sine waveforms of equal impulse per cycle (that of the 30 kN, 5 Hz sine) at 2.5, 5, 10 and 20 Hz, so 15, 30, 60 and 120 kN; draws Figs. 15–17",
+    what: (sys) =>
+      `a sweep of the paper's case on the Studies tab: sine waveforms of equal impulse per cycle (that of the ${withUnit('force', sys, 30e3, 3)}, 5 Hz sine) at 2.5, 5, 10 and 20 Hz, so ${listed([15e3, 30e3, 60e3, 120e3].map((a) => withUnit('force', sys, a, 3)))}; draws Figs. 15–17`,
     sweep: { id: 'equal_impulse', forms: ['sine'], frequencies: [2.5, 5, 10, 20] },
   },
   amplitude: {
-    what: "a sweep of the paper's case on the Studies tab: every tool's amplitude at 10, 20, 30, 40 and 50 kN; draws Figs. 18–19",
+    what: (sys) =>
+      `a sweep of the paper's case on the Studies tab: every tool's amplitude at ${listed([10e3, 20e3, 30e3, 40e3, 50e3].map((a) => withUnit('force', sys, a, 3)))}; draws Figs. 18–19`,
     sweep: { id: 'amplitude', mode: 'list', list: [10e3, 20e3, 30e3, 40e3, 50e3] },
   },
   count: {
-    what: "a sweep of the paper's case on the Studies tab: 1 to 6 tools spread evenly from 800 to 2700 m MD; draws Figs. 20–21",
+    what: (sys) =>
+      `a sweep of the paper's case on the Studies tab: 1 to 6 tools spread evenly from ${withUnit('depth', sys, 800)} to ${withUnit('depth', sys, 2700)} MD; draws Figs. 20–21`,
     sweep: { id: 'count', list: [1, 2, 3, 4, 5, 6], fromMd: 800, toMd: 2700 },
   },
 };
@@ -69,9 +75,6 @@ const units = (sys) => ({
   signedPct: (x, digits = 1) => `${x >= 0 ? '+' : '−'}${Math.abs(x * 100).toFixed(digits)} %`,
   n: (x, digits = 3) => (Number.isFinite(x) ? String(Number(x.toPrecision(digits))) : '–'),
 });
-
-/** A list of numbers in words: "1, 2 and 3". */
-const listed = (items) => (items.length < 2 ? items.join('') : `${items.slice(0, -1).join(', ')} and ${items[items.length - 1]}`);
 
 /**
  * A judgement: verdict 'agrees', 'partly' (one part agrees, another does not) or 'disagrees';
@@ -121,7 +124,8 @@ export function waveformFraction(waveform, phase) {
   }
 }
 
-export const toolForce = (o, t) => (t < o.start_time_s ? 0 : o.amplitude_n * waveformFraction(o.waveform, (t - o.start_time_s) * o.frequency_hz));
+export const toolForce = (o, t) =>
+  t < o.start_time_s ? 0 : o.amplitude_n * waveformFraction(o.waveform, (t - o.start_time_s) * o.frequency_hz);
 
 function fig4(ctx, sys) {
   const u = units(sys);
@@ -286,7 +290,7 @@ function fig11(ctx, sys) {
       `without them it is ${stableWithout ? 'stable' : 'not stable'}: ${u.q('force', lo)} to ${u.q('force', hi)} in the window (stick-slip)`,
     reason: stableWithout
       ? undefined
-      : 'Without tools SlideLab’s string slides in stick-slip (velocity-weakening friction at creep speed), which the hook load shows as a swing of tens of kN (docs/model.md, Findings).',
+      : `Without tools SlideLab’s string slides in stick-slip (velocity-weakening friction at creep speed), which the hook load shows as a swing of ${u.q('force', hi - lo, 2)} (docs/model.md, Findings).`,
   };
 }
 
@@ -358,11 +362,11 @@ function fig14(ctx, sys) {
     verdict: verdictOf([reduced, especially, sameNumber]),
     text:
       `average friction coefficient ${u.n(s.string_avg_friction_coefficient)} with the tools against ${u.n(s.string_avg_friction_coefficient_no_osc)} without; ` +
-      `at the tools it is lower than along the string beside them (±90 m) at ${lowerAt.length} of ${local.length} (${listed(local.map((l) => `${u.n(l.at, 2)} at ${u.q('depth', l.md)} against ${u.n(l.around, 2)}`))}); ` +
+      `at the tools it is lower than along the string beside them (±${u.q('depth', 90, 2)}) at ${lowerAt.length} of ${local.length} (${listed(local.map((l) => `${u.n(l.at, 2)} at ${u.q('depth', l.md)} against ${u.n(l.around, 2)}`))}); ` +
       `friction reduction ${u.pct(s.friction_reduction)} against the paper's ${u.pct(PAPER_REDUCTION)} (${u.signedPct(d, 0)}; field data ${u.pct(FIELD_REDUCTION[0], 0)}–${u.pct(FIELD_REDUCTION[1], 0)})`,
     reason: sameNumber
       ? undefined
-      : 'The paper gives neither the tools’ amplitude, nor the Iwan slip displacement x_s, nor the friction transition law; with the assumed ones (30 kN, 0.1 mm, parabolic over 0.05 m/s) the oscillators keep almost the whole string moving (docs/model.md, Findings).',
+      : `The paper gives neither the tools’ amplitude, nor the Iwan slip displacement x_s, nor the friction transition law; with the assumed ones (${u.q('force', ctx.case.oscillators[0].amplitude_n, 3)}, ${u.q('small_length', ctx.case.friction.slip_displacement_m, 2)}, ${ctx.case.friction.transition.kind} over ${u.q('velocity', ctx.case.friction.transition.critical_velocity_m_s, 2)}) the oscillators keep almost the whole string moving (docs/model.md, Findings).`,
   };
 }
 
@@ -420,7 +424,15 @@ function fig16(ctx, sys) {
   const pts = pointsOf(ctx);
   const amp = (p) => p.case.oscillators[0].amplitude_n;
   const byAmp = [...pts].sort((a, b) => amp(a) - amp(b));
-  const swing = trendWords(u, byAmp, (p) => p.row.hook_load_cycle_swing_n, 'up', 'force', (p) => formName(u, p), 'the mean-cycle hook-load swing');
+  const swing = trendWords(
+    u,
+    byAmp,
+    (p) => p.row.hook_load_cycle_swing_n,
+    'up',
+    'force',
+    (p) => formName(u, p),
+    'the mean-cycle hook-load swing',
+  );
   const hooks = pts.map((p) => p.row.mean_hook_load_n);
   const median = [...hooks].sort((a, b) => a - b)[Math.floor(hooks.length / 2)];
   const close = pts.filter((p) => Math.abs(relDiff(p.row.mean_hook_load_n, median)) < 0.1);
@@ -465,7 +477,13 @@ function fig17(ctx, sys) {
   return {
     verdict: verdictOf([falls, stabilises]),
     text:
-      `average friction coefficient ${series(u, byAmp, (p) => p.row.string_avg_friction_coefficient, null, (p) => formName(u, p))}: ` +
+      `average friction coefficient ${series(
+        u,
+        byAmp,
+        (p) => p.row.string_avg_friction_coefficient,
+        null,
+        (p) => formName(u, p),
+      )}: ` +
       `it falls by ${u.n(firstDrop)} from the weakest form to the next and then ${stabilises ? 'stays low' : 'keeps changing'} (within ${u.n(laterSpread)}), lowest at ${formName(u, best)}. ` +
       'At equal impulse a sine’s amplitude grows with its frequency (A = π·f·impulse), so larger amplitude comes with higher, not smaller, frequency here',
   };
@@ -636,7 +654,8 @@ export const FIGURES = [
     quote:
       'when the oscillator is not installed on the drillstring, the contact force and axial force are continuous, and the curve changes relatively smoothly. The contact force and axial force of the drillstring installed with the oscillator are greatly increased',
     run: 'case',
-    compares: "the contact force along the string with and without the tools (8.05 s drawn): its smoothness without them, and the string's total contact force (window means)",
+    compares:
+      "the contact force along the string with and without the tools (8.05 s drawn): its smoothness without them, and the string's total contact force (window means)",
     chart: { kind: 'run', id: 'contact', snapshotTime: 8.05, twin: true },
     judge: fig12,
   },
@@ -647,7 +666,8 @@ export const FIGURES = [
     quote:
       'when the oscillator is not installed on the drillstring, the contact force and axial force are continuous, and the curve changes relatively smoothly. The contact force and axial force of the drillstring installed with the oscillator are greatly increased',
     run: 'case',
-    compares: "the axial force along the string with and without the tools (8.05 s drawn): its continuity without them, and the string's mean axial force (window means)",
+    compares:
+      "the axial force along the string with and without the tools (8.05 s drawn): its continuity without them, and the string's mean axial force (window means)",
     chart: { kind: 'run', id: 'axial', snapshotTime: 8.05, twin: true },
     judge: fig13,
   },
@@ -658,7 +678,8 @@ export const FIGURES = [
     quote:
       'The average friction coefficient of the drillstring with the oscillator will be greatly reduced, especially at the installation location of the oscillator. … The results of the model in this paper show that the friction of drillstring is reduced by 78.4%, which is basically consistent with the field data',
     run: 'case',
-    compares: "the average friction coefficient along the string with and without the tools, at the tools against beside them, and the friction reduction against the paper's 78.4 %",
+    compares:
+      "the average friction coefficient along the string with and without the tools, at the tools against beside them, and the friction reduction against the paper's 78.4 %",
     chart: { kind: 'run', id: 'friction', twin: true },
     judge: fig14,
   },

@@ -204,7 +204,10 @@ export class SweepStudy {
     const spec = SWEEP_PARAMS[p.id];
     const values = p.mode === 'range' && spec.range ? linspace(p.start, p.stop, p.count) : p.list;
     if (spec.type === 'forms') {
-      return { kind: 'equal_impulse', forms: this.formList(p).map((f) => ({ waveform: FORMS[f.id].waveform, frequency_hz: f.frequency_hz })) };
+      return {
+        kind: 'equal_impulse',
+        forms: this.formList(p).map((f) => ({ waveform: FORMS[f.id].waveform, frequency_hz: f.frequency_hz })),
+      };
     }
     if (spec.type === 'count')
       return { kind: 'oscillator_count', values: p.list.map((x) => Math.round(x)), from_md_m: p.fromMd, to_md_m: p.toMd };

@@ -1,0 +1,147 @@
+// Browser tests of the Paper tab (issue 12): each of the paper's Figs. 4-21 shows the paper's
+// words before it runs, and after its run a chart of SlideLab's version and a line, computed from
+// the result, saying whether SlideLab agrees. The runs are the page's own: the paper's case on
+// the Calculator tab and sweeps on the Studies tab.
+
+import assert from 'node:assert/strict';
+import { after, before, test } from 'node:test';
+import { clearUnits, inkedPixels, launch, waitForRun } from './helpers.mjs';
+
+let b;
+before(async () => {
+  b = await launch();
+});
+after(async () => {
+  await b?.close();
+});
+
+const FIGS = Array.from({ length: 18 }, (_, i) => i + 4);
+
+async function paperPage() {
+  const page = await b.newPage();
+  await page.addInitScript(clearUnits);
+  await page.goto(b.url);
+  await waitForRun(page, 'done');
+  await page.click('#tab-paper');
+  return page;
+}
+
+/** Wait until the Paper tab's run (or runs) ended; fails with its status if one failed. */
+async function waitForPaper(page, timeout) {
+  await page.waitForFunction(() => document.body.dataset.paperState && !window.slidelab.paper.running, null, { timeout });
+  const state = await page.evaluate(() => document.body.dataset.paperState);
+  assert.equal(state, 'done', await page.textContent('#paper-status'));
+}
+
+/** Each entry's state, verdict and chart. */
+async function entries(page) {
+  return page.$$eval('li.paper-fig', (lis) =>
+    lis.map((li) => ({
+      n: Number(li.dataset.fig),
+      state: li.dataset.state,
+      quote: li.querySelector('.paper-quote p').textContent,
+      runs: li.querySelector('.paper-runs').textContent,
+      verdict: li.querySelector('.paper-verdict').dataset.verdict ?? null,
+      text: li.querySelector('.paper-verdict').textContent,
+      reason: li.querySelector('.paper-reason').hidden ? '' : li.querySelector('.paper-reason').textContent,
+      chartHidden: li.querySelector('figure.paper-chart').hidden,
+      drawn: li.querySelector('figure.paper-chart').dataset.drawn ?? null,
+    })),
+  );
+}
+
+test('every figure of the paper runs, draws SlideLab’s version and says whether SlideLab agrees', { timeout: 300000 }, async () => {
+  const page = await paperPage();
+  const idle = await entries(page);
+  assert.deepEqual(
+    idle.map((e) => e.n),
+    FIGS,
+  );
+  for (const e of idle) {
+    // Before it runs: the paper's words and what will be run, no chart, no verdict.
+    assert.ok(e.quote.length > 60, `Fig. ${e.n} quotes the paper`);
+    assert.match(e.runs, /^SlideLab runs (the paper's case|a sweep of the paper's case)/, `Fig. ${e.n} says what runs`);
+    assert.equal(e.verdict, null);
+    assert.match(e.text, /^Not run yet/);
+    assert.equal(e.chartHidden, true);
+  }
+
+  await page.click('#paper-run-all');
+  await waitForPaper(page, 280000);
+  assert.match(await page.textContent('#paper-status'), /Every figure has run/);
+  const done = await entries(page);
+  for (const e of done) {
+    assert.equal(e.state, 'done', `Fig. ${e.n}`);
+    assert.equal(e.drawn, 'true', `Fig. ${e.n} is drawn`);
+    assert.ok(['agrees', 'partly', 'disagrees'].includes(e.verdict), `Fig. ${e.n}: ${e.verdict}`);
+    // The line is SlideLab's result in words: a verdict and at least one number.
+    assert.match(e.text, /^SlideLab (agrees|partly agrees|disagrees): .*\d/, `Fig. ${e.n}: ${e.text}`);
+    // A figure where SlideLab parts from the paper says which part, and why where known.
+    if (e.verdict !== 'agrees') assert.ok(e.reason.startsWith('Why they differ: '), `Fig. ${e.n} gives a reason`);
+    const ink = await inkedPixels(page, `#paper-fig-${e.n} canvas`);
+    assert.ok(ink > 3000, `Fig. ${e.n} has a chart (${ink} inked pixels)`);
+  }
+
+  // The numbers come from the runs: Fig. 14's friction reduction is the Calculator's summary,
+  // Fig. 18's mean hook load at 10 kN is the sweep's first point.
+  const facts = await page.evaluate(() => {
+    const p = window.slidelab.paper;
+    return {
+      reduction: p.data.case.summary.friction_reduction,
+      calcReduction: window.slidelab.state.results?.summary.friction_reduction,
+      amp10: p.data.amplitude.points.find((x) => x.x === 10000).row.mean_hook_load_n,
+      impulses: p.data.forms.points.map((x) => x.summary.oscillator_impulse_per_cycle_n_s[0]),
+      sweepRows: document.querySelectorAll('#sweep-table tbody tr[data-done="true"]').length,
+      sweepParam: document.getElementById('study-p0').value,
+      caseName: window.slidelab.case().name,
+    };
+  });
+  const fig = (n) => done.find((e) => e.n === n);
+  assert.ok(fig(14).text.includes(`friction reduction ${(facts.reduction * 100).toFixed(1)} % against the paper's 78.4 %`), fig(14).text);
+  assert.equal(facts.reduction, facts.calcReduction, 'Figs. 4-14 judge the Calculator tab’s own run');
+  assert.ok(fig(18).text.includes(`from ${Number((facts.amp10 / 1000).toPrecision(4))} kN at 10 kN`), fig(18).text);
+  assert.equal(facts.impulses.length, 4);
+  for (const i of facts.impulses) assert.ok(Math.abs(i / facts.impulses[0] - 1) < 1e-9, 'the forms push the same impulse');
+  // The last run was the tool-count sweep, left on the Studies tab with its table.
+  assert.equal(facts.sweepParam, 'count');
+  assert.equal(facts.sweepRows, 6);
+  assert.match(facts.caseName, /^Paper case/);
+
+  // The words follow the unit system without running again.
+  await page.check('input[name="units"][value="oilfield"]');
+  const oil = await entries(page);
+  assert.match(oil.find((e) => e.n === 11).text, /klbf/);
+  assert.match(oil.find((e) => e.n === 14).text, /78\.4 %/);
+  assert.equal(await page.evaluate(() => document.body.dataset.paperState), 'done');
+  assert.deepEqual(page.errors, []);
+});
+
+test('one figure’s Run sets up its sweep on the Studies tab, replaces an edited case with Undo offered, and fills in only its figures', { timeout: 120000 }, async () => {
+  const page = await paperPage();
+  await page.click('#tab-calc');
+  await page.fill('[data-path="operation.wob.force_n"]', '35');
+  await page.evaluate(() => window.slidelab.validateNow());
+  await page.click('#tab-paper');
+  await page.click('#paper-fig-19 button.paper-run');
+  await waitForPaper(page, 100000);
+  const all = await entries(page);
+  for (const e of all) {
+    if (e.n === 18 || e.n === 19) {
+      assert.equal(e.state, 'done', `Fig. ${e.n}`);
+      assert.equal(e.drawn, 'true');
+      assert.match(e.text, /^SlideLab (agrees|partly agrees|disagrees): .*\d/);
+    } else {
+      assert.equal(e.state, 'idle', `Fig. ${e.n} did not run`);
+      assert.match(e.text, /^Not run yet/);
+    }
+  }
+  // The sweep is the Studies tab's own, from the paper's case (the edit is gone, one Undo away).
+  assert.equal(await page.isVisible('#undo-note'), true);
+  assert.match(await page.textContent('#undo-text'), /was replaced by the paper's case for Figs\. 18–19/);
+  assert.equal(await page.evaluate(() => window.slidelab.case().operation.wob.force_n), 40000);
+  await page.click('#paper-fig-19 .paper-open');
+  assert.equal(await page.isVisible('#view-studies'), true);
+  assert.equal(await page.inputValue('#study-p0'), 'amplitude');
+  assert.equal(await page.locator('#sweep-table tbody tr[data-done="true"]').count(), 5);
+  assert.deepEqual(page.errors, []);
+});
