@@ -279,7 +279,7 @@ export class PaperView {
           : named('amplitude of every tool', 'force', sys);
     const [, yKind] = SWEEP_OUTPUTS[ch.outputs[0]];
     const yName = ch.outputs.length > 1 ? named('hook load', yKind, sys) : named(SWEEP_OUTPUTS[ch.outputs[0]][0], yKind, sys);
-    const plot = new Plot(`Fig. ${fig.n} in SlideLab: ${fig.caption.replace(/\.$/, '').toLowerCase()}`, xName, yName);
+    const plot = new Plot(`Fig. ${fig.n} in SlideLab: ${ch.title}`, xName, yName);
     plot.setXInteger(xKind === 'count');
     ch.outputs.forEach((key, i) => {
       const [name, kind] = SWEEP_OUTPUTS[key];

@@ -1,5 +1,6 @@
 // The page's pure modules, tested in Node: share-link encoding, the embed snippet, units, file
-// names, case paths and the rule for typed numbers. (The CSV text is the solver's: src/export.rs.)
+// names, case paths, the rule for typed numbers and the Paper tab's judgements. (The CSV text is
+// the solver's: src/export.rs.)
 
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
@@ -8,6 +9,8 @@ import { getPath, parsePath, setPath } from '../../www/casepath.js';
 import { embedSnippet, embedUrl, fullPageUrl } from '../../www/embed.js';
 import { fileStem } from '../../www/exporter.js';
 import { MAX_PHYSICAL_SI, parseList, readNumber, shownText } from '../../www/numbers.js';
+import { jumpAcross, trend } from '../../www/paper/analysis.js';
+import { FIGURES, RUNS, waveformFraction } from '../../www/paper/figures.js';
 import { decodeFragment, diff, encodeFragment, fingerprint, LinkError, MAX_JSON_BYTES, patch } from '../../www/share.js';
 import { fieldMessageShown, siTextToShown, warningShown } from '../../www/sitext.js';
 import { formatReadout, fromDisplay, KINDS, toDisplay } from '../../www/units.js';
@@ -241,4 +244,56 @@ test("the solver's texts and field errors read in the chosen units, with labels 
   // The editor's kind of the field wins over the SI unit's: a diameter in metres shows in inches.
   const od = { field: 'string[0].outer_diameter_m', message: 'must be greater than 0 m, got -0.0254', value: -0.0254, limit: 0, unit: 'm' };
   assert.equal(fieldMessageShown(od, 'oilfield', { kind: 'diameter' }), 'must be greater than 0 in, got -1 in');
+});
+
+// ------------------------------------------------------------------ the Paper tab's judgements
+
+test('the jump across a tool is the step of the force, beside the line either side', () => {
+  const md = Float64Array.from({ length: 101 }, (_, i) => 3 * i);
+  // A buoyed-weight slope with a 30 kN step at 150 m, as a tool's push makes it.
+  const y = md.map((m) => 1000 - 10 * m - (m > 150 ? 30000 : 0));
+  const { jump, roughness } = jumpAcross(md, y, 150, 6, 30);
+  assert.ok(Math.abs(jump + 30000) < 1e-6, `jump ${jump}`);
+  assert.ok(Math.abs(roughness - 30) < 1e-9, `roughness ${roughness}`);
+});
+
+test('a trend counts steps under 2 % as level and names the first step against it', () => {
+  assert.deepEqual(trend([107, 198, 202.8, 203.7, 203.3], 'up'), { rising: 2, falling: 0, firstAgainst: -1, lastWith: 2 });
+  const t = trend([0.162, 0.0219, 0.0131, 0.0115, 0.0122], 'down');
+  assert.equal(t.firstAgainst, 3);
+  assert.equal(t.falling, 3);
+});
+
+test("the waveforms drawn for Fig. 15 push the solver's impulse per cycle", () => {
+  // Waveform::positive_impulse_factor in src/case/mod.rs: sine 1/π, half-sine pulses 2d/π, square 1/2.
+  const factor = (w) => {
+    const n = 100000;
+    let s = 0;
+    for (let k = 0; k < n; k++) s += Math.max(0, waveformFraction(w, (k + 0.5) / n));
+    return s / n;
+  };
+  assert.ok(Math.abs(factor({ kind: 'sine' }) - 1 / Math.PI) < 1e-6);
+  assert.ok(Math.abs(factor({ kind: 'half_sine_pulse', duty: 0.25 }) - 0.5 / Math.PI) < 1e-6);
+  assert.ok(Math.abs(factor({ kind: 'square' }) - 0.5) < 1e-6);
+});
+
+test("a sweep figure's verdict follows the computed trend, with the reason only where SlideLab parts from the paper", () => {
+  const fig = (n) => FIGURES.find((f) => f.n === n);
+  const sweep = (mu) => ({
+    points: mu.map((m, i) => ({ x: (i + 1) * 10e3, row: { string_avg_friction_coefficient: m }, case: {} })),
+  });
+  const falls = fig(19).judge(sweep([0.16, 0.05, 0.02, 0.012]), 'si');
+  assert.equal(falls.verdict, 'agrees');
+  assert.equal(falls.reason, undefined);
+  assert.match(falls.text, /falls from 0\.16 at 10 kN to 0\.012 at 40 kN/);
+  const back = fig(19).judge(sweep([0.162, 0.0219, 0.0131, 0.0115, 0.0122]), 'oilfield');
+  assert.equal(back.verdict, 'partly');
+  assert.match(back.text, /to 0\.0115 at 8\.99 klbf, then rises again/);
+  assert.match(back.reason, /soft-string contact force/);
+  // Every figure from 4 to 21 is listed once, each with the paper's words and a way to judge it.
+  assert.deepEqual(
+    FIGURES.map((f) => f.n),
+    Array.from({ length: 18 }, (_, i) => i + 4),
+  );
+  for (const f of FIGURES) assert.ok(f.quote && f.section && RUNS[f.run] && typeof f.judge === 'function', `Fig. ${f.n}`);
 });

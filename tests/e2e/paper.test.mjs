@@ -116,7 +116,9 @@ test('every figure of the paper runs, draws SlideLab’s version and says whethe
   assert.deepEqual(page.errors, []);
 });
 
-test('one figure’s Run sets up its sweep on the Studies tab, replaces an edited case with Undo offered, and fills in only its figures', { timeout: 120000 }, async () => {
+test('one figure’s Run sets up its sweep on the Studies tab, replaces an edited case with Undo offered, and fills in only its figures', {
+  timeout: 120000,
+}, async () => {
   const page = await paperPage();
   await page.click('#tab-calc');
   await page.fill('[data-path="operation.wob.force_n"]', '35');

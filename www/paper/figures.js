@@ -415,7 +415,9 @@ function fig15(ctx, sys) {
   const spread = (Math.max(...imp) - Math.min(...imp)) / mean(imp);
   return {
     verdict: spread < 1e-6 ? 'agrees' : 'disagrees',
-    text: `the ${pts.length} forms (${listed(pts.map((p) => formName(u, p)))}) push ${u.n(mean(imp), 4)} N·s each per cycle (spread ${u.pct(spread, 4)}), as the solver reports for each run`,
+    text:
+      `the ${pts.length} forms (${listed(pts.map((p) => formName(u, p)))}) push ${u.q('force', mean(imp))}·s each per cycle ` +
+      `(${spread < 1e-9 ? 'equal to 1e-9' : `spread ${u.pct(spread, 3)}`}), as the solver reports for each run`,
   };
 }
 
@@ -554,8 +556,8 @@ function fig21(ctx, sys) {
 
 /**
  * chart: what SlideLab draws. {kind: 'run', id, probeMd?, snapshotTime?, twin}: a chart of the
- * Calculator tab (charts.js), with the twin's curve or not; {kind: 'sweep', outputs}: outputs of
- * the sweep's points against the swept value; {kind: 'forms'}: the forms' force over a cycle.
+ * Calculator tab (charts.js), with the twin's curve or not; {kind: 'sweep', title, outputs}: outputs
+ * of the sweep's points against the swept value; {kind: 'forms'}: the forms' force over a cycle.
  */
 export const FIGURES = [
   {
@@ -702,7 +704,7 @@ export const FIGURES = [
       'the vibration force of larger amplitude has a greater impact on the hook load. The vibration function form has basically no effect on the average hook loads, because the oscillator can generate the same vibration impulse in the same period.',
     run: 'forms',
     compares: 'the mean hook load and the mean-cycle hook-load swing of each form',
-    chart: { kind: 'sweep', outputs: ['mean_hook_load_n', 'hook_load_cycle_swing_n'] },
+    chart: { kind: 'sweep', title: 'hook load by form', outputs: ['mean_hook_load_n', 'hook_load_cycle_swing_n'] },
     judge: fig16,
   },
   {
@@ -713,7 +715,7 @@ export const FIGURES = [
       'when the vibration impulse is the same, the vibration function form with larger amplitude and smaller frequency has the most obvious effect on reducing the average friction coefficient. But when the amplitude increases and the frequency decreases to a certain degree, the drag reduction effect stabilizes in a good state.',
     run: 'forms',
     compares: "the string's average friction coefficient of each form, against its amplitude",
-    chart: { kind: 'sweep', outputs: ['string_avg_friction_coefficient'] },
+    chart: { kind: 'sweep', title: 'friction coefficient by form', outputs: ['string_avg_friction_coefficient'] },
     judge: fig17,
   },
   {
@@ -724,7 +726,7 @@ export const FIGURES = [
       'the larger the vibration force amplitude, the larger the average hook load and the fluctuation amplitude of hook load, indicating that large vibration force amplitude is the key factor improving the axial force transfer along the drillstring',
     run: 'amplitude',
     compares: 'the mean hook load and the mean-cycle hook-load swing against the amplitude',
-    chart: { kind: 'sweep', outputs: ['mean_hook_load_n', 'hook_load_cycle_swing_n'] },
+    chart: { kind: 'sweep', title: 'hook load against amplitude', outputs: ['mean_hook_load_n', 'hook_load_cycle_swing_n'] },
     judge: fig18,
   },
   {
@@ -735,7 +737,7 @@ export const FIGURES = [
       'the amplitude increases, the average friction coefficient decreases, indicating that the large vibration force amplitude has a significant effect on reducing the average friction coefficient.',
     run: 'amplitude',
     compares: "the string's average friction coefficient against the amplitude",
-    chart: { kind: 'sweep', outputs: ['string_avg_friction_coefficient'] },
+    chart: { kind: 'sweep', title: 'friction coefficient against amplitude', outputs: ['string_avg_friction_coefficient'] },
     judge: fig19,
   },
   {
@@ -746,7 +748,7 @@ export const FIGURES = [
       'the more oscillators there are, the more severe the hook loads fluctuation are, and the average hook load increases significantly, indicating that the number of oscillators is crucial to the transmission of axial force of the drillstring.',
     run: 'count',
     compares: 'the mean hook load and the mean-cycle hook-load swing against the number of tools',
-    chart: { kind: 'sweep', outputs: ['mean_hook_load_n', 'hook_load_cycle_swing_n'] },
+    chart: { kind: 'sweep', title: 'hook load against the number of tools', outputs: ['mean_hook_load_n', 'hook_load_cycle_swing_n'] },
     judge: fig20,
   },
   {
@@ -757,7 +759,7 @@ export const FIGURES = [
       'the more oscillators, the lower the average friction coefficient of the drillstring, indicating that multiple oscillators can significantly decrease the average friction coefficient. However, too many oscillators may lead to large hydraulic power loss and high risk of drillstring fatigue.',
     run: 'count',
     compares: "the string's average friction coefficient against the number of tools",
-    chart: { kind: 'sweep', outputs: ['string_avg_friction_coefficient'] },
+    chart: { kind: 'sweep', title: 'friction coefficient against the number of tools', outputs: ['string_avg_friction_coefficient'] },
     judge: fig21,
   },
 ];
