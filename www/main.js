@@ -433,6 +433,7 @@ async function main() {
       },
       runCase,
       busy: () => (state.run ? 'A run is going on the Calculator tab.' : studies.job ? 'A study is running on the Studies tab.' : ''),
+      cancel: (what) => (what === 'run' ? cancelRun() : studies.cancel()),
       showTab: (id) => $(id).click(),
     });
     setupTabs();

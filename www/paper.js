@@ -23,7 +23,7 @@ export class PaperView {
   /**
    * @param app {{getResults(): any, getSystem(): string, studies: any,
    *   useCase(c: object, words: string): Promise<void>, runCase(): Promise<void>,
-   *   busy(): string, showTab(id: string): void}}
+   *   busy(): string, cancel(what: 'run' | 'study'): void, showTab(id: string): void}}
    */
   constructor(app) {
     this.app = app;
@@ -37,6 +37,7 @@ export class PaperView {
     this.entries = new Map();
     this.build();
     this.$('paper-run-all').addEventListener('click', () => this.runAll());
+    this.$('paper-cancel').addEventListener('click', () => this.cancel());
   }
 
   get system() {
@@ -118,6 +119,7 @@ export class PaperView {
       }
     }
     this.$('paper-run-all').disabled = !!this.running;
+    this.$('paper-cancel').disabled = !this.running;
     if (!this.$('view-paper').hidden) this.draw();
   }
 
@@ -137,6 +139,7 @@ export class PaperView {
       return false;
     }
     this.running = key;
+    if (!this.inRunAll) this.cancelled = false;
     this.runState[key] = 'running';
     document.body.dataset.paperState = 'running';
     this.render();
@@ -148,26 +151,51 @@ export class PaperView {
       this.setStatus(`Done: ${which} drawn and compared with the paper.`);
     } catch (e) {
       this.data[key] = null;
-      this.runState[key] = 'failed';
-      this.failure[key] = e?.message || problemsText(e);
-      this.setStatus(`The run for ${which} failed: ${this.failure[key]}`);
+      if (this.cancelled) {
+        this.runState[key] = 'idle';
+        this.setStatus(`Cancelled: ${which} did not run.`);
+      } else {
+        this.runState[key] = 'failed';
+        this.failure[key] = e?.message || problemsText(e);
+        this.setStatus(`The run for ${which} failed: ${this.failure[key]}`);
+      }
     } finally {
       this.running = null;
-      document.body.dataset.paperState = Object.values(this.runState).includes('failed') ? 'failed' : 'done';
+      document.body.dataset.paperState = this.cancelled ? 'cancelled' : Object.values(this.runState).includes('failed') ? 'failed' : 'done';
       this.render();
     }
     return this.runState[key] === 'done';
   }
 
   async runAll() {
-    for (const key of Object.keys(RUNS)) {
-      if (!(await this.runKey(key))) return;
+    this.cancelled = false;
+    this.inRunAll = true;
+    try {
+      for (const key of Object.keys(RUNS)) {
+        if (this.cancelled || !(await this.runKey(key))) return;
+      }
+    } finally {
+      this.inRunAll = false;
     }
     this.setStatus('Every figure has run: Figs. 4–21 drawn and compared with the paper.');
   }
 
+  /** Stop the run going (the Calculator's or the sweep's, as Cancel there would), and Run every figure with it. */
+  cancel() {
+    if (!this.running) return;
+    this.cancelled = true;
+    this.app.cancel(this.running === 'case' ? 'run' : 'study');
+  }
+
   setStatus(text) {
     this.$('paper-status').textContent = text;
+  }
+
+  /** fraction null: no bar (the Calculator's run shows its own in the toolbar). */
+  setProgress(fraction) {
+    const bar = this.$('paper-progress');
+    bar.hidden = fraction === null;
+    if (fraction !== null) bar.value = fraction;
   }
 
   /** The paper's case and its twin on the Calculator tab; the facts of Figs. 4-14. */
@@ -191,11 +219,15 @@ export class PaperView {
     sweep.configure(RUNS[key].sweep);
     const study = JSON.stringify(sweep.studyFile());
     this.setStatus(`Sweeping the paper's case for ${which}…`);
-    studies.onProgress = (_, text) => this.setStatus(`${which}: ${text}`);
+    studies.onProgress = (fraction, text) => {
+      this.setProgress(fraction);
+      this.setStatus(`${which}: ${text}`);
+    };
     try {
       await sweep.run();
     } finally {
       studies.onProgress = null;
+      this.setProgress(null);
     }
     const s = sweep.current;
     if (!s?.done || JSON.stringify(s.study) !== study) {

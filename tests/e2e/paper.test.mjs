@@ -147,3 +147,22 @@ test('one figure’s Run sets up its sweep on the Studies tab, replaces an edite
   assert.equal(await page.locator('#sweep-table tbody tr[data-done="true"]').count(), 5);
   assert.deepEqual(page.errors, []);
 });
+
+test('Cancel on the Paper tab stops the sweep at once and leaves its figures not run', { timeout: 60000 }, async () => {
+  const page = await paperPage();
+  await page.click('#paper-fig-20 button.paper-run');
+  await page.waitForFunction(() => document.body.dataset.studyState === 'running' && !document.getElementById('paper-progress').hidden);
+  assert.equal(await page.isEnabled('#paper-run-all'), false);
+  await page.click('#paper-cancel');
+  await page.waitForFunction(() => document.body.dataset.paperState === 'cancelled');
+  assert.equal(await page.evaluate(() => document.body.dataset.studyState), 'cancelled');
+  assert.match(await page.textContent('#paper-status'), /^Cancelled: Figs\. 20–21 did not run/);
+  for (const n of [20, 21]) {
+    assert.equal(await page.getAttribute(`#paper-fig-${n}`, 'data-state'), 'idle');
+    assert.match(await page.textContent(`#paper-fig-${n} .paper-verdict`), /^Not run yet/);
+    assert.equal(await page.isHidden(`#paper-fig-${n} figure.paper-chart`), true);
+  }
+  assert.equal(await page.isEnabled('#paper-fig-20 button.paper-run'), true);
+  assert.equal(await page.isEnabled('#paper-cancel'), false);
+  assert.deepEqual(page.errors, []);
+});
