@@ -75,6 +75,8 @@ const state = {
 let editor;
 let studies;
 let paper;
+/** The case the Paper tab put in the editor last, as JSON (see useCase below). */
+let paperCase = null;
 
 // ------------------------------------------------------------------ small helpers
 
@@ -427,9 +429,15 @@ async function main() {
       getSystem: () => state.system,
       studies,
       // The paper's preset, changed or not, in the editor; the edited case stays one Undo away.
+      // A case the Paper tab put in itself and nobody edited since is no one's work: it is
+      // swapped without an Undo of its own, and the Undo of the user's case before it stays.
       useCase: async (c, what) => {
-        if (state.presetId === 'paper' && JSON.stringify(state.case) === JSON.stringify(c)) return;
-        await replaceCase({ presetId: 'paper', presetCase: solver.presetCase('paper'), case: structuredClone(c) }, what);
+        const now = JSON.stringify(state.case);
+        if (state.presetId === 'paper' && now === JSON.stringify(c)) return;
+        const next = { presetId: 'paper', presetCase: solver.presetCase('paper'), case: structuredClone(c) };
+        if (now === paperCase) await replaceCaseWithHistory(next, () => loadCase(next.presetId, next.presetCase, next.case));
+        else await replaceCase(next, what);
+        paperCase = JSON.stringify(state.case);
       },
       runCase,
       busy: () => (state.run ? 'A run is going on the Calculator tab.' : studies.job ? 'A study is running on the Studies tab.' : ''),

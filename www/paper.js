@@ -201,7 +201,7 @@ export class PaperView {
   /** The paper's case and its twin on the Calculator tab; the facts of Figs. 4-14. */
   async runCase(which) {
     const c = RUNS.case.caseFrom(solver.presetCase('paper'));
-    await this.app.useCase(c, `the paper's case for ${which}`);
+    await this.app.useCase(c, "the paper's case (Paper tab)");
     this.setStatus(`Running the paper's case and its twin without oscillators for ${which}…`);
     await this.app.runCase();
     const r = this.app.getResults();
@@ -215,7 +215,7 @@ export class PaperView {
   async runSweep(key, which) {
     const studies = this.app.studies;
     const sweep = studies.sweepStudy;
-    await this.app.useCase(solver.presetCase('paper'), `the paper's case for ${which}`);
+    await this.app.useCase(solver.presetCase('paper'), "the paper's case (Paper tab)");
     sweep.configure(RUNS[key].sweep);
     const study = JSON.stringify(sweep.studyFile());
     this.setStatus(`Sweeping the paper's case for ${which}…`);

@@ -69,6 +69,8 @@ test('every figure of the paper runs, draws SlideLab’s version and says whethe
   await page.click('#paper-run-all');
   await waitForPaper(page, 280000);
   assert.match(await page.textContent('#paper-status'), /Every figure has run/);
+  // The page's own unedited case was replaced: nothing to undo.
+  assert.equal(await page.isVisible('#undo-note'), false);
   const done = await entries(page);
   for (const e of done) {
     assert.equal(e.state, 'done', `Fig. ${e.n}`);
@@ -139,12 +141,21 @@ test('one figure’s Run sets up its sweep on the Studies tab, replaces an edite
   }
   // The sweep is the Studies tab's own, from the paper's case (the edit is gone, one Undo away).
   assert.equal(await page.isVisible('#undo-note'), true);
-  assert.match(await page.textContent('#undo-text'), /was replaced by the paper's case for Figs\. 18–19/);
+  assert.match(await page.textContent('#undo-text'), /was replaced by the paper's case \(Paper tab\)/);
   assert.equal(await page.evaluate(() => window.slidelab.case().operation.wob.force_n), 40000);
   await page.click('#paper-fig-19 .paper-open');
   assert.equal(await page.isVisible('#view-studies'), true);
   assert.equal(await page.inputValue('#study-p0'), 'amplitude');
   assert.equal(await page.locator('#sweep-table tbody tr[data-done="true"]').count(), 5);
+  // Another figure swaps the Paper tab's own case without an Undo of its own: Undo still brings
+  // back the user's edited case.
+  await page.click('#tab-paper');
+  await page.click('#paper-fig-7 button.paper-run');
+  await waitForPaper(page, 60000);
+  assert.equal(await page.getAttribute('#paper-fig-7', 'data-state'), 'done');
+  assert.deepEqual(await page.evaluate(() => window.slidelab.case().numerics.snapshot_times_s), [8, 8.05, 15, 30]);
+  await page.click('#undo');
+  assert.equal(await page.evaluate(() => window.slidelab.case().operation.wob.force_n), 35000);
   assert.deepEqual(page.errors, []);
 });
 
