@@ -62,6 +62,28 @@ export function rmsAboutMean(y, i0 = 0, i1 = y.length) {
   return i1 > i0 ? Math.sqrt(s / (i1 - i0)) : NaN;
 }
 
+/**
+ * Root-mean-square distance of y from its running mean over `span` (a centred window of that
+ * length in x), over [i0, i1): the vibration about the slow motion, whatever the slow motion's
+ * shape (a steady advance, a creep in steps).
+ */
+export function vibrationRms(x, y, i0, i1, span) {
+  const sum = new Float64Array(y.length + 1);
+  for (let i = 0; i < y.length; i++) sum[i + 1] = sum[i] + y[i];
+  let lo = 0;
+  let hi = 0;
+  let s = 0;
+  let n = 0;
+  for (let i = i0; i < i1; i++) {
+    while (x[lo] < x[i] - span / 2) lo++;
+    while (hi < x.length && x[hi] <= x[i] + span / 2) hi++;
+    const m = (sum[hi] - sum[lo]) / (hi - lo);
+    s += (y[i] - m) ** 2;
+    n++;
+  }
+  return n ? Math.sqrt(s / n) : NaN;
+}
+
 /** How many times y changes sign over [i0, i1), ignoring values within ±`dead` of zero. */
 export function signChanges(y, i0 = 0, i1 = y.length, dead = 0) {
   let n = 0;

@@ -21,6 +21,7 @@ import {
   share,
   signChanges,
   trend,
+  vibrationRms,
   windowRange,
 } from './analysis.js';
 
@@ -261,36 +262,49 @@ function fig10(ctx, sys) {
   const [p, q] = [probeAt(w, 600), probeAt(o, 600)];
   const end = t.length - 1;
   const [dw, dn] = [p.displacement_m[end], q.displacement_m[end]];
-  const [rw, rn] = [detrendedRms(t, p.displacement_m, i0, i1), detrendedRms(t, q.displacement_m, i0, i1)];
+  // The vibration about the running mean over one tool cycle, with and without the tools.
+  const period = 1 / toolFrequency(ctx.case);
+  const [vw, vn] = [vibrationRms(t, p.displacement_m, i0, i1, period), vibrationRms(t, q.displacement_m, i0, i1, period)];
+  // Without them: the jump as the string starts to move, and the creep after it.
+  const [, s1] = windowRange(t, [0, 2]);
+  const jump = q.displacement_m[s1 - 1];
+  const creep = dn - jump;
+  const pace = creep / (hookSpeed(ctx.case) * (t[end] - t[s1 - 1]));
   const stuck = share(q.velocity_m_s, (x) => Math.abs(x) < 1e-3, i0, i1);
   const further = dw > 1.2 * dn;
-  const stillWithout = dn < 0.2 * dw && rn < rw;
+  const fluctuates = vw > 2 * vn;
+  const stable = pace < 0.2;
   return {
-    verdict: verdictOf([further, stillWithout, rw > rn]),
+    verdict: verdictOf([further, fluctuates, stable]),
     text:
-      `at ${u.q('depth', p.md_m)} MD the pipe moves ${u.q('displacement', dw, 3)} over the run with the tools and ${u.q('displacement', dn, 3)} without (${u.signedPct(relDiff(dw, dn), 0)}); ` +
-      `without them it is not still but slides in stick-slip (stuck ${u.pct(stuck, 0)} of the window), straying ${u.q('displacement', rn, 2)} rms from a steady advance against ${u.q('displacement', rw, 2)} rms with the tools`,
-    reason:
-      'Without tools the hook still lowers the string at the ROP, and velocity-weakening friction at creep speed (μs above μd) makes it slide in stick-slip rather than stay put (docs/model.md, Findings).',
+      `at ${u.q('depth', p.md_m)} MD the pipe moves ${u.q('displacement', dw, 3)} over the run with the tools and ${u.q('displacement', dn, 3)} without (${u.signedPct(relDiff(dw, dn), 0)}), ` +
+      `vibrating ${u.q('displacement', vw, 2)} rms about its running mean with them against ${u.q('displacement', vn, 2)} without; ` +
+      `without them it jumps ${u.q('displacement', jump, 2)} in the first 2 s and then ${stable ? 'stays nearly still' : `is not still: it creeps ${u.q('displacement', creep, 2)} more in stick-slip (${u.pct(pace, 0)} of the hook's pace, stuck ${u.pct(stuck, 0)} of the window)`}`,
+    reason: stable
+      ? undefined
+      : 'Without tools the hook still lowers the string at the ROP, and velocity-weakening friction at creep speed (μs above μd) makes it follow in stick-slip rather than stay put (docs/model.md, Findings).',
   };
 }
 
 function fig11(ctx, sys) {
   const u = units(sys);
-  const { w, o, i0, i1 } = runFacts(ctx);
+  const { w, o, t, i0, i1 } = runFacts(ctx);
   const s = ctx.summary;
   const [lo, hi] = extremes(o.hook_load_n, i0, i1);
-  const [lw, hw] = extremes(w.hook_load_n, i0, i1);
+  const period = 1 / toolFrequency(ctx.case);
+  const [vw, vn] = [vibrationRms(t, w.hook_load_n, i0, i1, period), vibrationRms(t, o.hook_load_n, i0, i1, period)];
   const rises = s.mean_hook_load_n > 1.2 * s.mean_hook_load_no_osc_n;
+  const fluctuates = vw > 2 * vn;
   const stableWithout = hi - lo < 0.1 * s.mean_hook_load_no_osc_n;
   return {
-    verdict: verdictOf([rises, stableWithout]),
+    verdict: verdictOf([rises, fluctuates, stableWithout]),
     text:
-      `mean hook load ${u.q('force', s.mean_hook_load_n)} with the tools against ${u.q('force', s.mean_hook_load_no_osc_n)} without (${u.signedPct(relDiff(s.mean_hook_load_n, s.mean_hook_load_no_osc_n), 0)}), swinging ${u.q('force', hw - lw)} with them; ` +
-      `without them it is ${stableWithout ? 'stable' : 'not stable'}: ${u.q('force', lo)} to ${u.q('force', hi)} in the window (stick-slip)`,
+      `mean hook load ${u.q('force', s.mean_hook_load_n)} with the tools against ${u.q('force', s.mean_hook_load_no_osc_n)} without (${u.signedPct(relDiff(s.mean_hook_load_n, s.mean_hook_load_no_osc_n), 0)}), ` +
+      `vibrating ${u.q('force', vw, 3)} rms about its running mean with them against ${u.q('force', vn, 3)} without; ` +
+      `without them it is ${stableWithout ? 'stable' : 'not stable'}: ${u.q('force', lo)} to ${u.q('force', hi)} in the window`,
     reason: stableWithout
       ? undefined
-      : `Without tools SlideLab’s string slides in stick-slip (velocity-weakening friction at creep speed), which the hook load shows as a swing of ${u.q('force', hi - lo, 2)} (docs/model.md, Findings).`,
+      : `Without tools SlideLab’s string slides in stick-slip (velocity-weakening friction at creep speed), which the hook load shows as slow swings of ${u.q('force', hi - lo, 2)} (docs/model.md, Findings).`,
   };
 }
 
@@ -315,7 +329,7 @@ function fig12(ctx, sys) {
     verdict: verdictOf([smoothWithout, increased]),
     text:
       `without the tools the contact force is ${smoothWithout ? 'continuous, with no jump at the tools' : 'not smooth'}; with them the string's total contact force (window mean, ∫N ds) is ${u.q('force', cw)} against ${u.q('force', cn)} without ` +
-      `(${u.signedPct(relDiff(cw, cn), 0)}), ${u.signedPct(relDiff(bw, bn), 0)} in the build section: ${increased ? 'increased' : 'not increased'}`,
+      `(${u.signedPct(relDiff(cw, cn), 0)}), ${u.signedPct(relDiff(bw, bn), 0)} in the build section: ${increased ? 'increased, as the paper says' : 'lower with the tools, where the paper has it greatly increased'}`,
     reason: increased
       ? undefined
       : 'SlideLab’s contact force follows the axial force in the build (soft string: tension lifts the pipe off the low side, compression presses it down); the tools turn the build’s compression into tension, so the contact force there falls. In straight hole it is the weight alone, with and without tools. The paper’s Eq. (1) contact term, ρs·As·g·sin θ, does not change with the axial force either, so its equations do not explain a rise.',
