@@ -47,6 +47,8 @@ export const RUNS = {
     caseFrom: (preset) => {
       const c = structuredClone(preset);
       c.numerics.snapshot_times_s = [8, 8.05, 15, 30];
+      // Figs. 4-6 and 10 are at the paper's 600 m (the preset has a probe there already).
+      if (!c.numerics.probe_md_m.includes(600)) c.numerics.probe_md_m = [600, ...c.numerics.probe_md_m];
       return c;
     },
   },
