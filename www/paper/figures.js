@@ -422,7 +422,7 @@ function trendWords(u, pts, yOf, want, yKind, xOf, name) {
   };
 }
 
-const formName = (u, p) => `${u.q('force', p.case.oscillators[0].amplitude_n, 3)} at ${u.n(p.case.oscillators[0].frequency_hz)} Hz`;
+const formName = (u, p) => `${u.q('force', p.case.oscillators[0].amplitude_n, 3)} (${u.n(p.case.oscillators[0].frequency_hz)} Hz)`;
 
 function fig15(ctx, sys) {
   const u = units(sys);
@@ -433,7 +433,7 @@ function fig15(ctx, sys) {
     verdict: spread < 1e-6 ? 'agrees' : 'disagrees',
     text:
       `the ${pts.length} forms (${listed(pts.map((p) => formName(u, p)))}) push ${u.q('force', mean(imp))}·s each per cycle ` +
-      `(${spread < 1e-9 ? 'equal to 1e-9' : `spread ${u.pct(spread, 3)}`}), as the solver reports for each run`,
+      `(${spread < 1e-9 ? 'equal to within 1e-9' : `spread ${u.pct(spread, 3)}`}), as the solver reports for each run`,
   };
 }
 
