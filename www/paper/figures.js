@@ -432,7 +432,7 @@ function fig15(ctx, sys) {
   return {
     verdict: spread < 1e-6 ? 'agrees' : 'disagrees',
     text:
-      `the ${pts.length} forms (${listed(pts.map((p) => formName(u, p)))}) push ${u.q('force', mean(imp))}·s each per cycle ` +
+      `the ${pts.length} forms, ${listed(pts.map((p) => formName(u, p)))}, push ${u.q('force', mean(imp))}·s each per cycle ` +
       `(${spread < 1e-9 ? 'equal to within 1e-9' : `spread ${u.pct(spread, 3)}`}), as the solver reports for each run`,
   };
 }
