@@ -11,6 +11,7 @@ import { Editor } from './editor.js';
 import { fullPageUrl } from './embed.js';
 import { renderMarkdown } from './markdown.js';
 import { FAULT, MODE, UNKNOWN_CHARTS, URL_UNITS } from './mode.js';
+import { PaperView } from './paper.js';
 import { buildChartFrames, drawCharts, initResults, postEmbedSize, renderChartControls, renderResults } from './results.js';
 import { cancelRun, checkGrid, initRuns, runCase } from './runs.js';
 import { diff, LinkError } from './share.js';
@@ -73,6 +74,9 @@ const state = {
 };
 let editor;
 let studies;
+let paper;
+/** The case the Paper tab put in the editor last, as JSON (see useCase below). */
+let paperCase = null;
 
 // ------------------------------------------------------------------ small helpers
 
@@ -253,6 +257,7 @@ function setupTabs() {
   const tabs = [
     ['tab-calc', 'view-calc'],
     ['tab-studies', 'view-studies'],
+    ['tab-paper', 'view-paper'],
     ['tab-model', 'view-model'],
   ];
   for (const [tab, view] of tabs) {
@@ -263,6 +268,7 @@ function setupTabs() {
       }
       if (view === 'view-calc') drawCharts();
       else if (view === 'view-studies') studies?.shown();
+      else if (view === 'view-paper') paper?.shown();
       else loadModelDoc();
     });
   }
@@ -374,6 +380,7 @@ async function main() {
       validateNow();
       if (state.results) renderResults();
       studies?.render();
+      paper?.render();
     });
   }
   $('probe').addEventListener('change', () => {
@@ -407,6 +414,7 @@ async function main() {
       drawCharts();
       postEmbedSize();
       if (!$('view-studies').hidden) studies?.shown();
+      if (!$('view-paper').hidden) paper?.shown();
     }, 150);
   });
   if (MODE.tabs) {
@@ -416,13 +424,33 @@ async function main() {
       getResults: () => state.results,
       runBlockReason,
     });
+    paper = new PaperView({
+      getResults: () => state.results,
+      getSystem: () => state.system,
+      studies,
+      // The paper's preset, changed or not, in the editor; the edited case stays one Undo away.
+      // A case the Paper tab put in itself and nobody edited since is no one's work: it is
+      // swapped without an Undo of its own, and the Undo of the user's case before it stays.
+      useCase: async (c, what) => {
+        const now = JSON.stringify(state.case);
+        if (state.presetId === 'paper' && now === JSON.stringify(c)) return;
+        const next = { presetId: 'paper', presetCase: solver.presetCase('paper'), case: structuredClone(c) };
+        if (now === paperCase) await replaceCaseWithHistory(next, () => loadCase(next.presetId, next.presetCase, next.case));
+        else await replaceCase(next, what);
+        paperCase = JSON.stringify(state.case);
+      },
+      runCase,
+      busy: () => (state.run ? 'A run is going on the Calculator tab.' : studies.job ? 'A study is running on the Studies tab.' : ''),
+      cancel: (what) => (what === 'run' ? cancelRun() : studies.cancel()),
+      showTab: (id) => $(id).click(),
+    });
     setupTabs();
     setupExport();
     writeUrlSoon();
   }
   // Read-only view of the current case for tests and the browser console.
   // validateNow runs the (otherwise debounced) validation at once, for quick input tests.
-  window.slidelab = { case: () => JSON.parse(JSON.stringify(state.case)), state, validateNow, studies };
+  window.slidelab = { case: () => JSON.parse(JSON.stringify(state.case)), state, validateNow, studies, paper };
   setStatus('Ready.');
   if (!runBlockReason()) runCase();
   else setStatus('Fix the marked inputs, then press Run.');
