@@ -14,6 +14,7 @@
 mod audit;
 pub mod friction;
 mod kernel;
+pub mod live;
 mod recorder;
 mod setup;
 pub mod space_time;
