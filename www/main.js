@@ -10,7 +10,8 @@ import { CHART_ORDER } from './charts.js';
 import { Editor } from './editor.js';
 import { fullPageUrl } from './embed.js';
 import { renderMarkdown } from './markdown.js';
-import { FAULT, MODE, UNKNOWN_CHARTS, URL_UNITS } from './mode.js';
+import { initLive } from './live.js';
+import { FAULT, LIVE_MODE, MODE, UNKNOWN_CHARTS, URL_UNITS } from './mode.js';
 import { buildChartFrames, drawCharts, initResults, postEmbedSize, renderChartControls, renderResults } from './results.js';
 import { cancelRun, checkGrid, initRuns, runCase } from './runs.js';
 import { diff, LinkError } from './share.js';
@@ -73,6 +74,8 @@ const state = {
 };
 let editor;
 let studies;
+/** Live mode (live.js): the Live tab, or the whole page with ?mode=live. */
+let live;
 
 // ------------------------------------------------------------------ small helpers
 
@@ -254,6 +257,7 @@ function setupTabs() {
     ['tab-calc', 'view-calc'],
     ['tab-studies', 'view-studies'],
     ['tab-model', 'view-model'],
+    ['tab-live', 'view-live'],
   ];
   for (const [tab, view] of tabs) {
     $(tab).addEventListener('click', () => {
@@ -261,9 +265,11 @@ function setupTabs() {
         $(t).setAttribute('aria-selected', String(t === tab));
         $(v).hidden = t !== tab;
       }
+      if (view === 'view-live') live?.shown();
+      else live?.hidden();
       if (view === 'view-calc') drawCharts();
       else if (view === 'view-studies') studies?.shown();
-      else loadModelDoc();
+      else if (view === 'view-model') loadModelDoc();
     });
   }
 }
@@ -374,6 +380,7 @@ async function main() {
       validateNow();
       if (state.results) renderResults();
       studies?.render();
+      live?.render();
     });
   }
   $('probe').addEventListener('change', () => {
@@ -423,6 +430,16 @@ async function main() {
   // Read-only view of the current case for tests and the browser console.
   // validateNow runs the (otherwise debounced) validation at once, for quick input tests.
   window.slidelab = { case: () => JSON.parse(JSON.stringify(state.case)), state, validateNow, studies };
+  live = initLive({ getCase: () => state.case, getSystem: () => state.system });
+  if (LIVE_MODE) {
+    // ?mode=live: the live display alone, on the case of the link (or the paper's); no static run.
+    document.body.classList.add('live-mode');
+    $('view-calc').hidden = true;
+    $('view-live').hidden = false;
+    live.shown();
+    setStatus('Live.');
+    return;
+  }
   setStatus('Ready.');
   if (!runBlockReason()) runCase();
   else setStatus('Fix the marked inputs, then press Run.');

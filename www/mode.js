@@ -5,6 +5,9 @@ import { CHART_ORDER, CHART_SPECS } from './charts.js';
 const params = new URLSearchParams(globalThis.location?.search ?? '');
 const embed = params.get('embed') === '1';
 
+/** ?mode=live: the page shows only live mode (live.js), for embedding in training material. */
+export const LIVE_MODE = params.get('mode') === 'live';
+
 /** The unit system the address asks for (?units=si or ?units=oilfield), or null. */
 export const URL_UNITS = ['si', 'oilfield'].includes(params.get('units') ?? '') ? params.get('units') : null;
 

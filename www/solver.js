@@ -364,3 +364,51 @@ export function drawHeatMap(canvas, m) {
     }
   });
 }
+
+// ------------------------------------------------------------------ live mode
+
+/**
+ * A live run of a case (live-worker.js): it never ends; `advance` it in chunks, take its samples,
+ * change its tools, hook speed and WOB between chunks. Every call throws a SolverError; `free()`
+ * when done.
+ */
+export class LiveRun {
+  /** @param {Case} c */
+  constructor(c) {
+    this.run = call(() => new wasm.LiveRun(c));
+  }
+  advance(steps) {
+    call(() => this.run.advance(steps));
+  }
+  timeS() {
+    return this.run.timeS();
+  }
+  takeSamples() {
+    return call(() => this.run.takeSamples());
+  }
+  frictionProfile(bins) {
+    return call(() => this.run.frictionProfile(bins));
+  }
+  info() {
+    return call(() => this.run.info());
+  }
+  setTools(amplitudeN, frequencyHz) {
+    call(() => this.run.setTools(amplitudeN, frequencyHz));
+  }
+  setToolsOn(on) {
+    call(() => this.run.setToolsOn(on));
+  }
+  setHookSpeed(speedMs) {
+    call(() => this.run.setHookSpeed(speedMs));
+  }
+  setWob(wobN) {
+    call(() => this.run.setWob(wobN));
+  }
+  free() {
+    try {
+      this.run.free();
+    } catch {
+      // after a trap the instance may refuse even this; the page replaces the worker anyway
+    }
+  }
+}

@@ -7,6 +7,7 @@
 //! unit?}], td_m?}`.
 
 mod charts;
+mod live;
 mod solver;
 mod study;
 
