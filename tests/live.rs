@@ -214,7 +214,7 @@ fn settings_out_of_range_are_refused_by_name() {
         (live.set_hook_speed(f64::INFINITY), "hook_speed_m_s"),
         (live.set_wob(-5.0), "wob_n"),
     ] {
-        assert_eq!(r.unwrap_err().field, field);
+        assert_eq!(r.unwrap_err()[0].field, field);
     }
     // Nothing was changed by the refused settings.
     assert_eq!(live.tools()[0].amplitude_n, 30e3);

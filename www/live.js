@@ -9,7 +9,7 @@
 // frame costs the same whatever the speed; it is drawn on the animation frame after an update.
 
 import { PALETTE, pixelRatio } from './charts.js';
-import { LIVE, liveStart, livePause, liveSet, liveSpeed, UPDATES_PER_S } from './live-protocol.js';
+import { LIVE, livePause, liveSet, liveSpeed, liveStart, UPDATES_PER_S } from './live-protocol.js';
 import { formatReadout, toDisplay, unitLabel, withUnit } from './units.js';
 
 /** Samples kept: 20 simulated minutes at the solver's 100 samples a second. */
@@ -53,7 +53,8 @@ class Ring {
   }
   /** Value of field f at logical index i (0 = oldest). */
   at(f, i) {
-    return this.data[f][(this.head + i) % this.capacity];
+    const k = this.head + i;
+    return this.data[f][k < this.capacity ? k : k - this.capacity];
   }
   /** First logical index with time ≥ t. */
   from(t) {
@@ -71,28 +72,23 @@ class Ring {
   }
 }
 
-/** Speed of a position field over the sample before i, m/s. */
-function speedAt(ring, i, f) {
-  if (i === 0) return Number.NaN;
-  const dt = ring.at('time_s', i) - ring.at('time_s', i - 1);
-  return dt > 0 ? (ring.at(f, i) - ring.at(f, i - 1)) / dt : Number.NaN;
-}
-
 /** Seconds of the trailing mean a track's line shows: a weight indicator's damping. */
 const SMOOTH_S = 1;
 
 /**
- * The log tracks. Each draws a band (least to greatest of `band` in each pixel row), a line
+ * The log tracks. Each draws a band (least of `lo` to greatest of `hi` in each pixel row), a line
  * (`line`, averaged over the trailing SMOOTH_S seconds when `smooth`), and a dashed line
- * (`setting`), in the units of `kind`.
+ * (`setting`), in the units of `kind`. Each reads the ring's arrays `d` at the stored index `k`
+ * of a sample and `p` of the one before it (plain indexed reads: a frame reads every sample).
  */
 const TRACKS = [
   {
     id: 'hook',
     title: 'Hook load',
     kind: 'force',
-    band: (r, i) => [r.at('hook_load_min_n', i), r.at('hook_load_max_n', i)],
-    line: (r, i) => r.at('hook_load_mean_n', i),
+    lo: (d, k) => d.hook_load_min_n[k],
+    hi: (d, k) => d.hook_load_max_n[k],
+    line: (d, k) => d.hook_load_mean_n[k],
     smooth: true,
     color: PALETTE.with,
   },
@@ -100,19 +96,18 @@ const TRACKS = [
     id: 'wob',
     title: 'WOB at the bit',
     kind: 'force',
-    band: (r, i) => [r.at('wob_bit_min_n', i), r.at('wob_bit_max_n', i)],
-    setting: (r, i) => r.at('wob_set_n', i),
+    lo: (d, k) => d.wob_bit_min_n[k],
+    hi: (d, k) => d.wob_bit_max_n[k],
+    setting: (d, k) => d.wob_set_n[k],
     color: PALETTE.green,
   },
   {
     id: 'friction',
     title: 'String friction ∫F ds',
     kind: 'force',
-    band: (r, i) => {
-      const v = r.at('string_friction_n', i);
-      return [v, v];
-    },
-    line: (r, i) => r.at('string_friction_n', i),
+    lo: (d, k) => d.string_friction_n[k],
+    hi: (d, k) => d.string_friction_n[k],
+    line: (d, k) => d.string_friction_n[k],
     smooth: true,
     color: PALETTE.without,
   },
@@ -120,9 +115,9 @@ const TRACKS = [
     id: 'rop',
     title: 'ROP: bit, hook dashed',
     kind: 'hook_speed',
-    line: (r, i) => speedAt(r, i, 'bit_position_m'),
+    line: (d, k, p) => (d.bit_position_m[k] - d.bit_position_m[p]) / (d.time_s[k] - d.time_s[p]),
     smooth: true,
-    setting: (r, i) => speedAt(r, i, 'hook_position_m'),
+    setting: (d, k, p) => (d.hook_position_m[k] - d.hook_position_m[p]) / (d.time_s[k] - d.time_s[p]),
     color: PALETTE.pink,
   },
 ];
@@ -181,6 +176,10 @@ export function initLive(app) {
   let visible = false;
   let drawQueued = false;
   let updatesSeen = [];
+  /** When each update arrived (page clock, ms) and the simulated time it reached, for tests. */
+  const updateLog = [];
+  /** How long the last frames took to draw, ms. */
+  const drawMs = [];
   /** @type {Record<string, any>} */
   const axes = {};
   const canvases = Object.fromEntries(TRACKS.map((t) => [t.id, $(`live-track-${t.id}`)]));
@@ -287,6 +286,8 @@ export function initLive(app) {
       for (const ch of msg.changes) markers.push({ time_s: ch.time_s, text: settingText(ch.settings, app.getSystem()) });
       const now = performance.now();
       updatesSeen.push(now);
+      updateLog.push({ wallMs: now, lastS: ring.last('time_s') });
+      if (updateLog.length > 300) updateLog.shift();
       while (updatesSeen.length && updatesSeen[0] < now - 2000) updatesSeen.shift();
       root.dataset.simS = String(stats.simS);
       root.dataset.rtf = String(stats.wallS > 0 ? stats.simS / stats.wallS : 0);
@@ -302,7 +303,10 @@ export function initLive(app) {
     drawQueued = true;
     requestAnimationFrame(() => {
       drawQueued = false;
+      const t0 = performance.now();
       draw();
+      drawMs.push(performance.now() - t0);
+      if (drawMs.length > 100) drawMs.shift();
     });
   }
 
@@ -339,8 +343,15 @@ export function initLive(app) {
     drawProfile($('live-profile'), system);
   }
 
+  /** Each canvas's box on screen, measured again only after a resize (a layout read a frame
+   * per canvas costs more than the drawing). */
+  let boxes = new WeakMap();
   function fit(canvas) {
-    const rect = canvas.getBoundingClientRect();
+    let rect = boxes.get(canvas);
+    if (!rect || rect.width === 0) {
+      rect = canvas.getBoundingClientRect();
+      boxes.set(canvas, rect);
+    }
     const dpr = pixelRatio();
     const w = Math.max(60, Math.round(rect.width * dpr));
     const h = Math.max(100, Math.round(rect.height * dpr));
@@ -370,23 +381,29 @@ export function initLive(app) {
       dataLo = Math.min(dataLo, v);
       dataHi = Math.max(dataHi, v);
     };
-    // The trailing mean by a running sum over the samples of the last SMOOTH_S seconds.
-    const first = track.smooth ? Math.max(0, ring.from(tStart - SMOOTH_S)) : i0;
+    // The trailing mean by a running sum over the samples of the last SMOOTH_S seconds. The
+    // first sample has none before it: it is left out.
+    const d = ring.data;
+    const cap = ring.capacity;
+    const phys = (i) => (ring.head + i < cap ? ring.head + i : ring.head + i - cap);
+    const first = Math.max(1, track.smooth ? ring.from(tStart - SMOOTH_S) : i0);
     let sum = 0;
     let count = 0;
     let tail = first;
     for (let i = first; i < ring.length; i++) {
-      const t = ring.at('time_s', i);
+      const k = phys(i);
+      const p = phys(i - 1);
+      const t = d.time_s[k];
       let mean = Number.NaN;
       if (track.line) {
-        const v = track.line(ring, i);
+        const v = track.line(d, k, p);
         if (track.smooth) {
           if (Number.isFinite(v)) {
             sum += v;
             count++;
           }
-          while (ring.at('time_s', tail) <= t - SMOOTH_S) {
-            const old = track.line(ring, tail);
+          while (d.time_s[phys(tail)] <= t - SMOOTH_S) {
+            const old = track.line(d, phys(tail), phys(tail - 1));
             if (Number.isFinite(old)) {
               sum -= old;
               count--;
@@ -398,11 +415,12 @@ export function initLive(app) {
       }
       const row = Math.min(rows - 1, Math.floor(((t - tStart) / span) * rows));
       if (row < 0) continue;
-      if (track.band) {
-        const [a, b] = track.band(ring, i);
+      if (track.lo) {
+        const a = track.lo(d, k);
+        const b = track.hi(d, k);
         if (Number.isFinite(a) && Number.isFinite(b)) {
-          lo[row] = Math.min(lo[row], a);
-          hi[row] = Math.max(hi[row], b);
+          if (a < lo[row]) lo[row] = a;
+          if (b > hi[row]) hi[row] = b;
           widen(a);
           widen(b);
         }
@@ -412,7 +430,7 @@ export function initLive(app) {
         widen(mean);
       }
       if (track.setting) {
-        const v = track.setting(ring, i);
+        const v = track.setting(d, k, p);
         if (Number.isFinite(v)) {
           setting[row] = v;
           widen(v);
@@ -420,7 +438,8 @@ export function initLive(app) {
       }
     }
     const f = toDisplay(track.kind, system, 1);
-    const axis = (axes[track.id] = updateAxis(axes[track.id], dataLo * f, dataHi * f));
+    const axis = updateAxis(axes[track.id], dataLo * f, dataHi * f);
+    axes[track.id] = axis;
     g.clearRect(0, 0, w, h);
     g.fillStyle = '#fff';
     g.fillRect(0, 0, w, h);
@@ -454,15 +473,25 @@ export function initLive(app) {
     g.stroke();
     g.strokeStyle = '#c9d0d8';
     g.strokeRect(0.5, head + 0.5, w - 1, plotH - 1);
-    // The band: one rectangle per row.
+    // The band: one polygon per run of rows that have samples (down the greatest, back up the
+    // least), a single fill each rather than a rectangle a row.
     g.fillStyle = track.color;
     g.globalAlpha = 0.45;
-    for (let r = 0; r < rows; r++) {
-      if (lo[r] > hi[r]) continue;
-      const a = x(lo[r]);
-      const b = x(hi[r]);
-      g.fillRect(a, head + r, Math.max(dpr, b - a), 1);
+    g.beginPath();
+    for (let r = 0; r < rows; ) {
+      if (lo[r] > hi[r]) {
+        r++;
+        continue;
+      }
+      let end = r;
+      while (end + 1 < rows && lo[end + 1] <= hi[end + 1]) end++;
+      g.moveTo(x(hi[r]) + dpr / 2, head + r);
+      for (let q = r; q <= end; q++) g.lineTo(x(hi[q]) + dpr / 2, head + q + 1);
+      for (let q = end; q >= r; q--) g.lineTo(x(lo[q]) - dpr / 2, head + q + (q === end ? 1 : 0));
+      g.closePath();
+      r = end + 1;
     }
+    g.fill();
     g.globalAlpha = 1;
     // The line, then the setting dashed.
     const polyline = (values) => {
@@ -476,8 +505,8 @@ export function initLive(app) {
       }
       g.stroke();
     };
-    g.strokeStyle = track.band ? '#1d2430' : track.color;
-    g.lineWidth = (track.band ? 1.4 : 2) * dpr;
+    g.strokeStyle = track.lo ? '#1d2430' : track.color;
+    g.lineWidth = (track.lo ? 1.4 : 2) * dpr;
     polyline(line);
     g.setLineDash([5 * dpr, 3 * dpr]);
     g.strokeStyle = '#1d2430';
@@ -646,13 +675,21 @@ export function initLive(app) {
     queueDraw();
   });
   $('live-restart').addEventListener('click', start);
-  window.addEventListener('resize', () => queueDraw());
+  window.addEventListener('resize', () => {
+    boxes = new WeakMap();
+    queueDraw();
+  });
 
   /** For the tests and the console: the clock and the samples kept (SI). */
   const api = {
-    stats: () => ({ ...stats, updatesPerS: updatesSeen.length > 1 ? ((updatesSeen.length - 1) * 1000) / (updatesSeen[updatesSeen.length - 1] - updatesSeen[0]) : 0 }),
+    stats: () => ({
+      ...stats,
+      updatesPerS: updatesSeen.length > 1 ? ((updatesSeen.length - 1) * 1000) / (updatesSeen[updatesSeen.length - 1] - updatesSeen[0]) : 0,
+    }),
     info: () => info,
     markers: () => markers.slice(),
+    updateLog: () => updateLog.slice(),
+    drawMs: () => drawMs.slice(),
     samples: (fromS = 0) => {
       const out = Object.fromEntries(FIELDS.map((f) => [f, []]));
       for (let i = ring.from(fromS); i < ring.length; i++) for (const f of FIELDS) out[f].push(ring.at(f, i));
@@ -661,7 +698,7 @@ export function initLive(app) {
     updatesPerS: UPDATES_PER_S,
   };
 
-  // @ts-ignore: the tests and the console read the live run through this.
+  // @ts-expect-error: the tests and the console read the live run through this.
   globalThis.slidelabLive = api;
   return {
     api,

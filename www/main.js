@@ -9,8 +9,8 @@
 import { CHART_ORDER } from './charts.js';
 import { Editor } from './editor.js';
 import { fullPageUrl } from './embed.js';
-import { renderMarkdown } from './markdown.js';
 import { initLive } from './live.js';
+import { renderMarkdown } from './markdown.js';
 import { FAULT, LIVE_MODE, MODE, UNKNOWN_CHARTS, URL_UNITS } from './mode.js';
 import { buildChartFrames, drawCharts, initResults, postEmbedSize, renderChartControls, renderResults } from './results.js';
 import { cancelRun, checkGrid, initRuns, runCase } from './runs.js';

@@ -256,7 +256,7 @@ impl LiveRun {
         index: Option<usize>,
         amplitude_n: f64,
         frequency_hz: f64,
-    ) -> Result<(), FieldError> {
+    ) -> Result<(), Vec<FieldError>> {
         if !(0.0..=MAX_AMPLITUDE_N).contains(&amplitude_n) {
             return Err(range_error(
                 "amplitude_n",
@@ -278,10 +278,10 @@ impl LiveRun {
             None => 0..count,
             Some(i) if i < count => i..i + 1,
             Some(i) => {
-                return Err(FieldError::new(
+                return Err(vec![FieldError::new(
                     "tool",
                     format!("there is no tool {i}: the case has {count}"),
-                ))
+                )])
             }
         };
         let t = self.time_s();
@@ -310,7 +310,7 @@ impl LiveRun {
     }
 
     /// The hook goes on from where it is at `speed_m_s` (positive down).
-    pub fn set_hook_speed(&mut self, speed_m_s: f64) -> Result<(), FieldError> {
+    pub fn set_hook_speed(&mut self, speed_m_s: f64) -> Result<(), Vec<FieldError>> {
         if !(-MAX_HOOK_SPEED_M_S..=MAX_HOOK_SPEED_M_S).contains(&speed_m_s) {
             return Err(range_error(
                 "hook_speed_m_s",
@@ -325,7 +325,7 @@ impl LiveRun {
     }
 
     /// The rock's force on the bit from the next step.
-    pub fn set_wob(&mut self, wob_n: f64) -> Result<(), FieldError> {
+    pub fn set_wob(&mut self, wob_n: f64) -> Result<(), Vec<FieldError>> {
         if !(0.0..=MAX_WOB_N).contains(&wob_n) {
             return Err(range_error("wob_n", wob_n, 0.0, MAX_WOB_N));
         }
@@ -500,9 +500,10 @@ impl LiveRun {
     }
 }
 
-fn range_error(field: &str, value: f64, lo: f64, hi: f64) -> FieldError {
-    FieldError::new(
+/// A setting out of its range, as the one-element list the setters return.
+fn range_error(field: &str, value: f64, lo: f64, hi: f64) -> Vec<FieldError> {
+    vec![FieldError::new(
         field,
         format!("must be between {lo} and {hi} (SI), got {value}"),
-    )
+    )]
 }

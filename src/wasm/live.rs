@@ -49,8 +49,8 @@ fn set(obj: &Object, key: &str, value: &JsValue) -> Result<(), JsValue> {
     Reflect::set(obj, &JsValue::from_str(key), value).map(|_| ())
 }
 
-fn refused(e: crate::case::FieldError) -> JsValue {
-    throw(Error::from(vec![e]))
+fn refused(e: Vec<crate::case::FieldError>) -> JsValue {
+    throw(Error::from(e))
 }
 
 #[wasm_bindgen(js_class = LiveRun)]
