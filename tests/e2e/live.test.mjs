@@ -159,6 +159,7 @@ test('the Live tab runs the editor case, waits while hidden and keeps its state'
   const page = await b.newPage();
   await page.addInitScript(clearUnits);
   await page.goto(b.url);
+  await page.waitForFunction(() => window.slidelab); // the tabs are wired
   await page.click('#tab-live');
   await page.waitForFunction(() => document.getElementById('view-live').dataset.state === 'running', null, { timeout: 30000 });
   await waitForSim(page, 2);
