@@ -220,3 +220,35 @@ fn settings_out_of_range_are_refused_by_name() {
     assert_eq!(live.tools()[0].amplitude_n, 30e3);
     assert_eq!(live.wob_n(), 40e3);
 }
+
+#[test]
+fn a_change_of_frequency_keeps_the_tools_phase_and_off_silences_them() {
+    let mut live = LiveRun::new(&paper(30.0));
+    // A time inside a cycle, where the sine is well away from zero.
+    live.advance_time(2.03).unwrap();
+    let before = live.tool_forces_n();
+    assert!(before.iter().all(|f| f.abs() > 1e3), "{before:?}");
+    live.set_tool(None, 30e3, 12.0).unwrap();
+    let after = live.tool_forces_n();
+    for (a, b) in before.iter().zip(&after) {
+        assert!(
+            (a - b).abs() < 1e-6 * 30e3,
+            "the force jumped from {a} N to {b} N"
+        );
+    }
+    // And it runs on at the new rate from the phase it had: A·sin(2π(φ + 12 Hz·(t − t_c))).
+    let (t_change, f_old) = (live.time_s(), 5.0);
+    let phase = (t_change * f_old).fract();
+    live.advance(777).unwrap();
+    let cycles = phase + 12.0 * (live.time_s() - t_change);
+    let expected = 30e3 * (2.0 * std::f64::consts::PI * cycles).sin();
+    let now = live.tool_forces_n()[0];
+    assert!(
+        (now - expected).abs() < 1.0,
+        "{now} N, expected {expected} N"
+    );
+    live.set_tools_on(false);
+    assert!(live.tool_forces_n().iter().all(|f| *f == 0.0));
+    live.set_tools_on(true);
+    assert!(live.tool_forces_n().iter().any(|f| *f != 0.0));
+}

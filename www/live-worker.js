@@ -80,7 +80,9 @@ function tick() {
       changes.push({ time_s: run.timeS(), settings });
     }
     const fast = !Number.isFinite(speed);
-    const budgetMs = fast ? TICK_MS - 8 : 0.8 * TICK_MS;
+    // Leave room in each tick for the update's post and the page's messages, also when the
+    // machine is busy and a chunk takes longer than it did.
+    const budgetMs = 0.7 * TICK_MS;
     const target = fast ? Infinity : simAnchor + (speed * (t0 - wallAnchor)) / 1000;
     const dt = run.info().dt_s;
     while (run.timeS() < target && performance.now() - t0 < budgetMs) {

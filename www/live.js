@@ -164,7 +164,8 @@ const $ = (id) => /** @type {any} */ (document.getElementById(id));
 export function initLive(app) {
   const root = $('view-live');
   const ring = new Ring(CAPACITY);
-  /** @type {{time_s: number, text: string}[]} */
+  /** Your changes, with the simulated time each took effect (its words are made when drawn, in
+   * the units shown then). @type {{time_s: number, settings: object}[]} */
   let markers = [];
   /** @type {Worker | null} */
   let worker = null;
@@ -283,7 +284,7 @@ export function initLive(app) {
       stats = msg.stats;
       profile = msg.profile;
       ring.push(msg.samples);
-      for (const ch of msg.changes) markers.push({ time_s: ch.time_s, text: settingText(ch.settings, app.getSystem()) });
+      for (const ch of msg.changes) markers.push({ time_s: ch.time_s, settings: ch.settings });
       const now = performance.now();
       updatesSeen.push(now);
       updateLog.push({ wallMs: now, lastS: ring.last('time_s') });
@@ -533,7 +534,7 @@ export function initLive(app) {
         g.textAlign = 'left';
         g.textBaseline = 'bottom';
         g.font = `${10 * dpr}px system-ui, sans-serif`;
-        g.fillText(m.text, 3 * dpr, py - 2 * dpr);
+        g.fillText(settingText(m.settings, app.getSystem()), 3 * dpr, py - 2 * dpr);
       }
     }
     g.setLineDash([]);
@@ -687,7 +688,7 @@ export function initLive(app) {
       updatesPerS: updatesSeen.length > 1 ? ((updatesSeen.length - 1) * 1000) / (updatesSeen[updatesSeen.length - 1] - updatesSeen[0]) : 0,
     }),
     info: () => info,
-    markers: () => markers.slice(),
+    markers: () => markers.map((m) => ({ time_s: m.time_s, text: settingText(m.settings, app.getSystem()) })),
     updateLog: () => updateLog.slice(),
     drawMs: () => drawMs.slice(),
     samples: (fromS = 0) => {

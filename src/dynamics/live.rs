@@ -250,6 +250,12 @@ impl LiveRun {
             .min_by(f64::total_cmp)
     }
 
+    /// Each tool's force at the start of the next step, N (zero while the tools are off).
+    pub fn tool_forces_n(&self) -> Vec<f64> {
+        let t = self.time_s();
+        self.sim.drives.iter().map(|d| d.force_n(t)).collect()
+    }
+
     /// Set tool `index` (every tool when None) to an amplitude and a frequency.
     pub fn set_tool(
         &mut self,
