@@ -243,8 +243,8 @@ export function initLive(app) {
 
   function setToolsButton(on) {
     const b = $('live-tools');
-    b.setAttribute('aria-pressed', String(on));
-    b.textContent = on ? 'Tools on: switch off' : 'Tools off: switch on';
+    b.setAttribute('aria-pressed', String(on && !b.disabled));
+    b.textContent = b.disabled ? 'No tools in this case' : on ? 'Tools on: switch off' : 'Tools off: switch on';
   }
 
   function start() {
@@ -341,6 +341,7 @@ export function initLive(app) {
     const i0 = Math.max(0, ring.from(tStart));
     for (const track of TRACKS) drawTrack(track, canvases[track.id], tStart, tEnd, i0, system);
     drawTimeAxis($('live-time'), tStart, tEnd);
+    if ($('live-time-2').offsetParent) drawTimeAxis($('live-time-2'), tStart, tEnd);
     drawProfile($('live-profile'), system);
   }
 
