@@ -12,8 +12,9 @@ import { PALETTE, pixelRatio } from './charts.js';
 import { LIVE, livePause, liveSet, liveSpeed, liveStart, UPDATES_PER_S } from './live-protocol.js';
 import { formatReadout, toDisplay, unitLabel, withUnit } from './units.js';
 
-/** Samples kept: 20 simulated minutes at the solver's 100 samples a second. */
-const CAPACITY = 120_000;
+/** Samples kept: the longest span the tracks show (10 min at the solver's 100 samples a
+ * second) and the second before it that the trailing means need; 5 MB. */
+const CAPACITY = 60_200;
 const FIELDS = [
   'time_s',
   'hook_load_min_n',
@@ -677,6 +678,10 @@ export function initLive(app) {
     queueDraw();
   });
   $('live-restart').addEventListener('click', start);
+  // A browser tab in the background: the run waits too (no one is watching it).
+  document.addEventListener('visibilitychange', () => {
+    if (visible && !paused && worker) post(livePause(document.hidden));
+  });
   window.addEventListener('resize', () => {
     boxes = new WeakMap();
     queueDraw();
