@@ -1,5 +1,8 @@
 //! Live mode (`dynamics::live`): a run that keeps its state while its settings change.
 
+// Expected values with tolerances: the platform's sin is fine here (clippy.toml).
+#![allow(clippy::disallowed_methods)]
+
 use slidelab::case::{preset, Case};
 use slidelab::dynamics::live::{LiveRun, SAMPLE_INTERVAL_S};
 use slidelab::dynamics::Simulation;
