@@ -354,3 +354,97 @@ fn the_space_time_map_shows_the_tools_unsticking_the_string() {
     // The tools make the string slide both ways; without them it hardly ever moves up.
     assert!(up_with > 0.2 && up_without < 0.05, "{up_with} {up_without}");
 }
+
+/// The animation's frames are the run's own: on a grid of fewer nodes than bins (a bin is a
+/// node) the window at the end of the run equals the probe series at the probe depths, frame by
+/// frame (to single precision); on the paper case it holds enough frames a cycle to show a
+/// 5 Hz vibration in slow motion. Its memory is fixed: the same for the paper case and a
+/// 6000 m well.
+#[test]
+fn the_animation_window_is_the_probe_series_within_its_memory_budget() {
+    use slidelab::dynamics::space_time::{budget_bytes, MAX_BINS, WINDOW_FRAMES};
+    let mut coarse = paper_case();
+    coarse.numerics.ds_m = 12.0;
+    assert!(validate(&coarse).is_empty(), "{:?}", validate(&coarse));
+    let out = run_case(&coarse).unwrap();
+    let m = &out.space_time;
+    let w = &m.window;
+    let bins = m.md_m.len();
+    assert!(bins < MAX_BINS && bins == out.md_m.len());
+    assert_eq!(w.time_s.len(), WINDOW_FRAMES);
+    let close = |a: f32, b: f64, scale: f64| (a as f64 - b).abs() <= 1e-6 * scale.max(1e-3);
+    for p in &out.probes {
+        let bin = m.md_m.iter().position(|&x| x == p.md_m).unwrap();
+        let mut frames = 0;
+        for (k, &t) in w.time_s.iter().enumerate() {
+            let j = out.time_s.iter().position(|&s| s == t).unwrap();
+            let i = k * bins + bin;
+            assert!(
+                close(w.velocity_m_s[i], p.velocity_m_s[j], 1.0),
+                "v at {t} s"
+            );
+            assert!(
+                close(w.axial_force_n[i], p.axial_force_n[j], 1e5),
+                "force at {t} s"
+            );
+            assert!(
+                close(w.displacement_m[i], p.displacement_m[j], 1.0),
+                "u at {t} s"
+            );
+            frames += 1;
+        }
+        assert_eq!(frames, WINDOW_FRAMES);
+        // The map's samples are the probe series' too.
+        for (k, &t) in m.time_s.iter().enumerate() {
+            let j = out.time_s.iter().position(|&s| s == t).unwrap();
+            assert!(close(
+                m.axial_force_n[k * bins + bin],
+                p.axial_force_n[j],
+                1e5
+            ));
+            assert_eq!(m.velocity_m_s[k * bins + bin], p.velocity_m_s[j]);
+        }
+    }
+
+    // The paper case: frames a cycle at 5 Hz, and the window ends with the run.
+    let case = paper_case();
+    let paper = run_case(&case).unwrap();
+    let w = &paper.space_time.window;
+    let frame_s = w.time_s[1] - w.time_s[0];
+    let per_cycle = 1.0 / (case.oscillators[0].frequency_hz * frame_s);
+    assert!(per_cycle >= 20.0, "{per_cycle} frames a cycle");
+    let end = *paper.time_s.last().unwrap();
+    assert!(end - w.time_s[WINDOW_FRAMES - 1] <= frame_s + 1e-9);
+
+    // Memory: the map and the window, against the budget, on the paper case and a 6000 m well.
+    let mut deep = case.clone();
+    deep.well.td_md_m = 6000.0;
+    deep.hole[0].bottom_md_m = 6000.0;
+    deep.string[0].length_m = 6000.0;
+    assert!(validate(&deep).is_empty(), "{:?}", validate(&deep));
+    let deep_out = run_case(&deep).unwrap();
+    for (name, o) in [("paper case", &paper), ("6000 m well", &deep_out)] {
+        let st = &o.space_time;
+        let bytes = st.heap_bytes();
+        let w = &st.window;
+        let window_bytes = 8 * w.time_s.capacity()
+            + w.state.capacity()
+            + 4 * (w.velocity_m_s.capacity()
+                + w.axial_force_n.capacity()
+                + w.displacement_m.capacity());
+        let added = 4 * (st.axial_force_n.capacity() + st.displacement_m.capacity()) + window_bytes;
+        eprintln!(
+            "{name}: {} nodes, {} bins, {} samples, {} frames {:.1} ms apart: map and window {:.2} MB, of which the animation adds {:.2} MB (window {:.2} MB); budget {:.2} MB",
+            o.md_m.len(),
+            st.md_m.len(),
+            st.time_s.len(),
+            w.time_s.len(),
+            1e3 * (w.time_s[1] - w.time_s[0]),
+            bytes as f64 / 1e6,
+            added as f64 / 1e6,
+            window_bytes as f64 / 1e6,
+            budget_bytes(o.md_m.len() as f64) / 1e6
+        );
+        assert!(bytes as f64 <= budget_bytes(o.md_m.len() as f64));
+    }
+}

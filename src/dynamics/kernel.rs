@@ -126,12 +126,14 @@ impl Simulation {
             &self.friction_n,
             &self.velocity_before_m_s,
         );
-        self.space_time.offer(t, &self.velocity_m_s, |i| {
-            let tn = super::recorder::node_force(seg, i, wob);
-            let normal = m.normal_force_n(i, tn);
-            let limit = law.mu(m.mu_static[i], m.mu_dynamic[i], v_before[i].abs()) * normal;
-            super::space_time::node_state(f[i], limit, v_before[i])
-        });
+        // u^j and the velocities before the step: the instant the probe series record.
+        self.space_time
+            .offer(t, v_before, &self.displacement_next_m, |i| {
+                let tn = super::recorder::node_force(seg, i, wob);
+                let normal = m.normal_force_n(i, tn);
+                let limit = law.mu(m.mu_static[i], m.mu_dynamic[i], v_before[i].abs()) * normal;
+                (super::space_time::node_state(f[i], limit, v_before[i]), tn)
+            });
     }
 
     /// The hook node (Eq. 12) at time `t`: node 0 follows the hook, its friction element is

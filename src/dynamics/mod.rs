@@ -224,6 +224,11 @@ impl Simulation {
             space_time: space_time::SpaceTimeRecorder::new(
                 &model.md_m,
                 choice.n_steps / record_every + 1,
+            )
+            .with_window(
+                choice.n_steps / record_every + 1,
+                record_every as f64 * dt,
+                space_time::window_frequency_hz(&case.oscillators),
             ),
             velocity_before_m_s: Vec::new(),
             audit: None,

@@ -231,10 +231,7 @@ pub fn estimated_bytes(case: &Case, nodes: f64, steps: f64, dt_s: f64) -> f64 {
     // The time loop's arrays and window sums, and the mean-cycle bins (16 a node, two halves).
     let per_node_arrays = 40.0 + 32.0;
     let snapshot_arrays = 5.0 * (n.snapshot_times_s.len() as f64 + 1.0);
-    // The space-time map: at most MAX_BINS × MAX_SAMPLES cells of a byte and an f64.
-    let space_time = (nodes.min(super::space_time::MAX_BINS as f64)
-        * super::space_time::MAX_SAMPLES as f64)
-        * 9.0
-        / 8.0;
+    // The space-time map and its high-rate window (a fixed budget).
+    let space_time = super::space_time::budget_bytes(nodes) / 8.0;
     8.0 * (samples * series + nodes * (per_node_arrays + snapshot_arrays) + space_time)
 }

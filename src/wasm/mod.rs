@@ -67,12 +67,23 @@ export interface RunResult {
     probes: RunProbe[];
     snapshots: RunSnapshot[];
     /** Where the string sticks: `state[i * md_m.length + j]` at time i and MD bin j is 0 stuck,
-     * 1 sliding down, -1 sliding up; `velocity_m_s` the bin's mean velocity alike. */
+     * 1 sliding down, -1 sliding up; `velocity_m_s`, `axial_force_n` and `displacement_m`
+     * (since the first sample) the bin's means alike; `window` the same at a high rate over
+     * the end of the run (the animation's slow motion). */
     space_time: {
         md_m: Float64Array;
         time_s: Float64Array;
         state: Int8Array;
         velocity_m_s: Float64Array;
+        axial_force_n: Float32Array;
+        displacement_m: Float32Array;
+        window: {
+            time_s: Float64Array;
+            state: Int8Array;
+            velocity_m_s: Float32Array;
+            axial_force_n: Float32Array;
+            displacement_m: Float32Array;
+        };
     };
 }
 "#;

@@ -187,6 +187,23 @@ impl Run {
             &js_sys::Int8Array::from(&st.state[..]).into(),
         )?;
         set(&map, "velocity_m_s", &arr(&st.velocity_m_s))?;
+        // The animation's fields (dynamics::space_time): the map's force and displacement, and
+        // the high-rate window at the end of the run.
+        let f32s = |x: &[f32]| -> JsValue { js_sys::Float32Array::from(x).into() };
+        set(&map, "axial_force_n", &f32s(&st.axial_force_n))?;
+        set(&map, "displacement_m", &f32s(&st.displacement_m))?;
+        let w = &st.window;
+        let window = Object::new();
+        set(&window, "time_s", &arr(&w.time_s))?;
+        set(
+            &window,
+            "state",
+            &js_sys::Int8Array::from(&w.state[..]).into(),
+        )?;
+        set(&window, "velocity_m_s", &f32s(&w.velocity_m_s))?;
+        set(&window, "axial_force_n", &f32s(&w.axial_force_n))?;
+        set(&window, "displacement_m", &f32s(&w.displacement_m))?;
+        set(&map, "window", &window)?;
         set(&o, "space_time", &map)?;
         Ok(o.into())
     }
@@ -299,6 +316,8 @@ fn run_output_from_js(result: &JsValue) -> Result<RunOutput, JsValue> {
                 time_s: f64_field(&map, "time_s")?,
                 state: js_sys::Int8Array::new(&Reflect::get(&map, &"state".into())?).to_vec(),
                 velocity_m_s: f64_field(&map, "velocity_m_s")?,
+                // The CSV files keep the map's state and velocity only.
+                ..Default::default()
             }
         }
     };
