@@ -29,6 +29,8 @@ export const CHART_TITLES = Object.freeze({
   axial: 'Axial force along MD',
   contact: 'Contact force along MD',
   section: 'Vertical section',
+  space_time: 'Where the string sticks',
+  animation: 'The string in motion',
 });
 
 const label = (name, kind, system) => {
@@ -158,7 +160,31 @@ export const CHART_SPECS = {
   },
 };
 
-export const CHART_ORDER = ['hook', 'friction', 'displacement', 'velocity', 'probefriction', 'axial', 'contact', 'section'];
+// The two views drawn by their own modules in their own sections (spacetime.js, animation.js),
+// not by plotters: `section` names the page's element; an embed places it among its charts.
+CHART_SPECS.space_time = {
+  section: 'space-time',
+  how: 'How to read this: MD down the side, time across; each cell grey where the string is stuck, blue or orange where it slides down or up.',
+  title: () => CHART_TITLES.space_time,
+};
+CHART_SPECS.animation = {
+  section: 'animation',
+  how: 'How to read this: the run played back; the string coloured by state, marks moving with the pipe, the axial force and velocity along MD below.',
+  title: () => CHART_TITLES.animation,
+};
+
+export const CHART_ORDER = [
+  'hook',
+  'friction',
+  'displacement',
+  'velocity',
+  'probefriction',
+  'axial',
+  'contact',
+  'section',
+  'space_time',
+  'animation',
+];
 
 function probeName(ctx) {
   const p = ctx.withRun.probes[Math.min(ctx.probe, ctx.withRun.probes.length - 1)];
@@ -201,7 +227,7 @@ export function buildChart(id, ctx) {
 /** The time charts share one time window: the whole run, the last N cycles, or a dragged range. */
 const zoom = { mode: 'full', cycles: 3, range: /** @type {[number, number] | null} */ (null) };
 
-export const isTimeChart = (id) => CHART_SPECS[id]?.x[1] === 'time';
+export const isTimeChart = (id) => CHART_SPECS[id]?.x?.[1] === 'time';
 
 /** The frequency of the first oscillator that works (amplitude and frequency above zero), or 0. */
 export function workingFrequency(c) {

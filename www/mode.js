@@ -46,6 +46,18 @@ const MODES = {
 export const MODE = Object.freeze(embed ? MODES.embed : MODES.full);
 
 /**
+ * The animation's start from the address: ?play=1 plays it once the run is done, at
+ * ?speed=1/20 (or 0.05; the speeds of animation.js: 1, 1/5, 1/20, 1/100) — slow motion by
+ * default, from the start of its high-rate window.
+ */
+function speedParam(text) {
+  const m = /^1\/(\d+(?:\.\d+)?)$/.exec(text ?? '');
+  const x = m ? 1 / Number(m[1]) : Number(text);
+  return Number.isFinite(x) && x > 0 && x <= 1 ? x : null;
+}
+export const ANIMATION_START = Object.freeze({ play: params.get('play') === '1', speed: speedParam(params.get('speed')) });
+
+/**
  * Test hooks: ?fault=throw makes the solver worker throw part-way through the first run;
  * ?fault=panic makes the wasm inside it panic (a real trap, through the debugPanic export);
  * ?fault=validate makes the page's own wasm panic in the first check after an edit.

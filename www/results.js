@@ -1,9 +1,11 @@
 // The Calculator tab's results: chart frames and drawing, summary, margins and the grid-check table.
 // It draws from the page state handed to initResults.
 
+import { mountAnimation } from './animation.js';
 import {
   attachChart,
   available,
+  CHART_SPECS,
   CHART_TITLES,
   chartPng,
   chartSvg,
@@ -15,7 +17,7 @@ import {
 } from './charts.js';
 import { el } from './dom.js';
 import { download, fileStem } from './exporter.js';
-import { MODE } from './mode.js';
+import { ANIMATION_START, MODE } from './mode.js';
 import { siTextToShown, warningShown } from './sitext.js';
 import { drawSpaceTime, spaceTimeReadout, stateShares } from './spacetime.js';
 import { ALL_CRITERIA, CRITERIA } from './studies/limit.js';
@@ -30,7 +32,11 @@ let state;
 export function initResults(pageState) {
   state = pageState;
   initSpaceTime();
+  animation = mountAnimation($('animation'), { snapshot: MODE.details ? $('snapshot') : null, start: ANIMATION_START });
 }
+
+/** The string in motion (animation.js). */
+let animation;
 
 /** Forget the grid check of the results shown (a new run). */
 export function clearGrid() {
@@ -47,6 +53,13 @@ export function chartContext() {
 export function buildChartFrames() {
   const box = $('charts');
   for (const id of MODE.charts) {
+    // The space-time map and the animation have sections of their own: an embed shows them
+    // among its charts, in the order asked.
+    const own = CHART_SPECS[id].section;
+    if (own) {
+      if (MODE.embed) box.append($(own));
+      continue;
+    }
     const fig = document.createElement('figure');
     fig.className = 'chart';
     fig.dataset.chart = id;
@@ -651,7 +664,8 @@ export function renderResults() {
     renderChartControls();
   }
   drawCharts();
-  if (MODE.details) renderSpaceTime();
+  if (MODE.charts.includes('space_time')) renderSpaceTime();
+  if (MODE.charts.includes('animation')) animation.render(state.results, state.system);
   postEmbedSize();
 }
 

@@ -7,14 +7,24 @@
 import { pixelRatio } from './charts.js';
 import { formatReadout, toDisplay, unitLabel } from './units.js';
 
-/** Colours of the three states (style.css's legend swatches are the same). */
-const STATE_RGB = { '-1': [224, 123, 26], 0: [154, 163, 173], 1: [31, 111, 180] };
-const STATE_WORDS = { '-1': 'sliding up', 0: 'stuck', 1: 'sliding down' };
+/** Colours of the three states: the one place they are set (the maps, the animation, and the
+ * legends' swatches through the CSS variables --state-stuck, --state-down and --state-up). */
+export const STATE_COLOURS = Object.freeze({ '-1': '#e07b1a', 0: '#9aa3ad', 1: '#1f6fb4' });
+export const STATE_WORDS = Object.freeze({ '-1': 'sliding up', 0: 'stuck', 1: 'sliding down' });
+const rgbOf = (hex) => [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16));
+const STATE_RGB = Object.fromEntries(Object.entries(STATE_COLOURS).map(([k, hex]) => [k, rgbOf(hex)]));
+for (const [name, s] of [
+  ['stuck', 0],
+  ['down', 1],
+  ['up', -1],
+]) {
+  globalThis.document?.documentElement.style.setProperty(`--state-${name}`, STATE_COLOURS[s]);
+}
 
 /** RGB of a velocity on a diverging ramp: blue down, orange up, white at rest. */
 function velocityRgb(v, scale) {
   const t = Math.max(-1, Math.min(1, v / scale));
-  const [r, g, b] = t >= 0 ? [31, 111, 180] : [224, 123, 26];
+  const [r, g, b] = t >= 0 ? STATE_RGB[1] : STATE_RGB[-1];
   const a = Math.abs(t);
   return [255 + (r - 255) * a, 255 + (g - 255) * a, 255 + (b - 255) * a];
 }
