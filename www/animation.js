@@ -108,6 +108,8 @@ export class StringAnimation {
     this.shown = null; // {source, index} of the frame drawn last
     this.raf = 0;
     this.lastWall = 0;
+    // Off screen (scrolled away, another tab of the page) time goes on but nothing is drawn.
+    this.visible = true;
     // Frame statistics (tests and the report): animation frames while playing, how many drew a
     // new recorded frame, their drawing time, and the gaps between animation frames.
     this.stats = { ticks: 0, drawn: 0, drawMs: 0, drawMsMax: 0, gaps: /** @type {number[]} */ ([]) };
@@ -375,7 +377,8 @@ export class StringAnimation {
     if (!force && this.shown && this.shown.source === f.source && this.shown.index === f.index) return;
     const t0 = performance.now();
     const g0 = this.geometry;
-    const g = /** @type {CanvasRenderingContext2D} */ (this.canvas.getContext('2d'));
+    // Opaque: the compositor need not blend the canvas with the page under it.
+    const g = /** @type {CanvasRenderingContext2D} */ (this.canvas.getContext('2d', { alpha: false }));
     g.setTransform(1, 0, 0, 1, 0, 0);
     g.drawImage(/** @type {HTMLCanvasElement} */ (this.background), 0, 0);
     g.setTransform(g0.ratio, 0, 0, g0.ratio, 0, 0);
@@ -508,6 +511,10 @@ export class StringAnimation {
       if (this.timeS > this.endS) this.timeS = this.loopStart();
     }
     this.lastWall = now;
+    if (!this.visible) {
+      this.raf = requestAnimationFrame(this.tick);
+      return;
+    }
     this.stats.ticks++;
     this.draw();
     this.raf = requestAnimationFrame(this.tick);
@@ -616,8 +623,14 @@ export function mountAnimation(section, { snapshot, start }) {
   let system = 'si';
   let started = false;
   let fromSlider = false;
+  let controlsAt = 0;
   const anim = new StringAnimation(canvas, {
+    // While playing the scrubber and the time follow at 10 a second: redrawing the page's
+    // controls every frame would cost more than the frame itself.
     onFrame: (t) => {
+      const now = performance.now();
+      if (anim.playing && now - controlsAt < 100) return;
+      controlsAt = now;
       scrub.value = String(t);
       timeOut.textContent = `${formatReadout(t, 6)} s`;
     },
@@ -664,6 +677,12 @@ export function mountAnimation(section, { snapshot, start }) {
     const s = results.withRun.snapshots[Number(snapshot.value)];
     if (s) anim.seek(s.time_s);
   });
+  if (globalThis.IntersectionObserver) {
+    new IntersectionObserver((entries) => {
+      anim.visible = entries.some((e) => e.isIntersecting);
+      if (anim.visible) anim.draw();
+    }).observe(canvas);
+  }
   let resizeTimer = 0;
   window.addEventListener('resize', () => {
     clearTimeout(resizeTimer);

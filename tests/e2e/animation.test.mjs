@@ -81,6 +81,7 @@ test('the animation plays the recorded frames, and a 5 Hz vibration moves in slo
   // Play one tool cycle at 1/20 speed (0.2 s of the run in 4 s): the frames advance through
   // the recorded ones, at least 20 of them, and the pipe at the second tool moves down and up.
   await page.evaluate(() => globalThis.slidelabAnimation.seek(globalThis.slidelabAnimation.status().window_start_s));
+  await page.locator('#animation-canvas').scrollIntoViewIfNeeded();
   await page.selectOption('#anim-speed', '0.05');
   const t0 = (await status(page)).time_s;
   await page.evaluate(() => globalThis.slidelabAnimation.resetStats());
@@ -173,7 +174,25 @@ test('an embed of the animation and the map, started by the address', async () =
 
 test('frame rate: playing at 1x draws a new recorded frame on every animation frame, cheaply', async () => {
   const page = await paperPage();
-  await page.locator('#animation').scrollIntoViewIfNeeded();
+  await page.locator('#animation-canvas').scrollIntoViewIfNeeded();
+  // The browser's own pace with nothing drawn, on this machine now (other work shares it).
+  const idle = await page.evaluate(
+    () =>
+      new Promise((resolve) => {
+        const gaps = [];
+        let last = 0;
+        const t0 = performance.now();
+        const tick = (now) => {
+          if (last) gaps.push(now - last);
+          last = now;
+          if (now - t0 < 2000) requestAnimationFrame(tick);
+          else resolve(gaps);
+        };
+        requestAnimationFrame(tick);
+      }),
+  );
+  const idleMean = idle.reduce((a, x) => a + x, 0) / idle.length;
+  const idleLate = idle.filter((g) => g > 1.5 * (1000 / 60)).length;
   await page.evaluate(() => globalThis.slidelabAnimation.seek(globalThis.slidelabAnimation.status().window_start_s));
   await page.selectOption('#anim-speed', '1');
   await page.evaluate(() => globalThis.slidelabAnimation.resetStats());
@@ -187,7 +206,7 @@ test('frame rate: playing at 1x draws a new recorded frame on every animation fr
   const fps = 1000 / mean;
   const drawMs = st.drawMs / Math.max(1, st.drawn);
   console.log(
-    `animation at 1x: ${fps.toFixed(1)} animation frames/s over ${gaps.length} frames, ${late} late (> 25 ms), ${st.drawn} recorded frames drawn, drawing ${drawMs.toFixed(2)} ms a frame (at most ${st.drawMsMax.toFixed(1)} ms)`,
+    `animation at 1x: ${fps.toFixed(1)} animation frames/s over ${gaps.length} frames, ${late} late (> 25 ms), ${st.drawn} recorded frames drawn, drawing ${drawMs.toFixed(2)} ms a frame (at most ${st.drawMsMax.toFixed(1)} ms); with nothing drawn the browser ran ${(1000 / idleMean).toFixed(1)} frames/s, ${idleLate} of ${idle.length} late`,
   );
   assert.ok(gaps.length > 30, `${gaps.length} animation frames in 2 s`);
   // At 1x a 4 ms window frame passes every animation frame: each one draws.
