@@ -26,7 +26,7 @@ export const SPEEDS = Object.freeze([
 ]);
 
 /** Marks on the pipe: this many along the string. */
-const MARKS = 48;
+const MARKS = 32;
 /** The window's largest vibration is drawn as this share of the marks' spacing. */
 const VIBRATION_SHARE = 0.25;
 
@@ -63,26 +63,41 @@ function roundDown125(x) {
 }
 
 /**
- * The exaggeration of the marks' motion: the window's largest vibration (a bin's displacement
- * about the straight line from its first to its last frame) becomes VIBRATION_SHARE of the
- * marks' spacing; without a window, the run's largest displacement becomes one spacing.
+ * The exaggeration of the marks' motion: the window's typical vibration (the median over the
+ * bins of the half range of a bin's displacement within a tool cycle, averaged over the
+ * cycles) becomes VIBRATION_SHARE of the marks' spacing, so slow motion shows it; slower
+ * motion of a larger size wraps marks on to their neighbours' places. Without tools the half
+ * range over the whole window stands for a cycle's; without a window, the run's largest
+ * displacement becomes one spacing.
  */
-function exaggeration(map, spacingM) {
+function exaggeration(map, spacingM, frequencyHz) {
   const w = map.window;
   const bins = map.md_m.length;
   const frames = w?.time_s.length ?? 0;
-  let amp = 0;
   if (frames > 2) {
+    const dt = (w.time_s[frames - 1] - w.time_s[0]) / (frames - 1);
+    const perCycle = frequencyHz > 0 ? Math.max(2, Math.round(1 / (frequencyHz * dt))) : frames;
+    const cycles = Math.max(1, Math.floor(frames / perCycle));
+    const halfRanges = new Float64Array(bins);
     for (let b = 0; b < bins; b++) {
-      const u0 = w.displacement_m[b];
-      const u1 = w.displacement_m[(frames - 1) * bins + b];
-      for (let k = 0; k < frames; k++) {
-        const d = w.displacement_m[k * bins + b] - (u0 + ((u1 - u0) * k) / (frames - 1));
-        amp = Math.max(amp, Math.abs(d));
+      let sum = 0;
+      for (let c = 0; c < cycles; c++) {
+        let lo = Infinity;
+        let hi = -Infinity;
+        for (let k = c * perCycle; k < Math.min(frames, (c + 1) * perCycle); k++) {
+          const u = w.displacement_m[k * bins + b];
+          if (u < lo) lo = u;
+          if (u > hi) hi = u;
+        }
+        sum += (hi - lo) / 2;
       }
+      halfRanges[b] = sum / cycles;
     }
-    if (amp > 0) return roundDown125((VIBRATION_SHARE * spacingM) / amp);
+    halfRanges.sort();
+    const typical = halfRanges[bins >> 1];
+    if (typical > 0) return roundDown125((VIBRATION_SHARE * spacingM) / typical);
   }
+  let amp = 0;
   for (const u of map.displacement_m) amp = Math.max(amp, Math.abs(u));
   return amp > 0 ? roundDown125(spacingM / amp) : 1;
 }
@@ -118,10 +133,12 @@ export class StringAnimation {
 
   /**
    * @param {{map: any, profile: {md_m: Float64Array, departure_m: Float64Array, tvd_m: Float64Array},
-   *   tools: {md_m: number, name: string}[], kopMdM: number | null, tdMdM: number, system: string, label: string}} d
+   *   tools: {md_m: number, name: string}[], kopMdM: number | null, tdMdM: number, system: string, label: string,
+   *   frequencyHz?: number, gainFrom?: any}} d  (gainFrom: the map whose vibration sets the exaggeration)
    */
   setData(d) {
-    const same = this.data?.map === d.map;
+    // The same results (the other run, other units) keep the time shown.
+    const same = !!this.data && (this.data.gainFrom ?? this.data.map) === (d.gainFrom ?? d.map);
     this.data = d;
     const m = d.map;
     const w = m.window;
@@ -129,7 +146,7 @@ export class StringAnimation {
     this.endS = w?.time_s.length ? w.time_s[w.time_s.length - 1] : m.time_s[m.time_s.length - 1] || 0;
     this.startS = m.time_s[0] || 0;
     this.spacingM = d.tdMdM / MARKS;
-    this.gain = exaggeration(m, this.spacingM);
+    this.gain = exaggeration(d.gainFrom ?? m, this.spacingM, d.frequencyHz ?? 0);
     this.ranges = this.fieldRanges();
     if (!same) this.timeS = Number.isFinite(this.windowStart) ? this.windowStart : this.startS;
     this.layout();
@@ -544,6 +561,10 @@ function dataOf(r, system, which) {
     tdMdM: c.well.td_md_m,
     system,
     label: !hasTools ? 'the run' : which === 'without' ? 'without oscillators' : 'with oscillators',
+    // The tools' frequency sets the exaggeration, the same for the twin (its tools are still).
+    frequencyHz: c.oscillators.find((o) => o.amplitude_n > 0 && o.frequency_hz > 0)?.frequency_hz ?? 0,
+    // One exaggeration for both runs, so their motion compares.
+    gainFrom: r.withRun.space_time,
   };
 }
 
