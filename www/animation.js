@@ -10,9 +10,10 @@
 // interpolated, so the frame at time t is the recorded sample at or before t.
 //
 // Drawing is kept cheap enough for every animation frame: everything that does not move (axes,
-// the well, tools, labels) is drawn once into a background bitmap; a frame copies it and draws
-// three paths for the string's states, one for the marks and two curves, from geometry
-// precomputed in pixels. A frame is drawn only when the recorded frame shown changes.
+// the well, tools, labels) is drawn once on a canvas underneath; a frame clears the few
+// rectangles of the transparent canvas on top that change and draws three paths for the
+// string's states, one for the marks and two curves, from geometry precomputed in pixels. A
+// frame is drawn only when the recorded frame shown changes.
 import { pixelRatio } from './charts.js';
 import { STATE_COLOURS, STATE_WORDS } from './spacetime.js';
 import { formatReadout, toDisplay, unitLabel } from './units.js';
@@ -103,23 +104,26 @@ function exaggeration(map, spacingM, frequencyHz) {
 }
 
 /**
- * The animation of one canvas. `setData` hands it a run; `play`, `pause`, `seek` and `setSpeed`
- * drive it; `onSeek(t)` is told when the user moves the scrubber; `frame()` is the frame shown.
+ * The animation on two stacked canvases: `backdrop` holds what does not move, drawn once;
+ * `canvas` (transparent, on top) the frame, cleared and drawn only where frames differ.
+ * `setData` hands it a run; `play`, `pause`, `seek` and `setSpeed` drive it; `onFrame(t)` is
+ * told the time of each frame drawn; `frame()` is the frame shown.
  */
 export class StringAnimation {
   /**
    * @param {HTMLCanvasElement} canvas
+   * @param {HTMLCanvasElement} backdrop
    * @param {{onFrame?: (t: number) => void}} [o]
    */
-  constructor(canvas, o = {}) {
+  constructor(canvas, backdrop, o = {}) {
     this.canvas = canvas;
+    this.backdrop = backdrop;
     this.onFrame = o.onFrame || (() => {});
     this.speed = 0.05;
     this.playing = false;
     this.timeS = 0;
     this.data = null;
     this.geometry = null;
-    this.background = null;
     this.shown = null; // {source, index} of the frame drawn last
     this.raf = 0;
     this.lastWall = 0;
@@ -208,8 +212,10 @@ export class StringAnimation {
     const ratio = pixelRatio();
     const cssWidth = this.canvas.clientWidth || 800;
     const cssHeight = this.canvas.clientHeight || 560;
-    this.canvas.width = Math.round(cssWidth * ratio);
-    this.canvas.height = Math.round(cssHeight * ratio);
+    for (const c of [this.canvas, this.backdrop]) {
+      c.width = Math.round(cssWidth * ratio);
+      c.height = Math.round(cssHeight * ratio);
+    }
     const left = 70;
     const right = 14;
     // Two lines of words above the section: its title, then the frame's time.
@@ -263,6 +269,20 @@ export class StringAnimation {
     const velocityTop = forceTop + stripHeight + stripGap;
     const binX = new Float64Array(bins);
     for (let b = 0; b < bins; b++) binX[b] = stripX(md[b]);
+    // Where frames differ: the line of the time, the string with its marks, the two curves.
+    let [minX, minY, maxX, maxY] = [Infinity, Infinity, -Infinity, -Infinity];
+    for (let i = 0; i < edges.length; i += 2) {
+      minX = Math.min(minX, edges[i]);
+      maxX = Math.max(maxX, edges[i]);
+      minY = Math.min(minY, edges[i + 1]);
+      maxY = Math.max(maxY, edges[i + 1]);
+    }
+    const dirty = [
+      [0, 18, cssWidth, 20],
+      [minX - 10, minY - 10, maxX - minX + 20, maxY - minY + 20],
+      [left - 2, forceTop - 2, plotWidth + 4, stripHeight + 4],
+      [left - 2, velocityTop - 2, plotWidth + 4, stripHeight + 4],
+    ];
     this.geometry = {
       ratio,
       cssWidth,
@@ -277,6 +297,7 @@ export class StringAnimation {
       stripHeight,
       sectionTop,
       sectionHeight,
+      dirty,
     };
     this.drawBackground();
     this.shown = null;
@@ -286,10 +307,7 @@ export class StringAnimation {
   drawBackground() {
     const d = this.data;
     const g0 = this.geometry;
-    const bg = document.createElement('canvas');
-    bg.width = this.canvas.width;
-    bg.height = this.canvas.height;
-    const g = /** @type {CanvasRenderingContext2D} */ (bg.getContext('2d'));
+    const g = /** @type {CanvasRenderingContext2D} */ (this.backdrop.getContext('2d', { alpha: false }));
     g.setTransform(g0.ratio, 0, 0, g0.ratio, 0, 0);
     g.fillStyle = '#fff';
     g.fillRect(0, 0, g0.cssWidth, g0.cssHeight);
@@ -382,7 +400,6 @@ export class StringAnimation {
     g.fillText(`0 ${depthUnit}`, g0.left, axisY);
     g.textAlign = 'right';
     g.fillText(`${formatReadout(toDisplay('depth', sys, d.tdMdM), 4)} ${depthUnit} MD`, g0.left + g0.plotWidth, axisY);
-    this.background = bg;
   }
 
   // ---------------------------------------------------------------- a frame
@@ -394,21 +411,23 @@ export class StringAnimation {
     if (!force && this.shown && this.shown.source === f.source && this.shown.index === f.index) return;
     const t0 = performance.now();
     const g0 = this.geometry;
-    // Opaque: the compositor need not blend the canvas with the page under it.
-    const g = /** @type {CanvasRenderingContext2D} */ (this.canvas.getContext('2d', { alpha: false }));
-    g.setTransform(1, 0, 0, 1, 0, 0);
-    g.drawImage(/** @type {HTMLCanvasElement} */ (this.background), 0, 0);
+    // desynchronized: the browser may show the canvas without a copy through the compositor
+    // (in a software-rendered Chromium it halved the main thread's time a frame).
+    const g = /** @type {CanvasRenderingContext2D} */ (this.canvas.getContext('2d', { desynchronized: true }));
     g.setTransform(g0.ratio, 0, 0, g0.ratio, 0, 0);
+    // Clearing a few rectangles of the transparent top canvas costs far less than copying a
+    // whole background bitmap every frame (a software-rendered canvas pays per pixel).
+    for (const [x, y, w, h] of g0.dirty) g.clearRect(x, y, w, h);
     const bins = f.state.length;
     const e = g0.edges;
-    // The string by state: one path a state.
+    // The string by state: one path a state, each run of bins in that state one polyline.
     g.lineWidth = 6;
     for (const s of [0, 1, -1]) {
       g.strokeStyle = STATE_COLOURS[s];
       g.beginPath();
       for (let b = 0; b < bins; b++) {
         if (f.state[b] !== s) continue;
-        g.moveTo(e[2 * b], e[2 * b + 1]);
+        if (b === 0 || f.state[b - 1] !== s) g.moveTo(e[2 * b], e[2 * b + 1]);
         g.lineTo(e[2 * b + 2], e[2 * b + 3]);
       }
       g.stroke();
@@ -599,6 +618,8 @@ export function mountAnimation(section, { snapshot, start }) {
   const runLabel = h('label', {}, 'Run ', runSelect);
   const slow = h('button', { type: 'button', class: 'mini', id: 'anim-slow', text: 'Slow motion of the end' });
   const canvas = h('canvas', { id: 'animation-canvas', role: 'img', 'aria-describedby': 'animation-words' });
+  const backdrop = h('canvas', { id: 'animation-backdrop', 'aria-hidden': 'true' });
+  const stage = h('div', { class: 'anim-stage' }, backdrop, canvas);
   const scrub = h('input', {
     type: 'range',
     id: 'anim-scrub',
@@ -632,7 +653,7 @@ export function mountAnimation(section, { snapshot, start }) {
       runLabel,
       slow,
     ),
-    canvas,
+    stage,
     h('label', { class: 'anim-scrub' }, 'Time ', scrub, ' ', timeOut),
     legend,
     words,
@@ -645,7 +666,7 @@ export function mountAnimation(section, { snapshot, start }) {
   let started = false;
   let fromSlider = false;
   let controlsAt = 0;
-  const anim = new StringAnimation(canvas, {
+  const anim = new StringAnimation(canvas, backdrop, {
     // While playing the scrubber and the time follow at 10 a second: redrawing the page's
     // controls every frame would cost more than the frame itself.
     onFrame: (t) => {
