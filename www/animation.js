@@ -412,7 +412,7 @@ export class StringAnimation {
     const t0 = performance.now();
     const g0 = this.geometry;
     // desynchronized: the browser may show the canvas without a copy through the compositor
-    // (in a software-rendered Chromium it halved the main thread's time a frame).
+    // (in a software-rendered Chromium it cut the main thread's time a frame further).
     const g = /** @type {CanvasRenderingContext2D} */ (this.canvas.getContext('2d', { desynchronized: true }));
     g.setTransform(g0.ratio, 0, 0, g0.ratio, 0, 0);
     // Clearing a few rectangles of the transparent top canvas costs far less than copying a
