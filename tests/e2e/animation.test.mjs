@@ -73,6 +73,15 @@ test('the animation plays the recorded frames, and a 5 Hz vibration moves in slo
   assert.ok((await pixelsOfColor(page, '#animation-canvas', '#9aa3ad', 12)) > 200);
   assert.ok((await pixelsOfColor(page, '#animation-canvas', '#1f6fb4', 12)) > 200);
 
+  // Half a tool cycle later the string has turned from sliding up to sliding down in places:
+  // the canvas shows it, not only the data.
+  const orange0 = await pixelsOfColor(page, '#animation-canvas', '#e07b1a', 12);
+  await page.evaluate(() => globalThis.slidelabAnimation.seek(globalThis.slidelabAnimation.status().window_start_s + 0.101));
+  const half = await assertRecorded(page);
+  assert.equal(half.index, 25);
+  const orange1 = await pixelsOfColor(page, '#animation-canvas', '#e07b1a', 12);
+  assert.ok(Math.abs(orange1 - orange0) > 0.2 * Math.max(orange0, orange1), `${orange0} then ${orange1} orange pixels`);
+
   // Earlier in the run the frames are the map's samples.
   await page.evaluate(() => globalThis.slidelabAnimation.seek(10.01));
   const early = await assertRecorded(page);
