@@ -203,9 +203,9 @@ export class StringAnimation {
     return this.data ? this.frameAt(this.timeS) : null;
   }
 
-  // ---------------------------------------------------------------- geometry and background
+  // ---------------------------------------------------------------- geometry and backdrop
 
-  /** Size the canvas, work out every fixed pixel position and draw the background. */
+  /** Size the canvases, work out every fixed pixel position and draw the backdrop. */
   layout() {
     const d = this.data;
     if (!d) return;
@@ -299,12 +299,12 @@ export class StringAnimation {
       sectionHeight,
       dirty,
     };
-    this.drawBackground();
+    this.drawBackdrop();
     this.shown = null;
     this.draw(true);
   }
 
-  drawBackground() {
+  drawBackdrop() {
     const d = this.data;
     const g0 = this.geometry;
     const g = /** @type {CanvasRenderingContext2D} */ (this.backdrop.getContext('2d', { alpha: false }));
