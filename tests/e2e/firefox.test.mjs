@@ -4,6 +4,7 @@
 // message. Without a Firefox the tests fail and say so, unless SLIDELAB_SKIP_FIREFOX=1.
 
 import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -130,6 +131,23 @@ test('Firefox: the page loads without console errors, runs the paper case and dr
   }
   assert.match(await page.$eval('#summary', (e) => e.textContent), /Friction reduction\s*[\d.]+ %/);
   assert.match(await page.$eval('#status', (e) => e.textContent), /Done/);
+  // Firefox's engine runs the same WebAssembly to the same bits as the command line (and so as
+  // Chromium, whose page tests hold the same summary): every number of the summary.
+  const summary = await page.evaluate(() => JSON.stringify(window.slidelab.state.results.summary));
+  const cli = execFileSync('cargo', ['run', '--release', '--quiet', '--', 'run', '-'], {
+    cwd: ROOT,
+    encoding: 'utf8',
+    input: execFileSync('cargo', ['run', '--release', '--quiet', '--', 'preset', 'paper'], { cwd: ROOT, encoding: 'utf8' }),
+  });
+  const numbers = (v, at = '', out = {}) => {
+    if (typeof v === 'number') out[at] = v;
+    else if (v && typeof v === 'object') for (const k of Object.keys(v)) numbers(v[k], `${at}.${k}`, out);
+    return out;
+  };
+  const inFirefox = numbers(JSON.parse(summary));
+  const inCli = numbers(JSON.parse(cli));
+  assert.ok(Object.keys(inCli).length > 40);
+  assert.deepEqual(inFirefox, inCli, "the summary in Firefox is the command line's to the bit");
   assert.deepEqual(page.errors, []);
   // The errors are really collected: one written now is seen.
   await page.evaluate(() => console.error('probe'));
