@@ -33,6 +33,21 @@ async function waitForPaper(page, timeout) {
   assert.equal(state, 'done', await page.textContent('#paper-status'));
 }
 
+/**
+ * Press `selector` once the page is idle (the Paper tab refuses to start beside a run or a
+ * study: a study's last workers may still be retiring), see that the press started a run, and
+ * wait until it ended.
+ */
+async function pressAndWait(page, selector, timeout) {
+  await page.waitForFunction(
+    () => document.body.dataset.runState !== 'running' && document.body.dataset.studyState !== 'running' && !window.slidelab.paper.running,
+  );
+  await page.click(selector);
+  const started = await page.evaluate(() => Boolean(window.slidelab.paper.running) || document.body.dataset.paperState === 'running');
+  assert.ok(started, `${selector} did not start: ${await page.textContent('#paper-status')}`);
+  await waitForPaper(page, timeout);
+}
+
 /** Each entry's state, verdict and chart. */
 async function entries(page) {
   return page.$$eval('li.paper-fig', (lis) =>
@@ -66,8 +81,7 @@ test('every figure of the paper runs, draws SlideLab’s version and says whethe
     assert.equal(e.chartHidden, true);
   }
 
-  await page.click('#paper-run-all');
-  await waitForPaper(page, 280000);
+  await pressAndWait(page, '#paper-run-all', 280000);
   assert.match(await page.textContent('#paper-status'), /Every figure has run/);
   // The page's own unedited case was replaced: nothing to undo.
   assert.equal(await page.isVisible('#undo-note'), false);
@@ -126,8 +140,7 @@ test('one figure’s Run sets up its sweep on the Studies tab, replaces an edite
   await page.fill('[data-path="operation.wob.force_n"]', '35');
   await page.evaluate(() => window.slidelab.validateNow());
   await page.click('#tab-paper');
-  await page.click('#paper-fig-19 button.paper-run');
-  await waitForPaper(page, 100000);
+  await pressAndWait(page, '#paper-fig-19 button.paper-run', 100000);
   const all = await entries(page);
   for (const e of all) {
     if (e.n === 18 || e.n === 19) {
@@ -150,8 +163,7 @@ test('one figure’s Run sets up its sweep on the Studies tab, replaces an edite
   // Another figure swaps the Paper tab's own case without an Undo of its own: Undo still brings
   // back the user's edited case.
   await page.click('#tab-paper');
-  await page.click('#paper-fig-7 button.paper-run');
-  await waitForPaper(page, 60000);
+  await pressAndWait(page, '#paper-fig-7 button.paper-run', 60000);
   assert.equal(await page.getAttribute('#paper-fig-7', 'data-state'), 'done');
   assert.deepEqual(await page.evaluate(() => window.slidelab.case().numerics.snapshot_times_s), [8, 8.05, 15, 30]);
   await page.click('#undo');
