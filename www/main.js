@@ -9,8 +9,10 @@
 import { CHART_ORDER } from './charts.js';
 import { Editor } from './editor.js';
 import { fullPageUrl } from './embed.js';
+import { initLive } from './live.js';
 import { renderMarkdown } from './markdown.js';
-import { FAULT, MODE, UNKNOWN_CHARTS, URL_UNITS } from './mode.js';
+import { FAULT, LIVE_MODE, MODE, UNKNOWN_CHARTS, URL_UNITS } from './mode.js';
+import { PaperView } from './paper.js';
 import { buildChartFrames, drawCharts, initResults, postEmbedSize, renderChartControls, renderResults } from './results.js';
 import { cancelRun, checkGrid, initRuns, runCase } from './runs.js';
 import { diff, LinkError } from './share.js';
@@ -73,6 +75,11 @@ const state = {
 };
 let editor;
 let studies;
+let paper;
+/** The case the Paper tab put in the editor last, as JSON (see useCase below). */
+let paperCase = null;
+/** Live mode (live.js): the Live tab, or the whole page with ?mode=live. */
+let live;
 
 // ------------------------------------------------------------------ small helpers
 
@@ -253,7 +260,9 @@ function setupTabs() {
   const tabs = [
     ['tab-calc', 'view-calc'],
     ['tab-studies', 'view-studies'],
+    ['tab-paper', 'view-paper'],
     ['tab-model', 'view-model'],
+    ['tab-live', 'view-live'],
   ];
   for (const [tab, view] of tabs) {
     $(tab).addEventListener('click', () => {
@@ -261,9 +270,12 @@ function setupTabs() {
         $(t).setAttribute('aria-selected', String(t === tab));
         $(v).hidden = t !== tab;
       }
+      if (view === 'view-live') live?.shown();
+      else live?.hidden();
       if (view === 'view-calc') drawCharts();
       else if (view === 'view-studies') studies?.shown();
-      else loadModelDoc();
+      else if (view === 'view-paper') paper?.shown();
+      else if (view === 'view-model') loadModelDoc();
     });
   }
 }
@@ -376,6 +388,8 @@ async function main() {
       validateNow();
       if (state.results) renderResults();
       studies?.render();
+      paper?.render();
+      live?.render();
     });
   }
   $('probe').addEventListener('change', () => {
@@ -409,6 +423,7 @@ async function main() {
       drawCharts();
       postEmbedSize();
       if (!$('view-studies').hidden) studies?.shown();
+      if (!$('view-paper').hidden) paper?.shown();
     }, 150);
   });
   if (MODE.tabs) {
@@ -418,13 +433,43 @@ async function main() {
       getResults: () => state.results,
       runBlockReason,
     });
+    paper = new PaperView({
+      getResults: () => state.results,
+      getSystem: () => state.system,
+      studies,
+      // The paper's preset, changed or not, in the editor; the edited case stays one Undo away.
+      // A case the Paper tab put in itself and nobody edited since is no one's work: it is
+      // swapped without an Undo of its own, and the Undo of the user's case before it stays.
+      useCase: async (c, what) => {
+        const now = JSON.stringify(state.case);
+        if (state.presetId === 'paper' && now === JSON.stringify(c)) return;
+        const next = { presetId: 'paper', presetCase: solver.presetCase('paper'), case: structuredClone(c) };
+        if (now === paperCase) await replaceCaseWithHistory(next, () => loadCase(next.presetId, next.presetCase, next.case));
+        else await replaceCase(next, what);
+        paperCase = JSON.stringify(state.case);
+      },
+      runCase,
+      busy: () => (state.run ? 'A run is going on the Calculator tab.' : studies.job ? 'A study is running on the Studies tab.' : ''),
+      cancel: (what) => (what === 'run' ? cancelRun() : studies.cancel()),
+      showTab: (id) => $(id).click(),
+    });
     setupTabs();
     setupExport();
     writeUrlSoon();
   }
   // Read-only view of the current case for tests and the browser console.
   // validateNow runs the (otherwise debounced) validation at once, for quick input tests.
-  window.slidelab = { case: () => JSON.parse(JSON.stringify(state.case)), state, validateNow, studies };
+  window.slidelab = { case: () => JSON.parse(JSON.stringify(state.case)), state, validateNow, studies, paper };
+  live = initLive({ getCase: () => state.case, getSystem: () => state.system });
+  if (LIVE_MODE) {
+    // ?mode=live: the live display alone, on the case of the link (or the paper's); no static run.
+    document.body.classList.add('live-mode');
+    $('view-calc').hidden = true;
+    $('view-live').hidden = false;
+    live.shown();
+    setStatus('Live.');
+    return;
+  }
   setStatus('Ready.');
   if (!runBlockReason()) runCase();
   else setStatus('Fix the marked inputs, then press Run.');
