@@ -176,8 +176,10 @@ test('the design search counts each spec-form tool its own ΔP against the pump-
   await page.fill('#study-design-counts', '1, 2, 3');
   await page.fill('#study-design-spacings', '400');
   await page.fill('#study-design-pressure_budget_pa', '8');
-  // The design's own drop per tool is for tools given by force: the spec's 3.8 MPa counts here.
-  await page.fill('#study-design-pressure_drop_per_tool_pa', '1');
+  // The design's own drop per tool is for tools given by force: here the box gives way to the
+  // spec's 3.8 MPa, which the search counts.
+  assert.equal(await page.isVisible('#study-design-pressure_drop_per_tool_pa'), false);
+  assert.match(await page.textContent('#design-per-tool-note'), /Pressure drop per tool: 3\.8 MPa, the ΔP of the tools' spec/);
   await page.click('#design-run');
   await page.waitForFunction(() => ['done', 'invalid', 'failed'].includes(document.body.dataset.studyState), null, { timeout: 120000 });
   assert.equal(await page.evaluate(() => document.body.dataset.studyState), 'done', await page.textContent('#study-status'));

@@ -43,7 +43,8 @@ export class DesignStudy {
       );
     this.tab.$('design-setup').replaceChildren(
       n('pressure_budget_pa', 'Pump-pressure budget for the tools', 'pressure', { min: 0 }),
-      n('pressure_drop_per_tool_pa', 'Pressure drop per tool (tools given by force; a spec brings its ΔP)', 'pressure', { min: 0 }),
+      (this.perToolInput = n('pressure_drop_per_tool_pa', 'Pressure drop per tool', 'pressure', { min: 0 })),
+      (this.perToolNote = el('p', { class: 'note', id: 'design-per-tool-note' })),
       n('endurance_limit_pa', 'Endurance limit (pipe body)', 'stress', { min: 0 }),
       n('ultimate_strength_pa', 'Ultimate tensile strength (Goodman)', 'stress', { min: 0 }),
       n('stress_concentration_factor', 'Stress concentration factor', 'ratio', { min: 1 }),
@@ -64,6 +65,21 @@ export class DesignStudy {
       ),
       n('lowest_tool_above_bit_m', 'Lowest tool above the bit', 'depth', { min: 0 }),
     );
+    this.showPressureSource();
+  }
+
+  /**
+   * Tools given by their spec bring their own ΔP (the search counts it for each tool); the
+   * per-tool box is then not used, so it gives way to a line saying where the figure comes from.
+   */
+  showPressureSource() {
+    if (!this.perToolInput) return;
+    const spec = this.tab.app.getCase().oscillators?.[0]?.spec;
+    this.perToolInput.hidden = !!spec;
+    this.perToolNote.hidden = !spec;
+    this.perToolNote.textContent = spec
+      ? `Pressure drop per tool: ${withUnit('pressure', this.system, spec.pressure_pulse_pa)}, the ΔP of the tools' spec (Oscillators on the Calculator tab).`
+      : '';
   }
 
   designFile() {
@@ -203,6 +219,7 @@ export class DesignStudy {
   }
 
   render() {
+    this.showPressureSource();
     const D = this.current;
     const words = this.tab.$('design-words');
     const tbody = this.tab.$('design-table');
