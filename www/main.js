@@ -66,6 +66,8 @@ const state = {
   probe: 0,
   snapshot: 0,
   embedCharts: new Set(['hook', 'friction']),
+  /** The embed code shows live mode (?mode=live) instead of charts. */
+  embedLive: false,
   // The editor's label of a schema path (for the solver's texts that name one).
   labelOf: (path) => editor?.labelOf(path),
   // Notes under the fields whose values the last run moved (probes to nodes, snapshots to steps).
@@ -466,6 +468,10 @@ async function main() {
     document.body.classList.add('live-mode');
     $('view-calc').hidden = true;
     $('view-live').hidden = false;
+    // Embedded in training material, it links back to the full page on the same case.
+    const open = $('open-full');
+    open.hidden = false;
+    open.href = fullPageUrl(location.href);
     live.shown();
     setStatus('Live.');
     return;

@@ -105,6 +105,7 @@ function currentEmbedCode() {
     pageUrl: location.href,
     fragment: location.hash,
     charts: [...state.embedCharts],
+    live: state.embedLive,
     title: `SlideLab: ${state.case?.name || 'case'}`,
   });
 }
@@ -181,4 +182,18 @@ export function setupExport() {
     label.append(cb, ` ${CHART_TITLES[id]}`);
     box.append(label);
   }
+  // Or the live display alone (?mode=live) on the same case, for a slide on what the tools do.
+  const live = document.createElement('label');
+  live.className = 'embed-live';
+  const cb = document.createElement('input');
+  cb.type = 'checkbox';
+  cb.id = 'embed-live';
+  cb.checked = state.embedLive;
+  cb.addEventListener('change', () => {
+    state.embedLive = cb.checked;
+    for (const c of box.querySelectorAll('input[type=checkbox]:not(#embed-live)')) c.disabled = cb.checked;
+    updateEmbedCode();
+  });
+  live.append(cb, ' Live mode instead of charts (the case runs on while the viewer moves the tools, ROP and WOB)');
+  box.append(live);
 }

@@ -41,6 +41,9 @@ async function waitForSim(page, seconds, timeout = 60000) {
 
 test('live mode runs the paper case faster than real time, paced, with the page responsive', async () => {
   const page = await openLive();
+  // Alone (an embed in training material), it links back to the full page on the same case.
+  assert.equal(await page.isVisible('#open-full'), true);
+  assert.doesNotMatch(await page.getAttribute('#open-full', 'href'), /mode=live/);
   await page.selectOption('#live-speed', 'max');
   await page.waitForTimeout(1000);
   const s1 = await stats(page);

@@ -130,6 +130,13 @@ test('the embed snippet is an iframe of the embed URL with the case, attributes 
   // The unit system of the page goes with the embed and back to the full page.
   assert.equal(embedUrl('http://h/?units=oilfield#v1:x', '#v1:x', ['hook']), 'http://h/?embed=1&charts=hook&units=oilfield#v1:x');
   assert.equal(fullPageUrl('http://h/?embed=1&charts=hook&units=oilfield#v1:x'), 'http://h/?units=oilfield#v1:x');
+  // Live mode instead of charts: ?mode=live on the same case, and back.
+  assert.equal(embedUrl('http://h/?units=oilfield#v1:x', '#v1:x', ['hook'], true), 'http://h/?mode=live&units=oilfield#v1:x');
+  assert.match(
+    embedSnippet({ pageUrl: 'http://h/', fragment: '#v1:x', live: true }),
+    /^<iframe src="http:\/\/h\/\?mode=live#v1:x" width="800" height="820"/,
+  );
+  assert.equal(fullPageUrl('http://h/?mode=live&units=si#v1:x'), 'http://h/?units=si#v1:x');
 });
 
 test('unit conversions invert each other and use the standard factors', () => {
