@@ -43,10 +43,14 @@ function specFromForce(ed, row) {
 export function sourceCell(ed, rowPath, row, aria, tip) {
   const select = el('select', { 'aria-label': aria, title: tip, class: 'tool-source' });
   select.append(
-    el('option', { value: 'force', text: 'force and frequency' }),
-    el('option', { value: 'spec', text: 'spec: ΔP, flow rate' }),
+    el('option', { value: 'force', text: 'force, frequency' }),
+    el('option', { value: 'spec', text: 'spec (ΔP, flow)' }),
   );
-  for (const t of examples(ed)) select.append(el('option', { value: `example:${t.id}`, text: t.label }));
+  // Short words in a narrow column; the option's tooltip says it is a generic example.
+  for (const t of examples(ed)) {
+    const short = `${t.label.replace(/^Generic /, '').replace(/ class.*$/, '').replace(/ \(.*\)$/, '')} example`;
+    select.append(el('option', { value: `example:${t.id}`, text: short, title: t.label }));
+  }
   select.value = sourceOf(ed, row);
   select.addEventListener('change', () => {
     const tool = getPath(ed.case, rowPath);
