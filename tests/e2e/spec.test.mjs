@@ -48,9 +48,10 @@ async function runFigures(page) {
 test('an example tool shows the force and frequency its spec gives at the case flow rate', async () => {
   const page = await freshPage();
   const source = 'select[data-path="oscillators[0].spec"]';
-  const options = await page.$$eval(`${source} option`, (os) => os.map((o) => o.textContent));
+  // Short words in the column, the full label (saying it is a generic example) as the tooltip.
+  const options = await page.$$eval(`${source} option`, (os) => os.map((o) => `${o.textContent} | ${o.title}`));
   assert.ok(
-    options.filter((t) => /^Generic .* class \(example figures\)$/.test(t)).length === 3,
+    options.filter((t) => /^\S+ in example \| Generic .* class \(example figures\)$/.test(t)).length === 3,
     `the three generic examples are not offered: ${options}`,
   );
   // The paper case has no flow: choosing an example puts in its typical flow rate.
