@@ -21,14 +21,34 @@ fn peak_rss_mb() -> Option<f64> {
     Some(kb / 1024.0)
 }
 
-pub fn run(repeat: usize) {
-    let mut cases = vec![("paper case, 3000 m", paper_case())];
+/// What to time: `--case paper|6000`, `--path avx512|avx2|baseline` and `--runs-only` narrow
+/// the benchmark to one case, one path or the single runs, so that a hardware-counter tool
+/// (`perf stat -- slidelab bench --case paper --path avx2 --runs-only`) counts only that.
+pub struct Options {
+    pub repeat: usize,
+    pub case: Option<String>,
+    pub path: Option<String>,
+    pub runs_only: bool,
+}
+
+fn path_key(path: VectorPath) -> &'static str {
+    match path {
+        VectorPath::Baseline => "baseline",
+        VectorPath::Avx2 => "avx2",
+        VectorPath::Avx512 => "avx512",
+    }
+}
+
+pub fn run(options: &Options) {
+    let repeat = options.repeat;
+    let mut cases = vec![("paper", "paper case, 3000 m", paper_case())];
     let mut deep = paper_case();
     deep.name = "6000 m well".into();
     deep.well.td_md_m = 6000.0;
     deep.hole[0].bottom_md_m = 6000.0;
     deep.string[0].length_m = 6000.0;
-    cases.push(("6000 m well", deep));
+    cases.push(("6000", "6000 m well", deep));
+    cases.retain(|(key, _, _)| options.case.as_deref().is_none_or(|c| c == *key));
     let widest = VectorPath::detect();
     println!(
         "vector path: {} (the widest this CPU has, used by every run; each path gives the same bits)",
@@ -38,9 +58,11 @@ pub fn run(repeat: usize) {
         "{:<22} {:<38} {:>7} {:>9} {:>11} {:>10} {:>14} {:>10}",
         "case", "path", "nodes", "steps", "median s", "min s", "ns/node-step", "cpu ns"
     );
-    for (label, case) in cases {
+    for (_, label, case) in cases {
         // The widest path first (the figure that counts), then the narrower ones.
-        let paths = VectorPath::ALL.iter().rev().filter(|p| p.available());
+        let paths = VectorPath::ALL.iter().rev().filter(|p| {
+            p.available() && options.path.as_deref().is_none_or(|k| k == path_key(**p))
+        });
         for &path in paths {
             let mut times = Vec::with_capacity(repeat);
             let mut cpu_times = Vec::with_capacity(repeat);
@@ -52,8 +74,10 @@ pub fn run(repeat: usize) {
                 let mut sim = Simulation::new(&case);
                 sim.use_vector_path(path);
                 nodes = sim.model().n_nodes();
-                steps = sim.total_steps();
-                let out = sim.run().expect("benchmark case runs");
+                // The steps taken, which a settling run may make more than it planned.
+                while !sim.advance(u64::MAX) {}
+                steps = sim.steps_done();
+                let out = sim.finish().expect("benchmark case runs");
                 std::hint::black_box(&out);
                 times.push(start.elapsed().as_secs_f64());
                 if let (Some(a), Some(b)) = (cpu_start, thread_cpu_s()) {
@@ -73,6 +97,9 @@ pub fn run(repeat: usize) {
                 times[0]
             );
         }
+    }
+    if options.runs_only {
+        return;
     }
     // Studies on the paper case, on every core.
     let study = slidelab::study::sweep::Study {

@@ -15,7 +15,8 @@
 //!                                   the case again with Δs and Δt halved: how far each figure moves
 //!   slidelab optimize DESIGN.json [--out DIR]
 //!                                   number and spacing of oscillators within pressure and fatigue
-//!   slidelab bench [--repeat N]     time the paper case, a 6000 m well, a sweep and a limit
+//!   slidelab bench [--repeat N] [--case paper|6000] [--path avx512|avx2|baseline] [--runs-only]
+//!                                   time the paper case, a 6000 m well, a sweep and a limit
 //!
 //! Exit status: 0 done, 1 a run or a write failed, 2 the input has problems (on stderr),
 //! 64 the command line is wrong.
@@ -40,7 +41,7 @@ const USAGE: &str = "usage:
                  [--min-bit-speed-fraction F] [--criteria hook_load,sliding_to_bottom,lockup,vertical_buckling] [--out DIR]
   slidelab check-grid CASE.json|- [--out DIR]
   slidelab optimize DESIGN.json|- [--out DIR]
-  slidelab bench [--repeat N]";
+  slidelab bench [--repeat N] [--case paper|6000] [--path avx512|avx2|baseline] [--runs-only]";
 
 /// A case as a file: `"$schema"` first, so that an editor checks and completes it.
 #[derive(Serialize)]
@@ -231,7 +232,12 @@ fn run(args: &[String]) -> Result<ExitCode, ExitCode> {
         }
         "bench" => {
             let repeat = flag_f64(args, "--repeat")?.map_or(3, |v| v.max(1.0) as usize);
-            bench::run(repeat);
+            bench::run(&bench::Options {
+                repeat,
+                case: flag_value(args, "--case").cloned(),
+                path: flag_value(args, "--path").cloned(),
+                runs_only: args.iter().any(|a| a == "--runs-only"),
+            });
             ExitCode::SUCCESS
         }
         _ => return Err(usage()),
