@@ -1,11 +1,16 @@
 //! Friction coefficient against sliding speed, μ(v), between μ_s at rest and μ_d when sliding.
 
+use super::kernel::Lanes;
 use crate::case::FrictionTransition;
 
 /// A static-to-dynamic transition law. The solver is generic over it so that the time loop
 /// carries no branch on the law.
 pub trait TransitionLaw: Copy {
     fn mu(self, mu_static: f64, mu_dynamic: f64, speed_m_s: f64) -> f64;
+
+    /// `mu` in every lane of a vector of nodes, from μ_d and μ_s − μ_d: the same operations,
+    /// so the same bits.
+    fn mu_lanes<V: Lanes>(self, mu_dynamic: V, mu_span: V, speed_m_s: V) -> V;
 }
 
 /// μ = μ_d + (μ_s − μ_d)(1 − |v|/v_c)² for |v| < v_c, μ_d above (docs/paper-case.md).
@@ -21,6 +26,15 @@ impl TransitionLaw for Parabolic {
         let r = if x < 1.0 { 1.0 - x } else { 0.0 };
         mu_dynamic + (mu_static - mu_dynamic) * r * r
     }
+
+    #[inline(always)]
+    fn mu_lanes<V: Lanes>(self, mu_dynamic: V, mu_span: V, speed_m_s: V) -> V {
+        let x = speed_m_s.mul(V::splat(self.inv_critical_velocity));
+        // 1 − x is positive for every x < 1 and +0 or negative from 1 on: the larger of it
+        // and 0 is `mu`'s r.
+        let r = V::splat(1.0).sub(x).max(V::splat(0.0));
+        mu_dynamic.add(mu_span.mul(r).mul(r))
+    }
 }
 
 /// Stribeck's exponential decay μ = μ_d + (μ_s − μ_d)·exp(−|v|/v_c).
@@ -33,6 +47,16 @@ impl TransitionLaw for Exponential {
     #[inline(always)]
     fn mu(self, mu_static: f64, mu_dynamic: f64, speed_m_s: f64) -> f64 {
         mu_dynamic + (mu_static - mu_dynamic) * libm::exp(-speed_m_s * self.inv_critical_velocity)
+    }
+
+    #[inline(always)]
+    fn mu_lanes<V: Lanes>(self, mu_dynamic: V, mu_span: V, speed_m_s: V) -> V {
+        // exp has no vector form that rounds as the scalar one does: lane by lane.
+        let e = speed_m_s
+            .neg()
+            .mul(V::splat(self.inv_critical_velocity))
+            .map(libm::exp);
+        mu_dynamic.add(mu_span.mul(e))
     }
 }
 

@@ -1,12 +1,16 @@
 //! The time step: the per-node loop of Eq. 9 with Iwan friction (Eq. 7), the hook boundary
 //! (Eq. 12), the oscillators' point forces (Eq. 13) and the WOB at the bit (Eq. 14). This is
 //! where a run spends its time: `step_once` handles the ends and the tools, `sweep` the nodes
-//! between them, specialised at compile time for the friction law, plane wells and the helix,
-//! and dispatched to AVX2 where the CPU has it.
+//! between them, written once over vectors of f64 lanes (`lanes.rs`), specialised at compile
+//! time for the friction law, the window sums and the helix, and dispatched to the widest
+//! vectors the CPU has (AVX-512, AVX2, SSE2; SIMD128 in the page), all with the same bits.
+
+mod lanes;
 
 use super::friction::TransitionLaw;
 use super::{Simulation, CONTACT_FORCE_MARGIN};
 use crate::string::StringModel;
+pub(super) use lanes::Lanes;
 
 impl Simulation {
     /// One step j → j+1. `ACCUMULATE` adds this step to the window averages.
@@ -68,11 +72,8 @@ impl Simulation {
                 .extend_from_slice(&self.velocity_m_s);
         }
 
-        // Interior nodes, then the bit: Iwan friction (Eq. 7) and the velocity/position update,
-        // from u^j into the second displacement buffer (so every node reads u^j of its
-        // neighbours however the loop is cut into vectors).
-        self.sweep_nodes::<L, ACCUMULATE>(law, wob);
-        std::mem::swap(&mut self.displacement_m, &mut self.displacement_next_m);
+        // Interior nodes, then the bit: Iwan friction (Eq. 7) and the velocity/position update.
+        self.sweep_nodes::<L, ACCUMULATE>(law, wob, top_segment_n);
 
         // Oscillators (Eq. 13): a point force at the tool's node. The update is linear in the
         // force, so adding its share after the sweep equals including it in the sweep.
@@ -174,61 +175,40 @@ impl Simulation {
         (hook_load_n, u0_next, v0_next)
     }
 
-    /// Sweep every node below the hook one step, the interior nodes then the bit: read u^j
-    /// from the first displacement buffer, write u^{j+1} into the second.
+    /// Sweep every node below the hook one step, the interior nodes then the bit, in place.
+    /// A node reads u^j of the node below from the buffer (not updated yet) and takes the
+    /// force of the segment above from the node before it, which computed it from u^j too;
+    /// so no node sees a neighbour's u^{j+1}, however the nodes are cut into vectors.
+    /// `top_segment_n` is the force of the segment below the hook at u^j.
     #[inline(always)]
-    fn sweep_nodes<L: TransitionLaw, const ACCUMULATE: bool>(&mut self, law: L, wob: f64) {
-        let m = &self.model;
-        let n = m.n_nodes();
-        let bit = n - 1;
-        let dt = self.dt_s;
-        let k = &m.segment_stiffness_n_per_m[..n - 1];
-        let c = &self.coefficients;
-        let (u, u_out) = (
-            &self.displacement_m[..n],
-            &mut self.displacement_next_m[..n],
+    fn sweep_nodes<L: TransitionLaw, const ACCUMULATE: bool>(
+        &mut self,
+        law: L,
+        wob: f64,
+        top_segment_n: f64,
+    ) {
+        let nodes = Nodes::new(
+            &self.model,
+            &self.coefficients,
+            &mut self.displacement_m,
+            &mut self.velocity_m_s,
+            &mut self.friction_n,
+            &mut self.recorder.window,
         );
-        let w = &mut self.recorder.window;
-        for (range, below_bit_n) in [(1..bit, None), (bit..n, Some(-wob))] {
-            let r = range.clone();
-            let (a, b) = (r.start, r.end);
-            let slices = Sweep {
-                u_above: &u[a - 1..b - 1],
-                u_here: &u[r.clone()],
-                u_below: &u[(a + 1).min(n)..(b + 1).min(n)],
-                k_above: &k[a - 1..b - 1],
-                k_below: &k[a.min(n - 1)..b.min(n - 1)],
-                below_bit_n,
-                lateral_weight_n: &m.lateral_weight_n[r.clone()],
-                build: &m.build_factor[r.clone()],
-                walk: &m.walk_factor[r.clone()],
-                mu_static: &m.mu_static[r.clone()],
-                mu_dynamic: &m.mu_dynamic[r.clone()],
-                spring_per_normal: &c.spring_per_normal[r.clone()],
-                keep: &c.keep[r.clone()],
-                gain: &c.gain[r.clone()],
-                steady_force_n: &c.steady_force_n[r.clone()],
-                helical_n: &m.helical_n[r.clone()],
-                helix_coefficient: &c.helix_coefficient[r.clone()],
-                spring_normal_cap_n: &c.spring_normal_cap_n[r.clone()],
-                dt,
-                u_next: &mut u_out[r.clone()],
-                v: &mut self.velocity_m_s[r.clone()],
-                friction: &mut self.friction_n[r.clone()],
-                friction_sum: &mut w.friction_sum_n[r.clone()],
-                normal_sum: &mut w.normal_sum_n[r.clone()],
-                axial_sum: &mut w.axial_sum_n[r.clone()],
-                axial_min: &mut w.axial_min_n[r.clone()],
-                axial_max: &mut w.axial_max_n[r.clone()],
-                friction_work: &mut w.friction_work_j[r],
-            };
-            sweep_dispatch::<L, ACCUMULATE>(law, self.planar, self.helix, self.simd, slices);
-        }
+        sweep_dispatch::<L, ACCUMULATE>(
+            law,
+            self.helix,
+            self.simd,
+            &nodes,
+            &self.coefficients,
+            top_segment_n,
+            wob,
+        );
     }
 
     /// Oscillator `k` (Eq. 13) at time `t`: a point force at the tool's node, added to the
-    /// step's new velocity and displacement (after the swap, in the first buffer). The update
-    /// is linear in the force, so adding its share after the sweep equals including it there.
+    /// step's new velocity and displacement. The update is linear in the force, so adding its
+    /// share after the sweep equals including it there.
     /// Returns the tool's work over the step.
     #[inline(always)]
     fn drive(&mut self, k: usize, t: f64) -> f64 {
@@ -245,9 +225,14 @@ impl Simulation {
     }
 }
 
-/// Per-node constants of the update, folded once so the sweep multiplies instead of divides.
+/// Per-node constants of the update, folded once so the sweep multiplies instead of divides,
+/// and the interior nodes cut into runs over which the constants that do not follow the well's
+/// shape stay the same: the sweep holds those in registers instead of streaming an array of
+/// each (a node's data then fits the core's first-level cache better: the paper case streams
+/// the shape's three arrays and the state's three instead of fourteen).
 #[derive(Clone, Debug)]
 pub(super) struct NodeCoefficients {
+    dt_s: f64,
     /// μ_s·Δt/x_s: times N and v gives the friction spring's increment k_s·Δu.
     spring_per_normal: Vec<f64>,
     /// m/(m + c·Δt) and Δt/(m + c·Δt): v^{j+1/2} = keep·v^{j−1/2} + gain·force, with the
@@ -262,7 +247,31 @@ pub(super) struct NodeCoefficients {
     /// explicit step unstable; only the tiny elastic travel x_s grows there.
     helix_coefficient: Vec<f64>,
     spring_normal_cap_n: Vec<f64>,
+    /// The interior nodes (1 to the one above the bit) in order, and the bit alone.
+    runs: Vec<Run>,
+    bit: Run,
 }
+
+/// Nodes `start..end` with the same stiffness of the segment below, the same keep, gain and
+/// spring constant and the same μ_s and μ_d (bit for bit); `root` where the well walks at one
+/// of them at least (the contact force then takes its square root).
+#[derive(Clone, Copy, Debug)]
+struct Run {
+    start: usize,
+    end: usize,
+    root: bool,
+    stiffness_n_per_m: f64,
+    keep: f64,
+    gain: f64,
+    spring_per_normal: f64,
+    mu_dynamic: f64,
+    /// μ_s − μ_d, as the transition laws compute it.
+    mu_span: f64,
+}
+
+/// The nodes a run is split at for `root`: the widest vector, so that the runs of a walking
+/// stretch and of the straight hole around it meet at whole vectors of every path.
+const ROOT_CHUNK: usize = 8;
 
 impl NodeCoefficients {
     pub(super) fn new(
@@ -274,7 +283,8 @@ impl NodeCoefficients {
         let n = m.n_nodes();
         let helix = m.has_helix_contact();
         let damped = |i: usize| m.mass_kg[i] + m.viscous_n_s_per_m[i] * dt;
-        NodeCoefficients {
+        let mut c = NodeCoefficients {
+            dt_s: dt,
             spring_per_normal: (0..n).map(|i| m.mu_static[i] * dt / slip_m).collect(),
             keep: (0..n).map(|i| m.mass_kg[i] / damped(i)).collect(),
             gain: (0..n).map(|i| dt / damped(i)).collect(),
@@ -288,78 +298,176 @@ impl NodeCoefficients {
                 .iter()
                 .map(|nf| CONTACT_FORCE_MARGIN * nf)
                 .collect(),
+            runs: Vec::new(),
+            bit: Run {
+                start: 0,
+                end: 0,
+                root: true,
+                stiffness_n_per_m: 0.0,
+                keep: 0.0,
+                gain: 0.0,
+                spring_per_normal: 0.0,
+                mu_dynamic: 0.0,
+                mu_span: 0.0,
+            },
+        };
+        c.runs = c.interior_runs(m);
+        // No segment below the bit: its stiffness is never used.
+        c.bit = c.run_at(m, n - 1, 0.0);
+        c
+    }
+
+    /// The constants of node `i` as a run of one.
+    fn run_at(&self, m: &StringModel, i: usize, stiffness_n_per_m: f64) -> Run {
+        Run {
+            start: i,
+            end: i + 1,
+            root: m.walk_factor[i] != 0.0,
+            stiffness_n_per_m,
+            keep: self.keep[i],
+            gain: self.gain[i],
+            spring_per_normal: self.spring_per_normal[i],
+            mu_dynamic: m.mu_dynamic[i],
+            mu_span: m.mu_static[i] - m.mu_dynamic[i],
+        }
+    }
+
+    fn interior_runs(&self, m: &StringModel) -> Vec<Run> {
+        let n = m.n_nodes();
+        let k = &m.segment_stiffness_n_per_m;
+        let mut runs = Vec::new();
+        if n < 3 {
+            return runs;
+        }
+        let key = |i: usize| {
+            let r = self.run_at(m, i, k[i]);
+            [
+                r.stiffness_n_per_m,
+                r.keep,
+                r.gain,
+                r.spring_per_normal,
+                r.mu_dynamic,
+                m.mu_static[i],
+            ]
+            .map(f64::to_bits)
+        };
+        let bit = n - 1;
+        let mut start = 1;
+        for i in 2..=bit {
+            if i < bit && key(i) == key(start) {
+                continue;
+            }
+            // Nodes start..i share their constants; split them where the well walks.
+            let same = self.run_at(m, start, k[start]);
+            let mut chunk = start;
+            while chunk < i {
+                let end = (chunk + ROOT_CHUNK).min(i);
+                let root = m.walk_factor[chunk..end].iter().any(|&w| w != 0.0);
+                match runs.last_mut() {
+                    Some(r) if chunk > start && r.root == root => r.end = end,
+                    _ => runs.push(Run {
+                        start: chunk,
+                        end,
+                        root,
+                        ..same
+                    }),
+                }
+                chunk = end;
+            }
+            start = i;
+        }
+        runs
+    }
+}
+
+/// The arrays a sweep reads and writes, as pointers to node 0 (each holds every node): the
+/// state (updated in place), the well's shape, and the window sums.
+struct Nodes<'a> {
+    n: usize,
+    u: *mut f64,
+    v: *mut f64,
+    friction: *mut f64,
+    lateral_weight: *const f64,
+    build: *const f64,
+    walk: *const f64,
+    steady: *const f64,
+    helical: *const f64,
+    helix_coefficient: *const f64,
+    spring_normal_cap: *const f64,
+    friction_sum: *mut f64,
+    normal_sum: *mut f64,
+    axial_sum: *mut f64,
+    axial_min: *mut f64,
+    axial_max: *mut f64,
+    friction_work: *mut f64,
+    _borrows: std::marker::PhantomData<&'a mut [f64]>,
+}
+
+impl<'a> Nodes<'a> {
+    fn new(
+        m: &'a StringModel,
+        c: &'a NodeCoefficients,
+        u: &'a mut [f64],
+        v: &'a mut [f64],
+        friction: &'a mut [f64],
+        w: &'a mut super::recorder::WindowSums,
+    ) -> Nodes<'a> {
+        let n = m.n_nodes();
+        let all = |s: &[f64]| {
+            assert!(s.len() >= n, "a per-node array is shorter than the string");
+            s.as_ptr()
+        };
+        let all_mut = |s: &mut [f64]| {
+            assert!(s.len() >= n, "a per-node array is shorter than the string");
+            s.as_mut_ptr()
+        };
+        Nodes {
+            n,
+            u: all_mut(u),
+            v: all_mut(v),
+            friction: all_mut(friction),
+            lateral_weight: all(&m.lateral_weight_n),
+            build: all(&m.build_factor),
+            walk: all(&m.walk_factor),
+            steady: all(&c.steady_force_n),
+            // Read only with a helix, which has them for every node.
+            helical: m.helical_n.as_ptr(),
+            helix_coefficient: all(&c.helix_coefficient),
+            spring_normal_cap: all(&c.spring_normal_cap_n),
+            friction_sum: all_mut(&mut w.friction_sum_n),
+            normal_sum: all_mut(&mut w.normal_sum_n),
+            axial_sum: all_mut(&mut w.axial_sum_n),
+            axial_min: all_mut(&mut w.axial_min_n),
+            axial_max: all_mut(&mut w.axial_max_n),
+            friction_work: all_mut(&mut w.friction_work_j),
+            _borrows: std::marker::PhantomData,
         }
     }
 }
 
-/// The slices one sweep over a run of nodes works on, all of the same length: the node's own
-/// u^j and its neighbours' (above, below), the stiffness of the segments above and below it,
-/// and the per-node constants. For the bit's sweep `below_bit_n` is the force below it (−WOB)
-/// and the slices below are empty.
-struct Sweep<'a> {
-    u_above: &'a [f64],
-    u_here: &'a [f64],
-    u_below: &'a [f64],
-    k_above: &'a [f64],
-    k_below: &'a [f64],
-    below_bit_n: Option<f64>,
-    lateral_weight_n: &'a [f64],
-    build: &'a [f64],
-    walk: &'a [f64],
-    mu_static: &'a [f64],
-    mu_dynamic: &'a [f64],
-    spring_per_normal: &'a [f64],
-    keep: &'a [f64],
-    gain: &'a [f64],
-    steady_force_n: &'a [f64],
-    helical_n: &'a [f64],
-    helix_coefficient: &'a [f64],
-    spring_normal_cap_n: &'a [f64],
-    dt: f64,
-    u_next: &'a mut [f64],
-    v: &'a mut [f64],
-    friction: &'a mut [f64],
-    friction_sum: &'a mut [f64],
-    normal_sum: &'a mut [f64],
-    axial_sum: &'a mut [f64],
-    axial_min: &'a mut [f64],
-    axial_max: &'a mut [f64],
-    friction_work: &'a mut [f64],
+/// A run's constants in every lane.
+#[derive(Clone, Copy)]
+struct Constants<V> {
+    stiffness: V,
+    keep: V,
+    gain: V,
+    spring_per_normal: V,
+    mu_dynamic: V,
+    mu_span: V,
+    dt: V,
 }
 
-impl<'a> Sweep<'a> {
-    /// Every per-node slice cut to `len`, so that the loop's index checks fold away.
+impl<V: Lanes> Constants<V> {
     #[inline(always)]
-    fn trimmed(self, len: usize) -> Sweep<'a> {
-        Sweep {
-            u_above: &self.u_above[..len],
-            u_here: &self.u_here[..len],
-            u_below: &self.u_below[..len],
-            k_above: &self.k_above[..len],
-            k_below: &self.k_below[..len],
-            below_bit_n: self.below_bit_n,
-            lateral_weight_n: &self.lateral_weight_n[..len],
-            build: &self.build[..len],
-            walk: &self.walk[..len],
-            mu_static: &self.mu_static[..len],
-            mu_dynamic: &self.mu_dynamic[..len],
-            spring_per_normal: &self.spring_per_normal[..len],
-            keep: &self.keep[..len],
-            gain: &self.gain[..len],
-            steady_force_n: &self.steady_force_n[..len],
-            helical_n: &self.helical_n[..len],
-            helix_coefficient: &self.helix_coefficient[..len],
-            spring_normal_cap_n: &self.spring_normal_cap_n[..len],
-            dt: self.dt,
-            u_next: &mut self.u_next[..len],
-            v: &mut self.v[..len],
-            friction: &mut self.friction[..len],
-            friction_sum: &mut self.friction_sum[..len],
-            normal_sum: &mut self.normal_sum[..len],
-            axial_sum: &mut self.axial_sum[..len],
-            axial_min: &mut self.axial_min[..len],
-            axial_max: &mut self.axial_max[..len],
-            friction_work: &mut self.friction_work[..len],
+    fn of(r: &Run, dt: f64) -> Constants<V> {
+        Constants {
+            stiffness: V::splat(r.stiffness_n_per_m),
+            keep: V::splat(r.keep),
+            gain: V::splat(r.gain),
+            spring_per_normal: V::splat(r.spring_per_normal),
+            mu_dynamic: V::splat(r.mu_dynamic),
+            mu_span: V::splat(r.mu_span),
+            dt: V::splat(dt),
         }
     }
 }
@@ -368,7 +476,7 @@ impl<'a> Sweep<'a> {
 /// same operations in the same order on each node, so all give the same bits.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum VectorPath {
-    /// Whatever the compile target has (SSE2's two lanes on x86-64, SIMD128 in the page).
+    /// Two f64 lanes: SSE2 on x86-64, SIMD128 in the page.
     Baseline,
     /// AVX2: four f64 lanes.
     Avx2,
@@ -410,7 +518,8 @@ impl VectorPath {
     pub fn name(self) -> &'static str {
         match self {
             VectorPath::Baseline if cfg!(target_arch = "wasm32") => "simd128 (f64x2)",
-            VectorPath::Baseline => "baseline (SSE2, f64x2)",
+            VectorPath::Baseline if cfg!(target_arch = "x86_64") => "baseline (SSE2, f64x2)",
+            VectorPath::Baseline => "scalar (f64)",
             VectorPath::Avx2 => "AVX2 (f64x4)",
             VectorPath::Avx512 => "AVX-512 (f64x8)",
         }
@@ -420,189 +529,240 @@ impl VectorPath {
 #[inline(always)]
 fn sweep_dispatch<L: TransitionLaw, const ACCUMULATE: bool>(
     law: L,
-    planar: bool,
     helix: bool,
     path: VectorPath,
-    s: Sweep,
+    p: &Nodes,
+    c: &NodeCoefficients,
+    top_segment_n: f64,
+    wob: f64,
 ) {
     macro_rules! by_shape {
         ($f:ident) => {
-            match (planar, helix) {
-                (true, false) => $f::<L, ACCUMULATE, true, false>(law, s),
-                (false, false) => $f::<L, ACCUMULATE, false, false>(law, s),
-                (true, true) => $f::<L, ACCUMULATE, true, true>(law, s),
-                (false, true) => $f::<L, ACCUMULATE, false, true>(law, s),
+            if helix {
+                $f::<L, ACCUMULATE, true>(law, p, c, top_segment_n, wob)
+            } else {
+                $f::<L, ACCUMULATE, false>(law, p, c, top_segment_n, wob)
             }
         };
     }
+    // SAFETY: `Nodes::new` checked that every array holds every node, and the runs lie within
+    // the interior; the CPU's support of the path was checked at run time (`VectorPath`).
     #[cfg(target_arch = "x86_64")]
-    match path {
-        // SAFETY: the CPU's support was checked at run time (`VectorPath::detect`).
-        VectorPath::Avx512 => return unsafe { by_shape!(sweep_avx512) },
-        VectorPath::Avx2 => return unsafe { by_shape!(sweep_avx2) },
-        VectorPath::Baseline => {}
+    unsafe {
+        match path {
+            VectorPath::Avx512 => by_shape!(sweep_avx512),
+            VectorPath::Avx2 => by_shape!(sweep_avx2),
+            VectorPath::Baseline => by_shape!(sweep_sse2),
+        }
     }
-    let _ = path;
-    by_shape!(sweep)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn sweep_avx2<
-    L: TransitionLaw,
-    const ACCUMULATE: bool,
-    const PLANAR: bool,
-    const HELIX: bool,
->(
-    law: L,
-    s: Sweep,
-) {
-    sweep::<L, ACCUMULATE, PLANAR, HELIX>(law, s)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
-unsafe fn sweep_avx512<
-    L: TransitionLaw,
-    const ACCUMULATE: bool,
-    const PLANAR: bool,
-    const HELIX: bool,
->(
-    law: L,
-    s: Sweep,
-) {
-    sweep::<L, ACCUMULATE, PLANAR, HELIX>(law, s)
-}
-
-/// x clipped to ±limit (limit ≥ 0). Comparisons and selects rather than f64::min/max: the
-/// NaN and signed-zero rules of those cost several instructions each in WebAssembly, and a
-/// NaN here stops the run anyway.
-#[inline(always)]
-fn clip(x: f64, limit: f64) -> f64 {
-    let lower = if x < -limit { -limit } else { x };
-    if lower > limit {
-        limit
-    } else {
-        lower
+    #[cfg(target_arch = "wasm32")]
+    unsafe {
+        let _ = path;
+        by_shape!(sweep_simd128)
+    }
+    #[cfg(not(any(target_arch = "x86_64", target_arch = "wasm32")))]
+    unsafe {
+        let _ = path;
+        by_shape!(sweep_scalar)
     }
 }
 
-/// `string::normal_force`, with the square root left out where the well has no walk.
-#[inline(always)]
-fn contact_force<const PLANAR: bool, const HELIX: bool>(
-    lateral_weight_n: f64,
-    build: f64,
-    walk: f64,
-    helical_n: f64,
-    helix_coefficient: f64,
-    tension_n: f64,
-) -> f64 {
-    let soft = if PLANAR {
-        (lateral_weight_n - tension_n * build).abs()
-    } else {
-        crate::string::normal_force(lateral_weight_n, build, walk, tension_n)
+macro_rules! sweep_with {
+    ($(#[$attr:meta])* $name:ident, $lanes:ty) => {
+        $(#[$attr])*
+        unsafe fn $name<L: TransitionLaw, const ACCUMULATE: bool, const HELIX: bool>(
+            law: L,
+            p: &Nodes,
+            c: &NodeCoefficients,
+            top_segment_n: f64,
+            wob: f64,
+        ) {
+            sweep::<$lanes, L, ACCUMULATE, HELIX>(law, p, c, top_segment_n, wob)
+        }
     };
-    if HELIX {
-        // `StringModel::helix_contact_n`, as a select so the loop stays vectorised.
-        let helix = helix_coefficient * tension_n * tension_n;
-        soft + if -tension_n > helical_n { helix } else { 0.0 }
+}
+
+#[cfg(target_arch = "x86_64")]
+sweep_with!(
+    #[target_feature(enable = "avx512f")]
+    sweep_avx512,
+    lanes::Avx512
+);
+#[cfg(target_arch = "x86_64")]
+sweep_with!(
+    #[target_feature(enable = "avx2")]
+    sweep_avx2,
+    lanes::Avx2
+);
+#[cfg(target_arch = "x86_64")]
+sweep_with!(sweep_sse2, lanes::Sse2);
+#[cfg(target_arch = "wasm32")]
+sweep_with!(sweep_simd128, lanes::Simd128);
+#[cfg(not(any(target_arch = "x86_64", target_arch = "wasm32")))]
+sweep_with!(sweep_scalar, f64);
+
+/// The interior runs in vectors of `V` (the nodes left at a run's end one at a time), then the
+/// bit, with −WOB below it.
+///
+/// # Safety
+/// The arrays of `p` hold every node and the runs of `c` lie within the interior.
+#[inline(always)]
+unsafe fn sweep<V: Lanes, L: TransitionLaw, const ACCUMULATE: bool, const HELIX: bool>(
+    law: L,
+    p: &Nodes,
+    c: &NodeCoefficients,
+    top_segment_n: f64,
+    wob: f64,
+) {
+    let mut above = top_segment_n;
+    for run in &c.runs {
+        above = if run.root {
+            sweep_run::<V, L, ACCUMULATE, true, HELIX>(law, p, run, c.dt_s, above)
+        } else {
+            sweep_run::<V, L, ACCUMULATE, false, HELIX>(law, p, run, c.dt_s, above)
+        };
+    }
+    let bit = p.n - 1;
+    if bit == 0 {
+        return;
+    }
+    let k = Constants::<f64>::of(&c.bit, c.dt_s);
+    let u_here = f64::load(p.u.add(bit));
+    update::<f64, L, ACCUMULATE, true, HELIX>(law, p, &k, bit, u_here, above, -wob);
+}
+
+/// One run's nodes; `above` is the force of the segment above its first node. Returns that of
+/// the segment below its last node.
+///
+/// # Safety
+/// As `sweep`.
+#[inline(always)]
+unsafe fn sweep_run<
+    V: Lanes,
+    L: TransitionLaw,
+    const ACCUMULATE: bool,
+    const ROOT: bool,
+    const HELIX: bool,
+>(
+    law: L,
+    p: &Nodes,
+    run: &Run,
+    dt: f64,
+    above: f64,
+) -> f64 {
+    let mut i = run.start;
+    let k = Constants::<V>::of(run, dt);
+    let mut below = V::splat(above);
+    while i + V::N <= run.end {
+        below = interior::<V, L, ACCUMULATE, ROOT, HELIX>(law, p, &k, i, below);
+        i += V::N;
+    }
+    let mut below = below.last();
+    let k = Constants::<f64>::of(run, dt);
+    while i < run.end {
+        below = interior::<f64, L, ACCUMULATE, ROOT, HELIX>(law, p, &k, i, below);
+        i += 1;
+    }
+    below
+}
+
+/// The interior nodes `i..i + N`: the segment forces from u^j (tension positive) below each,
+/// and above each from the vector before (`below_before`, whose last lane is the segment above
+/// node i), then the update. Returns the forces below.
+///
+/// # Safety
+/// As `sweep`, with `i + N` at most the bit.
+#[inline(always)]
+unsafe fn interior<
+    V: Lanes,
+    L: TransitionLaw,
+    const ACCUMULATE: bool,
+    const ROOT: bool,
+    const HELIX: bool,
+>(
+    law: L,
+    p: &Nodes,
+    k: &Constants<V>,
+    i: usize,
+    below_before: V,
+) -> V {
+    let u_here = V::load(p.u.add(i));
+    let below = k.stiffness.mul(V::load(p.u.add(i + 1)).sub(u_here));
+    let above = below.shift_in(below_before);
+    update::<V, L, ACCUMULATE, ROOT, HELIX>(law, p, k, i, u_here, above, below);
+    below
+}
+
+/// Nodes `i..i + N` with the forces of the segments above and below them: contact force from
+/// the axial force, μ(v), the Iwan element clipped to ±μN, the leapfrog update, and (on window
+/// steps) the window sums. Branch-free; no floating-point contraction, so every instruction
+/// set gives the same bits.
+///
+/// The contact force is `string::normal_force` (with the helix's contact, as
+/// `StringModel::helix_contact_n`), except that where the well does not walk it is
+/// |W_lat − T·build| without the square root of its square: the same number (in binary
+/// floating point √(x²) rounds back to |x| unless x² underflows, below 1e-154 N) at a fraction
+/// of the cost, and chosen per node so that it cannot depend on how nodes are grouped.
+///
+/// # Safety
+/// As `sweep`, with `i + N` at most the bit + 1.
+#[inline(always)]
+unsafe fn update<
+    V: Lanes,
+    L: TransitionLaw,
+    const ACCUMULATE: bool,
+    const ROOT: bool,
+    const HELIX: bool,
+>(
+    law: L,
+    p: &Nodes,
+    k: &Constants<V>,
+    i: usize,
+    u_here: V,
+    above: V,
+    below: V,
+) {
+    let tn = V::splat(0.5).mul(above.add(below));
+    let b = V::load(p.lateral_weight.add(i)).sub(tn.mul(V::load(p.build.add(i))));
+    let soft = if ROOT {
+        let walk = V::load(p.walk.add(i));
+        let a = tn.mul(walk);
+        V::select_zero(walk, b.abs(), a.mul(a).add(b.mul(b)).sqrt())
+    } else {
+        b.abs()
+    };
+    let normal = if HELIX {
+        let helix = V::load(p.helix_coefficient.add(i)).mul(tn).mul(tn);
+        let helical = V::load(p.helical.add(i));
+        soft.add(V::select_gt(tn.neg(), helical, helix, V::splat(0.0)))
     } else {
         soft
-    }
-}
-
-/// The nodes of one sweep: the interior nodes in a loop that vectorises, or the bit alone.
-#[inline(always)]
-fn sweep<L: TransitionLaw, const ACCUMULATE: bool, const PLANAR: bool, const HELIX: bool>(
-    law: L,
-    s: Sweep,
-) {
-    let len = s.u_here.len();
-    match s.below_bit_n {
-        None => {
-            let mut s = s.trimmed(len);
-            for i in 0..len {
-                // Segment forces from u^j (tension positive).
-                let above = s.k_above[i] * (s.u_here[i] - s.u_above[i]);
-                let below = s.k_below[i] * (s.u_below[i] - s.u_here[i]);
-                node::<L, false, PLANAR, HELIX>(law, &mut s, i, above, below);
-            }
-            // The window sums in a second, simpler pass over the same nodes (u^j is still
-            // intact in its buffer): folded into the loop above they keep it from
-            // vectorising, which made window steps about three times dearer.
-            if ACCUMULATE {
-                for i in 0..len {
-                    let above = s.k_above[i] * (s.u_here[i] - s.u_above[i]);
-                    let below = s.k_below[i] * (s.u_below[i] - s.u_here[i]);
-                    let tn = 0.5 * (above + below);
-                    let normal = contact_force::<PLANAR, HELIX>(
-                        s.lateral_weight_n[i],
-                        s.build[i],
-                        s.walk[i],
-                        s.helical_n[i],
-                        s.helix_coefficient[i],
-                        tn,
-                    );
-                    let (f, v) = (s.friction[i], s.v[i]);
-                    accumulate(&mut s, i, tn, normal, f, v);
-                }
-            }
-        }
-        Some(below) => {
-            let above = s.k_above[0] * (s.u_here[0] - s.u_above[0]);
-            let mut s = s;
-            node::<L, ACCUMULATE, PLANAR, HELIX>(law, &mut s, 0, above, below);
-        }
-    }
-}
-
-/// One node: contact force from its axial force, μ(v), the Iwan element clipped to ±μN, then
-/// the leapfrog update, and (on window steps) the window sums. Branch-free so that the loop
-/// vectorises; no floating-point contraction, so every instruction set gives the same bits.
-#[inline(always)]
-fn node<L: TransitionLaw, const ACCUMULATE: bool, const PLANAR: bool, const HELIX: bool>(
-    law: L,
-    s: &mut Sweep,
-    i: usize,
-    above: f64,
-    below: f64,
-) {
-    let tn = 0.5 * (above + below);
-    let normal = contact_force::<PLANAR, HELIX>(
-        s.lateral_weight_n[i],
-        s.build[i],
-        s.walk[i],
-        s.helical_n[i],
-        s.helix_coefficient[i],
-        tn,
-    );
-    let vi = s.v[i];
-    let fs = law.mu(s.mu_static[i], s.mu_dynamic[i], vi.abs()) * normal;
-    let cap = s.spring_normal_cap_n[i];
-    let spring_normal = if HELIX && normal > cap { cap } else { normal };
-    let f = clip(
-        s.friction[i] + s.spring_per_normal[i] * spring_normal * vi,
-        fs,
-    );
-    s.friction[i] = f;
-    let force = below - above + s.steady_force_n[i] - f;
-    let v_new = s.keep[i] * vi + s.gain[i] * force;
-    s.v[i] = v_new;
-    s.u_next[i] = s.u_here[i] + s.dt * v_new;
+    };
+    let v = V::load(p.v.add(i));
+    let fs = law.mu_lanes(k.mu_dynamic, k.mu_span, v.abs()).mul(normal);
+    let spring_normal = if HELIX {
+        V::load(p.spring_normal_cap.add(i)).min(normal)
+    } else {
+        normal
+    };
+    let f = V::load(p.friction.add(i))
+        .add(k.spring_per_normal.mul(spring_normal).mul(v))
+        .clip(fs);
+    f.store(p.friction.add(i));
+    let force = below.sub(above).add(V::load(p.steady.add(i))).sub(f);
+    let v_new = k.keep.mul(v).add(k.gain.mul(force));
+    v_new.store(p.v.add(i));
+    u_here.add(k.dt.mul(v_new)).store(p.u.add(i));
     if ACCUMULATE {
-        accumulate(s, i, tn, normal, f, v_new);
+        // The window sums: friction, contact and axial force, the axial force's extremes,
+        // and the friction's work over the step at the new velocity.
+        let add = |a: *mut f64, x: V| V::load(a).add(x).store(a);
+        add(p.friction_sum.add(i), f);
+        add(p.normal_sum.add(i), normal);
+        add(p.axial_sum.add(i), tn);
+        let (lo, hi) = (p.axial_min.add(i), p.axial_max.add(i));
+        tn.min(V::load(lo)).store(lo);
+        tn.max(V::load(hi)).store(hi);
+        add(p.friction_work.add(i), f.mul(v_new).mul(k.dt));
     }
-}
-
-/// A node's share of the window sums: friction, contact and axial force, the axial force's
-/// extremes, and the friction's work over the step at the new velocity.
-#[inline(always)]
-fn accumulate(s: &mut Sweep, i: usize, tn: f64, normal: f64, f: f64, v_new: f64) {
-    s.friction_sum[i] += f;
-    s.normal_sum[i] += normal;
-    s.axial_sum[i] += tn;
-    let (lo, hi) = (s.axial_min[i], s.axial_max[i]);
-    s.axial_min[i] = if tn < lo { tn } else { lo };
-    s.axial_max[i] = if tn > hi { tn } else { hi };
-    s.friction_work[i] += f * v_new * s.dt;
 }

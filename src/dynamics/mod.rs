@@ -77,14 +77,10 @@ pub struct Simulation {
     hook: HookMotion,
     // State: displacement at step j, velocity at j − 1/2, friction at j − 1.
     displacement_m: Vec<f64>,
-    /// The second displacement buffer: a step writes u^{j+1} here from u^j, then swaps.
-    displacement_next_m: Vec<f64>,
     velocity_m_s: Vec<f64>,
     friction_n: Vec<f64>,
     segment_force_n: Vec<f64>,
     coefficients: NodeCoefficients,
-    /// The well has no walk anywhere, so the contact force needs no square root.
-    planar: bool,
     /// The contact force includes the helix's wall contact (`friction.buckling_contact`).
     helix: bool,
     /// The widest vectors of the CPU: the sweep is compiled for each (same results).
@@ -140,7 +136,6 @@ impl Simulation {
             &spring_normal_n(&model, &initial),
         );
         let helix = model.has_helix_contact();
-        let planar = model.walk_factor.iter().all(|&w| w == 0.0);
         let drives = case
             .oscillators
             .iter()
@@ -212,12 +207,10 @@ impl Simulation {
             settle,
             settled_at_s: None,
             displacement_m: initial.displacement_m.clone(),
-            displacement_next_m: initial.displacement_m.clone(),
             velocity_m_s: vec![0.0; n],
             friction_n: initial.friction_n.clone(),
             segment_force_n: initial.segment_force_n.clone(),
             coefficients,
-            planar,
             helix,
             simd: VectorPath::detect(),
             recorder,
