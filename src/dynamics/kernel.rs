@@ -33,11 +33,12 @@ impl Simulation {
         let recording = self.recorder.wants(self.step);
         let k = &self.model.segment_stiffness_n_per_m[..n - 1];
         if recording {
-            let u = &self.displacement_m[..n];
-            let seg = &mut self.segment_force_n[..n - 1];
-            for s in 0..n - 1 {
-                seg[s] = k[s] * (u[s + 1] - u[s]);
-            }
+            segment_forces(
+                self.simd,
+                k,
+                &self.displacement_m[..n],
+                &mut self.segment_force_n[..n - 1],
+            );
         }
         let top_segment_n = k[0] * (self.displacement_m[1] - self.displacement_m[0]);
 
@@ -77,8 +78,9 @@ impl Simulation {
 
         // Oscillators (Eq. 13): a point force at the tool's node. The update is linear in the
         // force, so adding its share after the sweep equals including it in the sweep.
+        let mut previous = None;
         for k in 0..self.drives.len() {
-            let work_j = self.drive(k, t);
+            let work_j = self.drive(k, t, &mut previous);
             if ACCUMULATE {
                 self.recorder.window.oscillator_work_j += work_j;
             }
@@ -121,17 +123,21 @@ impl Simulation {
     /// Offer the step to the space-time map: each node stuck or sliding by its friction
     /// element against the limit μ(v)·N this step used (v before the step, N from u^j).
     fn offer_space_time<L: TransitionLaw>(&mut self, law: L, t: f64, wob: f64) {
-        let m = &self.model;
-        let (seg, f, v_before) = (
-            &self.segment_force_n,
-            &self.friction_n,
-            &self.velocity_before_m_s,
-        );
+        let limits = &mut self.coefficients.friction_limit_n;
+        if self.space_time.wants_next() {
+            friction_limits(
+                self.simd,
+                law,
+                &self.model,
+                &self.segment_force_n,
+                wob,
+                &self.velocity_before_m_s,
+                limits,
+            );
+        }
+        let (f, v_before) = (&self.friction_n, &self.velocity_before_m_s);
         self.space_time.offer(t, &self.velocity_m_s, |i| {
-            let tn = super::recorder::node_force(seg, i, wob);
-            let normal = m.normal_force_n(i, tn);
-            let limit = law.mu(m.mu_static[i], m.mu_dynamic[i], v_before[i].abs()) * normal;
-            super::space_time::node_state(f[i], limit, v_before[i])
+            super::space_time::node_state(f[i], limits[i], v_before[i])
         });
     }
 
@@ -211,9 +217,24 @@ impl Simulation {
     /// share after the sweep equals including it there.
     /// Returns the tool's work over the step.
     #[inline(always)]
-    fn drive(&mut self, k: usize, t: f64) -> f64 {
+    fn drive(&mut self, k: usize, t: f64, previous: &mut Option<(usize, f64)>) -> f64 {
         let d = &self.drives[k];
-        let ff = d.force_n(t);
+        let ff = if t < d.start_time_s || d.amplitude_n == 0.0 {
+            0.0
+        } else {
+            // `Drive::force_n`, with the waveform's value shared with the tool before when
+            // both run the same waveform in phase (the paper's four tools do): the same
+            // number without a sine per tool.
+            let fraction = match *previous {
+                Some((j, fraction)) if self.drives[j].in_phase_with(d) => fraction,
+                _ => {
+                    let cycles = (t - d.start_time_s) * d.frequency_hz;
+                    d.waveform.fraction_at(cycles - cycles.floor())
+                }
+            };
+            *previous = Some((k, fraction));
+            d.amplitude_n * fraction
+        };
         if ff == 0.0 {
             return 0.0;
         }
@@ -222,6 +243,15 @@ impl Simulation {
         self.velocity_m_s[d.node] += dv;
         self.displacement_m[d.node] += dt * dv;
         ff * self.velocity_m_s[d.node] * dt
+    }
+}
+
+impl super::Drive {
+    /// Whether the two tools' waveforms have the same value at every time.
+    fn in_phase_with(&self, other: &super::Drive) -> bool {
+        self.start_time_s == other.start_time_s
+            && self.frequency_hz == other.frequency_hz
+            && self.waveform == other.waveform
     }
 }
 
@@ -250,6 +280,9 @@ pub(super) struct NodeCoefficients {
     /// The interior nodes (1 to the one above the bit) in order, and the bit alone.
     runs: Vec<Run>,
     bit: Run,
+    /// Each node's friction limit μ(v)·N on the space-time map's sample steps (a buffer
+    /// allocated once).
+    friction_limit_n: Vec<f64>,
 }
 
 /// Nodes `start..end` with the same stiffness of the segment below, the same keep, gain and
@@ -299,6 +332,7 @@ impl NodeCoefficients {
                 .map(|nf| CONTACT_FORCE_MARGIN * nf)
                 .collect(),
             runs: Vec::new(),
+            friction_limit_n: vec![0.0; n],
             bit: Run {
                 start: 0,
                 end: 0,
@@ -764,5 +798,177 @@ unsafe fn update<
         tn.min(V::load(lo)).store(lo);
         tn.max(V::load(hi)).store(hi);
         add(p.friction_work.add(i), f.mul(v_new).mul(k.dt));
+    }
+}
+
+/// Segment forces k·(u[s+1] − u[s]) from u^j, for the recorder, in the sweep's vectors.
+fn segment_forces(path: VectorPath, k: &[f64], u: &[f64], seg: &mut [f64]) {
+    assert!(k.len() >= seg.len() && u.len() > seg.len());
+    // SAFETY: the lengths were checked; the CPU's support of the path at run time.
+    #[cfg(target_arch = "x86_64")]
+    unsafe {
+        #[target_feature(enable = "avx512f")]
+        unsafe fn avx512(k: &[f64], u: &[f64], seg: &mut [f64]) {
+            segment_forces_in::<lanes::Avx512>(k, u, seg)
+        }
+        #[target_feature(enable = "avx2")]
+        unsafe fn avx2(k: &[f64], u: &[f64], seg: &mut [f64]) {
+            segment_forces_in::<lanes::Avx2>(k, u, seg)
+        }
+        match path {
+            VectorPath::Avx512 => avx512(k, u, seg),
+            VectorPath::Avx2 => avx2(k, u, seg),
+            VectorPath::Baseline => segment_forces_in::<lanes::Sse2>(k, u, seg),
+        }
+    }
+    #[cfg(target_arch = "wasm32")]
+    unsafe {
+        let _ = path;
+        segment_forces_in::<lanes::Simd128>(k, u, seg)
+    }
+    #[cfg(not(any(target_arch = "x86_64", target_arch = "wasm32")))]
+    unsafe {
+        let _ = path;
+        segment_forces_in::<f64>(k, u, seg)
+    }
+}
+
+/// # Safety
+/// `k` holds `seg.len()` values and `u` one more.
+#[inline(always)]
+unsafe fn segment_forces_in<V: Lanes>(k: &[f64], u: &[f64], seg: &mut [f64]) {
+    let n = seg.len();
+    let (k, u, out) = (k.as_ptr(), u.as_ptr(), seg.as_mut_ptr());
+    let mut s = 0;
+    while s + V::N <= n {
+        let f = V::load(k.add(s)).mul(V::load(u.add(s + 1)).sub(V::load(u.add(s))));
+        f.store(out.add(s));
+        s += V::N;
+    }
+    while s < n {
+        let f = f64::load(k.add(s)).mul(f64::load(u.add(s + 1)).sub(f64::load(u.add(s))));
+        f.store(out.add(s));
+        s += 1;
+    }
+}
+
+/// Each node's friction limit μ(v_before)·N(T) into `out`, T the node's axial force from the
+/// segment forces (`recorder::node_force`) and N `StringModel::normal_force_n`: the same
+/// operations, in the sweep's vectors.
+fn friction_limits<L: TransitionLaw>(
+    path: VectorPath,
+    law: L,
+    m: &StringModel,
+    seg: &[f64],
+    wob: f64,
+    v_before: &[f64],
+    out: &mut [f64],
+) {
+    let n = m.n_nodes();
+    assert!(n >= 2 && seg.len() == n - 1 && v_before.len() >= n && out.len() >= n);
+    assert!(m.helical_n.len() >= n && m.lateral_weight_n.len() >= n);
+    assert!(m.build_factor.len() >= n && m.walk_factor.len() >= n);
+    assert!(m.mu_static.len() >= n && m.mu_dynamic.len() >= n);
+    assert!(!m.has_helix_contact() || m.helix_contact_per_n2.len() >= n);
+    // SAFETY: the lengths were checked; the CPU's support of the path at run time.
+    #[cfg(target_arch = "x86_64")]
+    unsafe {
+        #[target_feature(enable = "avx512f")]
+        unsafe fn avx512<L: TransitionLaw>(
+            law: L,
+            m: &StringModel,
+            seg: &[f64],
+            wob: f64,
+            v: &[f64],
+            out: &mut [f64],
+        ) {
+            friction_limits_in::<lanes::Avx512, L>(law, m, seg, wob, v, out)
+        }
+        #[target_feature(enable = "avx2")]
+        unsafe fn avx2<L: TransitionLaw>(
+            law: L,
+            m: &StringModel,
+            seg: &[f64],
+            wob: f64,
+            v: &[f64],
+            out: &mut [f64],
+        ) {
+            friction_limits_in::<lanes::Avx2, L>(law, m, seg, wob, v, out)
+        }
+        match path {
+            VectorPath::Avx512 => avx512(law, m, seg, wob, v_before, out),
+            VectorPath::Avx2 => avx2(law, m, seg, wob, v_before, out),
+            VectorPath::Baseline => {
+                friction_limits_in::<lanes::Sse2, L>(law, m, seg, wob, v_before, out)
+            }
+        }
+    }
+    #[cfg(target_arch = "wasm32")]
+    unsafe {
+        let _ = path;
+        friction_limits_in::<lanes::Simd128, L>(law, m, seg, wob, v_before, out)
+    }
+    #[cfg(not(any(target_arch = "x86_64", target_arch = "wasm32")))]
+    unsafe {
+        let _ = path;
+        friction_limits_in::<f64, L>(law, m, seg, wob, v_before, out)
+    }
+}
+
+/// # Safety
+/// As checked by `friction_limits`.
+#[inline(always)]
+unsafe fn friction_limits_in<V: Lanes, L: TransitionLaw>(
+    law: L,
+    m: &StringModel,
+    seg: &[f64],
+    wob: f64,
+    v_before: &[f64],
+    out: &mut [f64],
+) {
+    let n = m.n_nodes();
+    let helix = m.has_helix_contact();
+    let seg = seg.as_ptr();
+    #[inline(always)]
+    unsafe fn limit<V: Lanes, L: TransitionLaw>(
+        law: L,
+        m: &StringModel,
+        helix: bool,
+        v_before: &[f64],
+        i: usize,
+        tn: V,
+    ) -> V {
+        let at = |a: &[f64]| V::load(a.as_ptr().add(i));
+        let a = tn.mul(at(&m.walk_factor));
+        let b = at(&m.lateral_weight_n).sub(tn.mul(at(&m.build_factor)));
+        let soft = a.mul(a).add(b.mul(b)).sqrt();
+        let normal = if helix {
+            let contact = at(&m.helix_contact_per_n2).mul(tn).mul(tn);
+            soft.add(V::select_gt(
+                tn.neg(),
+                at(&m.helical_n),
+                contact,
+                V::splat(0.0),
+            ))
+        } else {
+            soft
+        };
+        let (ms, md) = (at(&m.mu_static), at(&m.mu_dynamic));
+        law.mu_lanes(md, ms.sub(md), at(v_before).abs()).mul(normal)
+    }
+    // The hook node's axial force is the segment below it; the bit's has −WOB below it.
+    out[0] = limit::<f64, L>(law, m, helix, v_before, 0, *seg);
+    let half = V::splat(0.5);
+    let mut i = 1;
+    while i + V::N < n {
+        let tn = half.mul(V::load(seg.add(i - 1)).add(V::load(seg.add(i))));
+        limit::<V, L>(law, m, helix, v_before, i, tn).store(out.as_mut_ptr().add(i));
+        i += V::N;
+    }
+    while i < n {
+        let below = if i < n - 1 { *seg.add(i) } else { -wob };
+        let tn = 0.5 * (*seg.add(i - 1) + below);
+        out[i] = limit::<f64, L>(law, m, helix, v_before, i, tn);
+        i += 1;
     }
 }
