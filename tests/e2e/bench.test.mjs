@@ -25,16 +25,29 @@ test('benchmark: wasm size, navigation to drawn charts, Run to results', async (
   await waitForRun(page, 'done');
   const loadMs = Date.now() - t0;
   const runs = [];
+  const parts = [];
   for (let i = 0; i < 3; i++) {
     const r0 = Date.now();
     await page.click('#run');
     await waitForRun(page, 'done');
-    runs.push(Date.now() - r0);
+    const ms = Date.now() - r0;
+    runs.push(ms);
+    // Where the time went: each worker's run (set-up, steps, result), the rest until both
+    // results were in, then drawing.
+    const r = await page.evaluate(() => {
+      const { runMs, withRun, withoutRun } = window.slidelab.state.results;
+      return { runMs, workers: [withRun.elapsed_ms, withoutRun.elapsed_ms] };
+    });
+    parts.push(
+      `workers ${r.workers.map((w) => w.toFixed(0)).join(' / ')} ms, both results in ${r.runMs.toFixed(0)} ms, ` +
+        `drawn ${(ms - r.runMs).toFixed(0)} ms later`,
+    );
   }
   const lines = [
     `wasm: ${(wasmBytes / 1024).toFixed(0)} KiB uncompressed (limit 1024 KiB)`,
     `navigation to paper case drawn: ${loadMs} ms (target 2000 ms)`,
-    `Run to results drawn, paper case and its twin: ${runs.join(', ')} ms (target 1000 ms)`,
+    `Run to results drawn, paper case and its twin: ${runs.join(', ')} ms (target 350 ms)`,
+    ...parts.map((p, i) => `  run ${i + 1}: ${p}`),
   ];
   for (const l of lines) {
     t.diagnostic(l);
@@ -72,7 +85,7 @@ test('benchmark: a 10-point amplitude sweep and the sliding-limit search of the 
     return [L.with.evaluations, L.without.evaluations];
   });
   const lines = [
-    `10-point amplitude sweep of the paper case (11 runs, ${workers} workers): ${sweepMs} ms to the drawn charts (target 3000 ms)`,
+    `10-point amplitude sweep of the paper case (11 runs, ${workers} workers): ${sweepMs} ms to the drawn charts (target 1500 ms)`,
     `sliding-limit search of the paper case, with and without oscillators in two workers (${runs[0]} + ${runs[1]} runs): ${limitMs} ms (target 5000 ms)`,
   ];
   for (const l of lines) {
