@@ -972,3 +972,219 @@ unsafe fn friction_limits_in<V: Lanes, L: TransitionLaw>(
         i += 1;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::case::{paper_case, Case, HoleSection, SurveyStation, Trajectory};
+    use crate::dynamics::Simulation;
+
+    /// The paper case with a heavier string near the bit, a cased top hole of other friction
+    /// and a survey that turns: runs of every length, split where the well walks.
+    fn varied_case() -> Case {
+        let mut c = paper_case();
+        c.numerics.duration_s = 3.0;
+        let pipe = c.string[0].clone();
+        let mut hwdp = pipe.clone();
+        hwdp.name = "HWDP".into();
+        hwdp.linear_mass_kg_per_m = 74.0;
+        hwdp.inner_diameter_m = 0.0762;
+        hwdp.length_m = 301.0;
+        let mut bha = pipe.clone();
+        bha.name = "BHA".into();
+        bha.outer_diameter_m = 0.1651;
+        bha.inner_diameter_m = 0.0714;
+        bha.linear_mass_kg_per_m = 136.0;
+        bha.length_m = 97.0;
+        let mut top = pipe;
+        top.length_m = c.well.td_md_m - 301.0 - 97.0;
+        c.string = vec![top, hwdp, bha];
+        let mut casing: HoleSection = c.hole[0].clone();
+        casing.name = "casing".into();
+        casing.bottom_md_m = 1203.5;
+        casing.cased = true;
+        casing.mu_static = Some(0.18);
+        casing.mu_dynamic = Some(0.15);
+        c.hole.insert(0, casing);
+        let td = c.well.td_md_m;
+        let st = |md_m: f64, inclination_deg: f64, azimuth_deg: f64| SurveyStation {
+            md_m,
+            inclination_deg,
+            azimuth_deg,
+        };
+        c.well.trajectory = Trajectory::Survey {
+            stations: vec![
+                st(0.0, 0.0, 0.0),
+                st(500.0, 0.0, 0.0),
+                st(1400.0, 60.0, 15.0),
+                st(2000.0, 90.0, 40.0),
+                st(td, 90.0, 40.0),
+            ],
+        };
+        assert_eq!(crate::validate(&c), vec![]);
+        c
+    }
+
+    #[test]
+    fn runs_cover_the_interior_with_each_nodes_own_constants() {
+        let c = varied_case();
+        let sim = Simulation::new(&c);
+        let (m, k) = (&sim.model, &sim.coefficients);
+        let n = m.n_nodes();
+        let mut next = 1;
+        let mut lengths = Vec::new();
+        for r in &k.runs {
+            assert_eq!(r.start, next, "runs in order, without gaps");
+            assert!(r.end > r.start);
+            for i in r.start..r.end {
+                let own = k.run_at(m, i, m.segment_stiffness_n_per_m[i]);
+                let bits = |r: &Run| {
+                    [
+                        r.stiffness_n_per_m,
+                        r.keep,
+                        r.gain,
+                        r.spring_per_normal,
+                        r.mu_dynamic,
+                        r.mu_span,
+                    ]
+                    .map(f64::to_bits)
+                };
+                assert_eq!(bits(r), bits(&own), "node {i}");
+                assert!(r.root || m.walk_factor[i] == 0.0, "node {i} walks");
+            }
+            lengths.push(r.end - r.start);
+            next = r.end;
+        }
+        assert_eq!(next, n - 1, "the runs end above the bit");
+        // The case has runs of several constants and remainders of every vector width.
+        assert!(k.runs.len() >= 4, "{lengths:?}");
+        assert!(k.runs.iter().any(|r| r.root) && k.runs.iter().any(|r| !r.root));
+        assert!(lengths.iter().any(|l| l % 8 != 0));
+    }
+
+    #[test]
+    fn every_path_gives_the_same_run_with_short_runs_and_walk() {
+        let mut helix = varied_case();
+        helix.friction.buckling_contact = true;
+        for case in [varied_case(), helix] {
+            let mut outputs = Vec::new();
+            for path in VectorPath::ALL {
+                let mut sim = Simulation::new(&case);
+                if !sim.use_vector_path(path) {
+                    continue;
+                }
+                let out = sim.run().expect("runs");
+                outputs.push((path, serde_json::to_string(&out).unwrap()));
+            }
+            for (path, text) in &outputs[1..] {
+                assert!(
+                    *text == outputs[0].1,
+                    "{} differs from {}",
+                    path.name(),
+                    outputs[0].0.name()
+                );
+            }
+        }
+    }
+
+    /// √(x²) rounds back to |x| while x² is a normal number, which the contact force relies on
+    /// where the well does not walk.
+    #[test]
+    fn the_root_of_a_square_is_the_magnitude() {
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        for _ in 0..2_000_000 {
+            let bits = next();
+            // Exponents within ±500 of 1: x² stays normal.
+            let exponent = 1023 - 500 + (bits >> 52) % 1000;
+            let x =
+                f64::from_bits((bits & ((1 << 52) - 1)) | (exponent << 52) | (bits & (1 << 63)));
+            assert_eq!((x * x).sqrt().to_bits(), x.abs().to_bits(), "{x:e}");
+        }
+    }
+
+    /// Each vector's operations against the same operations on single f64, lane by lane, on
+    /// values that tell the comparisons' and selects' rules apart (signed zeros, ties).
+    #[test]
+    fn every_vector_operation_matches_the_scalar_one() {
+        let values = [
+            0.0, -0.0, 1.0, -1.0, 0.5, 2.5, -2.5, 1e-300, -1e300, 3.0, 0.25, -0.25, 7.0, 1.0, 0.0,
+            -7.5, -0.0, 0.0, 2.5, 1.0, -1.0, 4.0, -0.5, 0.0, 5e-324, -5e-324, 9.0, -9.0, 0.5, 1.5,
+            -0.0, 3.0,
+        ];
+        fn check<V: Lanes>(values: &[f64]) {
+            let n = V::N;
+            for s in 0..values.len() - 2 * n {
+                let (a, b, c) = (&values[s..], &values[s + 1..], &values[s + n..]);
+                // SAFETY: each slice holds at least N values.
+                let (va, vb, vc) = unsafe {
+                    (
+                        V::load(a.as_ptr()),
+                        V::load(b.as_ptr()),
+                        V::load(c.as_ptr()),
+                    )
+                };
+                let lanes = |v: V| {
+                    let mut out = [0.0; 8];
+                    // SAFETY: `out` holds 8 ≥ N values.
+                    unsafe { v.store(out.as_mut_ptr()) };
+                    out[..n].iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+                };
+                let scalar = |f: &dyn Fn(f64, f64, f64) -> f64| {
+                    (0..n)
+                        .map(|i| f(a[i], b[i], c[i]).to_bits())
+                        .collect::<Vec<_>>()
+                };
+                assert_eq!(lanes(va.add(vb)), scalar(&|x, y, _| x + y));
+                assert_eq!(lanes(va.sub(vb)), scalar(&|x, y, _| x - y));
+                assert_eq!(lanes(va.mul(vb)), scalar(&|x, y, _| x * y));
+                assert_eq!(lanes(va.abs().sqrt()), scalar(&|x, _, _| x.abs().sqrt()));
+                assert_eq!(lanes(va.neg()), scalar(&|x, _, _| -x));
+                assert_eq!(lanes(va.min(vb)), scalar(&|x, y, _| Lanes::min(x, y)));
+                assert_eq!(lanes(va.max(vb)), scalar(&|x, y, _| Lanes::max(x, y)));
+                assert_eq!(lanes(va.clip(vb.abs())), scalar(&|x, y, _| x.clip(y.abs())));
+                assert_eq!(
+                    lanes(V::select_gt(va, vb, vc, va)),
+                    scalar(&|x, y, z| if x > y { z } else { x })
+                );
+                assert_eq!(
+                    lanes(V::select_zero(va, vb, vc)),
+                    scalar(&|x, y, z| if x == 0.0 { y } else { z })
+                );
+                // Lane 0 from the last lane of c, then a's lanes moved up.
+                let shifted = lanes(va.shift_in(vc));
+                assert_eq!(shifted[0], c[n - 1].to_bits());
+                assert_eq!(&shifted[1..], &scalar(&|x, _, _| x)[..n - 1]);
+                assert_eq!(va.last().to_bits(), a[n - 1].to_bits());
+                assert_eq!(lanes(va.map(|x| x * 3.0)), scalar(&|x, _, _| x * 3.0));
+            }
+        }
+        check::<f64>(&values);
+        #[cfg(target_arch = "x86_64")]
+        {
+            #[target_feature(enable = "avx2")]
+            unsafe fn avx2(v: &[f64]) {
+                check::<lanes::Avx2>(v)
+            }
+            #[target_feature(enable = "avx512f")]
+            unsafe fn avx512(v: &[f64]) {
+                check::<lanes::Avx512>(v)
+            }
+            check::<lanes::Sse2>(&values);
+            // SAFETY: each only where the CPU has it.
+            unsafe {
+                if VectorPath::Avx2.available() {
+                    avx2(&values);
+                }
+                if VectorPath::Avx512.available() {
+                    avx512(&values);
+                }
+            }
+        }
+    }
+}
