@@ -5,6 +5,9 @@ import { CHART_ORDER, CHART_SPECS } from './charts.js';
 const params = new URLSearchParams(globalThis.location?.search ?? '');
 const embed = params.get('embed') === '1';
 
+/** ?mode=live: the page shows only live mode (live.js), for embedding in training material. */
+export const LIVE_MODE = params.get('mode') === 'live';
+
 /** The unit system the address asks for (?units=si or ?units=oilfield), or null. */
 export const URL_UNITS = ['si', 'oilfield'].includes(params.get('units') ?? '') ? params.get('units') : null;
 
@@ -44,6 +47,18 @@ const MODES = {
 
 /** This page's mode. */
 export const MODE = Object.freeze(embed ? MODES.embed : MODES.full);
+
+/**
+ * The animation's start from the address: ?play=1 plays it once the run is done, at
+ * ?speed=1/20 (or 0.05; the speeds of animation.js: 1, 1/5, 1/20, 1/100) — slow motion by
+ * default, from the start of its high-rate window.
+ */
+function speedParam(text) {
+  const m = /^1\/(\d+(?:\.\d+)?)$/.exec(text ?? '');
+  const x = m ? 1 / Number(m[1]) : Number(text);
+  return Number.isFinite(x) && x > 0 && x <= 1 ? x : null;
+}
+export const ANIMATION_START = Object.freeze({ play: params.get('play') === '1', speed: speedParam(params.get('speed')) });
 
 /**
  * Test hooks: ?fault=throw makes the solver worker throw part-way through the first run;

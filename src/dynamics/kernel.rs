@@ -71,6 +71,10 @@ impl Simulation {
             self.velocity_before_m_s.clear();
             self.velocity_before_m_s
                 .extend_from_slice(&self.velocity_m_s);
+            // The sweep updates the displacements in place: the map's u^j is kept here.
+            let kept = &mut self.coefficients.displacement_before_m;
+            kept.clear();
+            kept.extend_from_slice(&self.displacement_m);
         }
 
         // Interior nodes, then the bit: Iwan friction (Eq. 7) and the velocity/position update.
@@ -123,7 +127,7 @@ impl Simulation {
     /// Offer the step to the space-time map: each node stuck or sliding by its friction
     /// element against the limit μ(v)·N this step used (v before the step, N from u^j).
     fn offer_space_time<L: TransitionLaw>(&mut self, law: L, t: f64, wob: f64) {
-        let limits = &mut self.coefficients.friction_limit_n;
+        let c = &mut self.coefficients;
         if self.space_time.wants_next() {
             friction_limits(
                 self.simd,
@@ -132,13 +136,20 @@ impl Simulation {
                 &self.segment_force_n,
                 wob,
                 &self.velocity_before_m_s,
-                limits,
+                &mut c.friction_limit_n,
+                &mut c.axial_force_n,
             );
         }
         let (f, v_before) = (&self.friction_n, &self.velocity_before_m_s);
-        self.space_time.offer(t, &self.velocity_m_s, |i| {
-            super::space_time::node_state(f[i], limits[i], v_before[i])
-        });
+        let (limits, axial) = (&c.friction_limit_n, &c.axial_force_n);
+        // u^j and the velocities before the step: the instant the probe series record.
+        self.space_time
+            .offer(t, v_before, &c.displacement_before_m, |i| {
+                (
+                    super::space_time::node_state(f[i], limits[i], v_before[i]),
+                    axial[i],
+                )
+            });
     }
 
     /// The hook node (Eq. 12) at time `t`: node 0 follows the hook, its friction element is
@@ -280,8 +291,10 @@ pub(super) struct NodeCoefficients {
     /// The interior nodes (1 to the one above the bit) in order, and the bit alone.
     runs: Vec<Run>,
     bit: Run,
-    /// Each node's friction limit μ(v)·N on the space-time map's sample steps (a buffer
-    /// allocated once).
+    /// On the space-time map's steps: u^j, and each node's axial force and friction limit
+    /// μ(v)·N (buffers allocated once).
+    displacement_before_m: Vec<f64>,
+    axial_force_n: Vec<f64>,
     friction_limit_n: Vec<f64>,
 }
 
@@ -332,6 +345,8 @@ impl NodeCoefficients {
                 .map(|nf| CONTACT_FORCE_MARGIN * nf)
                 .collect(),
             runs: Vec::new(),
+            displacement_before_m: Vec::with_capacity(n),
+            axial_force_n: vec![0.0; n],
             friction_limit_n: vec![0.0; n],
             bit: Run {
                 start: 0,
@@ -852,9 +867,10 @@ unsafe fn segment_forces_in<V: Lanes>(k: &[f64], u: &[f64], seg: &mut [f64]) {
     }
 }
 
-/// Each node's friction limit μ(v_before)·N(T) into `out`, T the node's axial force from the
-/// segment forces (`recorder::node_force`) and N `StringModel::normal_force_n`: the same
-/// operations, in the sweep's vectors.
+/// Each node's friction limit μ(v_before)·N(T) into `out` and T into `axial`, T the node's
+/// axial force from the segment forces (`recorder::node_force`) and N
+/// `StringModel::normal_force_n`: the same operations, in the sweep's vectors.
+#[allow(clippy::too_many_arguments)]
 fn friction_limits<L: TransitionLaw>(
     path: VectorPath,
     law: L,
@@ -863,9 +879,11 @@ fn friction_limits<L: TransitionLaw>(
     wob: f64,
     v_before: &[f64],
     out: &mut [f64],
+    axial: &mut [f64],
 ) {
     let n = m.n_nodes();
-    assert!(n >= 2 && seg.len() == n - 1 && v_before.len() >= n && out.len() >= n);
+    assert!(n >= 2 && seg.len() == n - 1 && v_before.len() >= n);
+    assert!(out.len() >= n && axial.len() >= n);
     assert!(m.helical_n.len() >= n && m.lateral_weight_n.len() >= n);
     assert!(m.build_factor.len() >= n && m.walk_factor.len() >= n);
     assert!(m.mu_static.len() >= n && m.mu_dynamic.len() >= n);
@@ -881,8 +899,9 @@ fn friction_limits<L: TransitionLaw>(
             wob: f64,
             v: &[f64],
             out: &mut [f64],
+            axial: &mut [f64],
         ) {
-            friction_limits_in::<lanes::Avx512, L>(law, m, seg, wob, v, out)
+            friction_limits_in::<lanes::Avx512, L>(law, m, seg, wob, v, out, axial)
         }
         #[target_feature(enable = "avx2")]
         unsafe fn avx2<L: TransitionLaw>(
@@ -892,26 +911,27 @@ fn friction_limits<L: TransitionLaw>(
             wob: f64,
             v: &[f64],
             out: &mut [f64],
+            axial: &mut [f64],
         ) {
-            friction_limits_in::<lanes::Avx2, L>(law, m, seg, wob, v, out)
+            friction_limits_in::<lanes::Avx2, L>(law, m, seg, wob, v, out, axial)
         }
         match path {
-            VectorPath::Avx512 => avx512(law, m, seg, wob, v_before, out),
-            VectorPath::Avx2 => avx2(law, m, seg, wob, v_before, out),
+            VectorPath::Avx512 => avx512(law, m, seg, wob, v_before, out, axial),
+            VectorPath::Avx2 => avx2(law, m, seg, wob, v_before, out, axial),
             VectorPath::Baseline => {
-                friction_limits_in::<lanes::Sse2, L>(law, m, seg, wob, v_before, out)
+                friction_limits_in::<lanes::Sse2, L>(law, m, seg, wob, v_before, out, axial)
             }
         }
     }
     #[cfg(target_arch = "wasm32")]
     unsafe {
         let _ = path;
-        friction_limits_in::<lanes::Simd128, L>(law, m, seg, wob, v_before, out)
+        friction_limits_in::<lanes::Simd128, L>(law, m, seg, wob, v_before, out, axial)
     }
     #[cfg(not(any(target_arch = "x86_64", target_arch = "wasm32")))]
     unsafe {
         let _ = path;
-        friction_limits_in::<f64, L>(law, m, seg, wob, v_before, out)
+        friction_limits_in::<f64, L>(law, m, seg, wob, v_before, out, axial)
     }
 }
 
@@ -925,6 +945,7 @@ unsafe fn friction_limits_in<V: Lanes, L: TransitionLaw>(
     wob: f64,
     v_before: &[f64],
     out: &mut [f64],
+    axial: &mut [f64],
 ) {
     let n = m.n_nodes();
     let helix = m.has_helix_contact();
@@ -957,17 +978,20 @@ unsafe fn friction_limits_in<V: Lanes, L: TransitionLaw>(
         law.mu_lanes(md, ms.sub(md), at(v_before).abs()).mul(normal)
     }
     // The hook node's axial force is the segment below it; the bit's has −WOB below it.
+    axial[0] = *seg;
     out[0] = limit::<f64, L>(law, m, helix, v_before, 0, *seg);
     let half = V::splat(0.5);
     let mut i = 1;
     while i + V::N < n {
         let tn = half.mul(V::load(seg.add(i - 1)).add(V::load(seg.add(i))));
+        tn.store(axial.as_mut_ptr().add(i));
         limit::<V, L>(law, m, helix, v_before, i, tn).store(out.as_mut_ptr().add(i));
         i += V::N;
     }
     while i < n {
         let below = if i < n - 1 { *seg.add(i) } else { -wob };
         let tn = 0.5 * (*seg.add(i - 1) + below);
+        axial[i] = tn;
         out[i] = limit::<f64, L>(law, m, helix, v_before, i, tn);
         i += 1;
     }
