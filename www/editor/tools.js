@@ -42,13 +42,13 @@ function specFromForce(ed, row) {
 /** The "Given by" cell: force and frequency, a spec, or one of the generic example tools. */
 export function sourceCell(ed, rowPath, row, aria, tip) {
   const select = el('select', { 'aria-label': aria, title: tip, class: 'tool-source' });
-  select.append(
-    el('option', { value: 'force', text: 'force, frequency' }),
-    el('option', { value: 'spec', text: 'spec (ΔP, flow)' }),
-  );
+  select.append(el('option', { value: 'force', text: 'force, frequency' }), el('option', { value: 'spec', text: 'spec (ΔP, flow)' }));
   // Short words in a narrow column; the option's tooltip says it is a generic example.
   for (const t of examples(ed)) {
-    const short = `${t.label.replace(/^Generic /, '').replace(/ class.*$/, '').replace(/ \(.*\)$/, '')} example`;
+    const short = `${t.label
+      .replace(/^Generic /, '')
+      .replace(/ class.*$/, '')
+      .replace(/ \(.*\)$/, '')} example`;
     select.append(el('option', { value: `example:${t.id}`, text: short, title: t.label }));
   }
   select.value = sourceOf(ed, row);

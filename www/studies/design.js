@@ -41,10 +41,12 @@ export class DesignStudy {
         (x) => (v[`design_${key}`] = x),
         opts,
       );
+    this.perToolInput = n('pressure_drop_per_tool_pa', 'Pressure drop per tool', 'pressure', { min: 0 });
+    this.perToolNote = el('p', { class: 'note', id: 'design-per-tool-note' });
     this.tab.$('design-setup').replaceChildren(
       n('pressure_budget_pa', 'Pump-pressure budget for the tools', 'pressure', { min: 0 }),
-      (this.perToolInput = n('pressure_drop_per_tool_pa', 'Pressure drop per tool', 'pressure', { min: 0 })),
-      (this.perToolNote = el('p', { class: 'note', id: 'design-per-tool-note' })),
+      this.perToolInput,
+      this.perToolNote,
       n('endurance_limit_pa', 'Endurance limit (pipe body)', 'stress', { min: 0 }),
       n('ultimate_strength_pa', 'Ultimate tensile strength (Goodman)', 'stress', { min: 0 }),
       n('stress_concentration_factor', 'Stress concentration factor', 'ratio', { min: 1 }),
