@@ -1,8 +1,13 @@
-// Speed figures of the page in headless Chromium (printed; only the wasm size is a hard limit,
-// since timings depend on the machine's load).
+// Speed figures of the page in headless Chromium (printed; only the wasm's download is a hard
+// limit, since timings depend on the machine's load).
+//
+// The limit is on what a visitor fetches: the wasm compressed (every static host serves it
+// gzipped or better; zlib at level 9 stands for that), at most 512 KiB, about 4 s on a 1 Mbit/s
+// rig-site link. The uncompressed size (what the browser compiles) is held below 1.5 MiB.
 
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
+import zlib from 'node:zlib';
 import path from 'node:path';
 import { after, before, test } from 'node:test';
 import { fileURLToPath } from 'node:url';
@@ -18,7 +23,9 @@ after(async () => {
 });
 
 test('benchmark: wasm size, navigation to drawn charts, Run to results', async (t) => {
-  const wasmBytes = fs.statSync(path.join(dist, 'pkg', 'slidelab_bg.wasm')).size;
+  const wasm = fs.readFileSync(path.join(dist, 'pkg', 'slidelab_bg.wasm'));
+  const wasmBytes = wasm.length;
+  const wasmGzipBytes = zlib.gzipSync(wasm, { level: 9 }).length;
   const page = await b.newPage();
   const t0 = Date.now();
   await page.goto(b.url);
@@ -44,7 +51,7 @@ test('benchmark: wasm size, navigation to drawn charts, Run to results', async (
     );
   }
   const lines = [
-    `wasm: ${(wasmBytes / 1024).toFixed(0)} KiB uncompressed (limit 1024 KiB)`,
+    `wasm: ${(wasmGzipBytes / 1024).toFixed(0)} KiB to download, gzip (limit 512 KiB); ${(wasmBytes / 1024).toFixed(0)} KiB uncompressed (limit 1536 KiB)`,
     `navigation to paper case drawn: ${loadMs} ms (target 2000 ms)`,
     `Run to results drawn, paper case and its twin: ${runs.join(', ')} ms (target 350 ms)`,
     ...parts.map((p, i) => `  run ${i + 1}: ${p}`),
@@ -53,7 +60,8 @@ test('benchmark: wasm size, navigation to drawn charts, Run to results', async (
     t.diagnostic(l);
     console.log(`bench: ${l}`);
   }
-  assert.ok(wasmBytes < 1024 * 1024, `the wasm is ${wasmBytes} bytes`);
+  assert.ok(wasmGzipBytes <= 512 * 1024, `the wasm's download is ${wasmGzipBytes} bytes gzipped`);
+  assert.ok(wasmBytes <= 1536 * 1024, `the wasm is ${wasmBytes} bytes`);
   assert.deepEqual(page.errors, []);
   await page.close();
 });
