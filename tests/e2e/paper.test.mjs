@@ -167,6 +167,8 @@ test('one figure’s Run sets up its sweep on the Studies tab, replaces an edite
   assert.equal(await page.getAttribute('#paper-fig-7', 'data-state'), 'done');
   assert.deepEqual(await page.evaluate(() => window.slidelab.case().numerics.snapshot_times_s), [8, 8.05, 15, 30]);
   await page.click('#undo');
+  // Undo puts the case back once the links of both cases are written (asynchronous).
+  await page.waitForFunction(() => window.slidelab.case().operation.wob.force_n === 35000, null, { timeout: 10000 });
   assert.equal(await page.evaluate(() => window.slidelab.case().operation.wob.force_n), 35000);
   assert.deepEqual(page.errors, []);
 });
