@@ -191,3 +191,42 @@ test('the design search counts each spec-form tool its own ΔP against the pump-
   assert.deepEqual(page.errors, []);
   await page.close();
 });
+
+test('a sweep of the flow rate or of ΔP moves the frequency and the force of tools given by their spec', async () => {
+  const page = await b.newPage();
+  await page.addInitScript(clearUnits);
+  await page.goto(b.url);
+  await waitForRun(page, 'done');
+  await page.selectOption('#preset', 'tools_by_spec');
+  await page.waitForFunction(() => window.slidelab.case().oscillators[0]?.spec?.pressure_pulse_pa === 3.8e6);
+  await page.fill('[data-path="numerics.duration_s"]', '2');
+  await page.waitForFunction(() => !document.getElementById('run').disabled);
+  await page.click('#tab-studies');
+  const sweep = async (param, list) => {
+    await page.selectOption('#study-p0', param);
+    await page.selectOption('#study-p0-mode', 'list');
+    await page.fill('#study-p0-list', list);
+    await page.waitForFunction(() => !document.getElementById('sweep-run').disabled);
+    await page.click('#sweep-run');
+    await page.waitForFunction(() => ['done', 'invalid', 'failed'].includes(document.body.dataset.studyState), null, { timeout: 120000 });
+    assert.equal(await page.evaluate(() => document.body.dataset.studyState), 'done', await page.textContent('#study-status'));
+    // The tools each point ran (the sweep's plan, as the solver decoded it).
+    return page.evaluate(() =>
+      window.slidelab.studies.sweepStudy.current.plan.map((p) => [p.case.oscillators[0].amplitude_n, p.case.oscillators[0].frequency_hz]),
+    );
+  };
+  // The 6¾ in example: 0.45 Hz per L/s, ΔP 3.8 MPa on 97 cm².
+  const byFlow = await sweep('flow_rate', '20, 40');
+  assert.deepEqual(
+    byFlow.map(([, f]) => f),
+    [0.45e3 * 0.02, 0.45e3 * 0.04],
+  );
+  assert.ok(byFlow.every(([a]) => a === 3.8e6 * 0.0097));
+  const byPulse = await sweep('pressure_pulse', '3, 4');
+  assert.deepEqual(
+    byPulse.map(([a]) => a),
+    [3e6 * 0.0097, 4e6 * 0.0097],
+  );
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});

@@ -15,6 +15,20 @@ export const SWEEP_PARAMS = {
   mu_static: { label: 'Static friction μs', kind: 'ratio', path: 'friction.mu_static', range: [0.2, 0.35, 4] },
   mu_dynamic: { label: 'Dynamic friction μd', kind: 'ratio', path: 'friction.mu_dynamic', range: [0.15, 0.25, 3] },
   wob: { label: 'WOB (constant)', kind: 'force', path: 'operation.wob.force_n', range: [20e3, 60e3, 5] },
+  // Tools given by their spec follow these: ΔP × area is the force, the flow law the frequency
+  // (the flow rate also drags on the string in the annulus, for any tool).
+  flow_rate: {
+    label: 'Flow rate (tools by spec follow it)',
+    kind: 'flow_rate',
+    path: 'fluid.flow_rate_m3_per_s',
+    range: [0.015, 0.045, 4],
+  },
+  pressure_pulse: {
+    label: 'Pressure pulse ΔP (tools by spec)',
+    kind: 'pressure',
+    path: 'oscillators[*].spec.pressure_pulse_pa',
+    range: [2e6, 5e6, 4],
+  },
   slip: { label: 'Iwan slip displacement x_s', kind: 'small_length', path: 'friction.slip_displacement_m', range: [0.05e-3, 0.5e-3, 4] },
   ds: { label: 'Space step Δs (convergence)', kind: 'depth', path: 'numerics.ds_m', list: [6, 4, 3, 2] },
   equal_impulse: { label: 'Waveforms of equal impulse per cycle (Fig. 15)', kind: 'count', type: 'forms' },
