@@ -68,13 +68,13 @@ impl Simulation {
         }
         let space_time_step = recording && self.recorder.is_series_step(self.step);
         if space_time_step && self.space_time.wants_next() {
-            self.velocity_before_m_s.clear();
-            self.velocity_before_m_s
+            let kept = &mut self.map_inputs;
+            kept.velocity_before_m_s.clear();
+            kept.velocity_before_m_s
                 .extend_from_slice(&self.velocity_m_s);
-            // The sweep updates the displacements in place: the map's u^j is kept here.
-            let kept = &mut self.coefficients.displacement_before_m;
-            kept.clear();
-            kept.extend_from_slice(&self.displacement_m);
+            kept.displacement_before_m.clear();
+            kept.displacement_before_m
+                .extend_from_slice(&self.displacement_m);
         }
 
         // Interior nodes, then the bit: Iwan friction (Eq. 7) and the velocity/position update.
@@ -127,7 +127,7 @@ impl Simulation {
     /// Offer the step to the space-time map: each node stuck or sliding by its friction
     /// element against the limit μ(v)·N this step used (v before the step, N from u^j).
     fn offer_space_time<L: TransitionLaw>(&mut self, law: L, t: f64, wob: f64) {
-        let c = &mut self.coefficients;
+        let c = &mut self.map_inputs;
         if self.space_time.wants_next() {
             friction_limits(
                 self.simd,
@@ -135,12 +135,12 @@ impl Simulation {
                 &self.model,
                 &self.segment_force_n,
                 wob,
-                &self.velocity_before_m_s,
+                &c.velocity_before_m_s,
                 &mut c.friction_limit_n,
                 &mut c.axial_force_n,
             );
         }
-        let (f, v_before) = (&self.friction_n, &self.velocity_before_m_s);
+        let (f, v_before) = (&self.friction_n, &c.velocity_before_m_s);
         let (limits, axial) = (&c.friction_limit_n, &c.axial_force_n);
         // u^j and the velocities before the step: the instant the probe series record.
         self.space_time
@@ -291,11 +291,28 @@ pub(super) struct NodeCoefficients {
     /// The interior nodes (1 to the one above the bit) in order, and the bit alone.
     runs: Vec<Run>,
     bit: Run,
-    /// On the space-time map's steps: u^j, and each node's axial force and friction limit
-    /// μ(v)·N (buffers allocated once).
+}
+
+/// What the space-time map reads on its sample steps (buffers allocated once): the velocities
+/// and displacements from before the step (the sweep updates both in place), and each node's
+/// axial force and friction limit μ(v)·N.
+#[derive(Clone, Debug)]
+pub(super) struct MapInputs {
+    velocity_before_m_s: Vec<f64>,
     displacement_before_m: Vec<f64>,
     axial_force_n: Vec<f64>,
     friction_limit_n: Vec<f64>,
+}
+
+impl MapInputs {
+    pub(super) fn new(n_nodes: usize) -> MapInputs {
+        MapInputs {
+            velocity_before_m_s: Vec::with_capacity(n_nodes),
+            displacement_before_m: Vec::with_capacity(n_nodes),
+            axial_force_n: vec![0.0; n_nodes],
+            friction_limit_n: vec![0.0; n_nodes],
+        }
+    }
 }
 
 /// Nodes `start..end` with the same stiffness of the segment below, the same keep, gain and
@@ -345,9 +362,6 @@ impl NodeCoefficients {
                 .map(|nf| CONTACT_FORCE_MARGIN * nf)
                 .collect(),
             runs: Vec::new(),
-            displacement_before_m: Vec::with_capacity(n),
-            axial_force_n: vec![0.0; n],
-            friction_limit_n: vec![0.0; n],
             bit: Run {
                 start: 0,
                 end: 0,
@@ -772,21 +786,18 @@ unsafe fn update<
     below: V,
 ) {
     let tn = V::splat(0.5).mul(above.add(below));
-    let b = V::load(p.lateral_weight.add(i)).sub(tn.mul(V::load(p.build.add(i))));
-    let soft = if ROOT {
-        let walk = V::load(p.walk.add(i));
-        let a = tn.mul(walk);
-        V::select_zero(walk, b.abs(), a.mul(a).add(b.mul(b)).sqrt())
-    } else {
-        b.abs()
-    };
-    let normal = if HELIX {
-        let helix = V::load(p.helix_coefficient.add(i)).mul(tn).mul(tn);
-        let helical = V::load(p.helical.add(i));
-        soft.add(V::select_gt(tn.neg(), helical, helix, V::splat(0.0)))
-    } else {
-        soft
-    };
+    let normal = contact_force::<V, ROOT, HELIX>(
+        tn,
+        V::load(p.lateral_weight.add(i)),
+        V::load(p.build.add(i)),
+        || V::load(p.walk.add(i)),
+        || {
+            (
+                V::load(p.helix_coefficient.add(i)),
+                V::load(p.helical.add(i)),
+            )
+        },
+    );
     let v = V::load(p.v.add(i));
     let fs = law.mu_lanes(k.mu_dynamic, k.mu_span, v.abs()).mul(normal);
     let spring_normal = if HELIX {
@@ -813,6 +824,37 @@ unsafe fn update<
         tn.min(V::load(lo)).store(lo);
         tn.max(V::load(hi)).store(hi);
         add(p.friction_work.add(i), f.mul(v_new).mul(k.dt));
+    }
+}
+
+/// The contact force N(T) of nodes whose axial force is `tn`: √((T·walk)² + (W_lat − T·build)²)
+/// (`string::normal_force`), plus with `HELIX` the helix's wall contact r·ℓ/(4EI)·T² where the
+/// compression passes the helical buckling load (`StringModel::helix_contact_n`). Without
+/// `ROOT` the well does not walk there and N is |W_lat − T·build|; with it, lanes whose walk is
+/// zero take that too (the same number: √(x²) rounds back to |x| unless x² underflows). One
+/// code for the sweep and the space-time map's friction limits, so both judge alike.
+#[inline(always)]
+fn contact_force<V: Lanes, const ROOT: bool, const HELIX: bool>(
+    tn: V,
+    lateral_weight: V,
+    build: V,
+    walk: impl FnOnce() -> V,
+    helix: impl FnOnce() -> (V, V),
+) -> V {
+    let b = lateral_weight.sub(tn.mul(build));
+    let soft = if ROOT {
+        let walk = walk();
+        let a = tn.mul(walk);
+        V::select_zero(walk, b.abs(), a.mul(a).add(b.mul(b)).sqrt())
+    } else {
+        b.abs()
+    };
+    if HELIX {
+        let (coefficient, helical) = helix();
+        let contact = coefficient.mul(tn).mul(tn);
+        soft.add(V::select_gt(tn.neg(), helical, contact, V::splat(0.0)))
+    } else {
+        soft
     }
 }
 
@@ -960,19 +1002,13 @@ unsafe fn friction_limits_in<V: Lanes, L: TransitionLaw>(
         tn: V,
     ) -> V {
         let at = |a: &[f64]| V::load(a.as_ptr().add(i));
-        let a = tn.mul(at(&m.walk_factor));
-        let b = at(&m.lateral_weight_n).sub(tn.mul(at(&m.build_factor)));
-        let soft = a.mul(a).add(b.mul(b)).sqrt();
+        let (lateral, build) = (at(&m.lateral_weight_n), at(&m.build_factor));
+        let walk = || at(&m.walk_factor);
+        let coefficients = || (at(&m.helix_contact_per_n2), at(&m.helical_n));
         let normal = if helix {
-            let contact = at(&m.helix_contact_per_n2).mul(tn).mul(tn);
-            soft.add(V::select_gt(
-                tn.neg(),
-                at(&m.helical_n),
-                contact,
-                V::splat(0.0),
-            ))
+            contact_force::<V, true, true>(tn, lateral, build, walk, coefficients)
         } else {
-            soft
+            contact_force::<V, true, false>(tn, lateral, build, walk, coefficients)
         };
         let (ms, md) = (at(&m.mu_static), at(&m.mu_dynamic));
         law.mu_lanes(md, ms.sub(md), at(v_before).abs()).mul(normal)

@@ -88,9 +88,9 @@ pub struct Simulation {
     simd: VectorPath,
     recorder: Recorder,
     space_time: space_time::SpaceTimeRecorder,
-    /// The velocities before the step, kept on the space-time map's sample steps (its states
-    /// judge each friction element with the velocity the step used).
-    velocity_before_m_s: Vec<f64>,
+    /// What the space-time map reads, kept on its sample steps (its states judge each
+    /// friction element with the velocity the step used).
+    map_inputs: kernel::MapInputs,
     audit: Option<Box<EnergyAudit>>,
     initial: StaticState,
     diverged_at_s: Option<f64>,
@@ -224,7 +224,7 @@ impl Simulation {
                 record_every as f64 * dt,
                 space_time::window_frequency_hz(&case.oscillators),
             ),
-            velocity_before_m_s: Vec::new(),
+            map_inputs: kernel::MapInputs::new(n),
             audit: None,
             diverged_at_s: None,
             initial,
