@@ -163,16 +163,22 @@ test('a spec-form tool runs as the same tool given by force and frequency, in oi
   await page.close();
 });
 
-test('the design search counts each spec-form tool its own ΔP against the pump-pressure budget', async () => {
+/** The preset of four 6¾ in example tools, `duration_s` long, on the Studies tab. */
+async function specStudiesPage(duration_s) {
   const page = await b.newPage();
   await page.addInitScript(clearUnits);
   await page.goto(b.url);
   await waitForRun(page, 'done');
   await page.selectOption('#preset', 'tools_by_spec');
   await page.waitForFunction(() => window.slidelab.case().oscillators[0]?.spec?.pressure_pulse_pa === 3.8e6);
-  await page.fill('[data-path="numerics.duration_s"]', '4');
+  await page.fill('[data-path="numerics.duration_s"]', String(duration_s));
   await page.waitForFunction(() => !document.getElementById('run').disabled);
   await page.click('#tab-studies');
+  return page;
+}
+
+test('the design search counts each spec-form tool its own ΔP against the pump-pressure budget', async () => {
+  const page = await specStudiesPage(4);
   await page.waitForFunction(() => !document.getElementById('design-run').disabled);
   await page.fill('#study-design-counts', '1, 2, 3');
   await page.fill('#study-design-spacings', '400');
@@ -193,15 +199,7 @@ test('the design search counts each spec-form tool its own ΔP against the pump-
 });
 
 test('a sweep of the flow rate or of ΔP moves the frequency and the force of tools given by their spec', async () => {
-  const page = await b.newPage();
-  await page.addInitScript(clearUnits);
-  await page.goto(b.url);
-  await waitForRun(page, 'done');
-  await page.selectOption('#preset', 'tools_by_spec');
-  await page.waitForFunction(() => window.slidelab.case().oscillators[0]?.spec?.pressure_pulse_pa === 3.8e6);
-  await page.fill('[data-path="numerics.duration_s"]', '2');
-  await page.waitForFunction(() => !document.getElementById('run').disabled);
-  await page.click('#tab-studies');
+  const page = await specStudiesPage(2);
   const sweep = async (param, list) => {
     await page.selectOption('#study-p0', param);
     await page.selectOption('#study-p0-mode', 'list');
