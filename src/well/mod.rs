@@ -224,9 +224,22 @@ impl WellPath {
         } else {
             curvature
         };
-        let walk_rate_rad_per_m = (curvature * curvature - build_rate_rad_per_m.powi(2))
-            .max(0.0)
-            .sqrt();
+        // The walk: the turn of the tangent out of its vertical plane, t × dt/ds on the
+        // vertical, over sin θ. Taken from the curvature minus the build it would lift the
+        // round-off of a well in one plane (about 1e-16·κ²) through a square root to a walk
+        // of 1e-8·κ; this way that round-off stays near 1e-16·κ, and below 1e-9·κ (a share
+        // of the curvature no force sees) it is none.
+        let horizontal = (t[0] * t[0] + t[1] * t[1]).sqrt();
+        let walk_rate_rad_per_m = if horizontal > 1e-9 {
+            ((t[0] * dt_ds[1] - t[1] * dt_ds[0]) / horizontal).abs()
+        } else {
+            0.0
+        };
+        let walk_rate_rad_per_m = if walk_rate_rad_per_m > 1e-9 * curvature {
+            walk_rate_rad_per_m
+        } else {
+            0.0
+        };
         PathPoint {
             inclination_rad,
             azimuth_rad,
@@ -303,5 +316,41 @@ mod tests {
         assert!(p.build_rate_rad_per_m.abs() < 1e-9);
         assert!((p.walk_rate_rad_per_m - kappa).abs() < 1e-9);
         assert!((p.azimuth_rad - 45f64.to_radians()).abs() < 1e-9);
+    }
+
+    /// A well that builds in one vertical plane does not walk, at any azimuth: the round-off
+    /// between curvature and build must not come out as a walk (the sweep takes a square root
+    /// for every node that walks), while a turn of 1e-3 of the curvature still does.
+    #[test]
+    fn a_well_in_one_vertical_plane_has_no_walk() {
+        let survey = |turn_deg: f64| Well {
+            td_md_m: 3000.0,
+            trajectory: Trajectory::Survey {
+                stations: [
+                    (0.0, 0.0, 0.0),
+                    (500.0, 0.0, 37.0),
+                    (800.0, 30.0, 37.0),
+                    (1900.0, 87.0, 37.0 + turn_deg),
+                ]
+                .iter()
+                .map(|&(md_m, inclination_deg, azimuth_deg)| SurveyStation {
+                    md_m,
+                    inclination_deg,
+                    azimuth_deg,
+                })
+                .collect(),
+            },
+        };
+        for well in [paper_case().well, survey(0.0)] {
+            let path = WellPath::from_well(&well);
+            for k in 0..3000 {
+                let p = path.at(k as f64);
+                assert_eq!(p.walk_rate_rad_per_m, 0.0, "at {k} m: {p:?}");
+            }
+        }
+        // 0.1° of turn over 57° of build: walk about 1e-3 of the curvature.
+        let p = WellPath::from_well(&survey(0.1)).at(1200.0);
+        let ratio = p.walk_rate_rad_per_m / p.curvature_rad_per_m;
+        assert!(ratio > 5e-4 && ratio < 2e-3, "{ratio}");
     }
 }
