@@ -6,11 +6,13 @@
 //! vectors the CPU has (AVX-512, AVX2, SSE2; SIMD128 in the page), all with the same bits.
 
 mod lanes;
+mod node_array;
 
 use super::friction::TransitionLaw;
 use super::{Simulation, CONTACT_FORCE_MARGIN};
 use crate::string::StringModel;
 pub(super) use lanes::Lanes;
+pub(super) use node_array::NodeArray;
 
 impl Simulation {
     /// One step j → j+1. `ACCUMULATE` adds this step to the window averages.
@@ -276,18 +278,26 @@ pub(super) struct NodeCoefficients {
     dt_s: f64,
     /// μ_s·Δt/x_s: times N and v gives the friction spring's increment k_s·Δu.
     spring_per_normal: Vec<f64>,
+    /// μ_s − μ_d, as the transition laws compute it.
+    mu_span: Vec<f64>,
     /// m/(m + c·Δt) and Δt/(m + c·Δt): v^{j+1/2} = keep·v^{j−1/2} + gain·force, with the
     /// viscous drag taken at the new velocity.
     keep: Vec<f64>,
     gain: Vec<f64>,
     /// Weight along the hole minus the return flow's steady drag.
-    steady_force_n: Vec<f64>,
+    steady_force_n: NodeArray,
+    /// The model's lateral weight, build and walk factors and helical buckling loads, placed
+    /// for the sweep's vectors.
+    lateral_weight_n: NodeArray,
+    build_factor: NodeArray,
+    walk_factor: NodeArray,
+    helical_n: NodeArray,
     /// With buckling contact: r·ℓ/(4EI) (zero without), and the contact force up to which
     /// the friction spring stiffens (the one the time step was chosen for, with its margin):
     /// past it the spring keeps that stiffness, so a helix pressing harder cannot make the
     /// explicit step unstable; only the tiny elastic travel x_s grows there.
-    helix_coefficient: Vec<f64>,
-    spring_normal_cap_n: Vec<f64>,
+    helix_coefficient: NodeArray,
+    spring_normal_cap_n: NodeArray,
     /// The interior nodes (1 to the one above the bit) in order, and the bit alone.
     runs: Vec<Run>,
     bit: Run,
@@ -315,14 +325,18 @@ impl MapInputs {
     }
 }
 
-/// Nodes `start..end` with the same stiffness of the segment below, the same keep, gain and
-/// spring constant and the same μ_s and μ_d (bit for bit); `root` where the well walks at one
-/// of them at least (the contact force then takes its square root).
+/// Nodes `start..end`, whole blocks of `BLOCK` from node 1 on (the nodes short of a block above
+/// the bit at the end). With `uniform` they share the stiffness of the segment below, keep,
+/// gain, spring constant, μ_s and μ_d (bit for bit), held here; without, those differ within a
+/// block (where two sections meet, and in the nodes short of a block) and are read per node.
+/// `root` where the well walks at one of them at least (the contact force then takes its square
+/// root).
 #[derive(Clone, Copy, Debug)]
 struct Run {
     start: usize,
     end: usize,
     root: bool,
+    uniform: bool,
     stiffness_n_per_m: f64,
     keep: f64,
     gain: f64,
@@ -332,9 +346,10 @@ struct Run {
     mu_span: f64,
 }
 
-/// The nodes a run is split at for `root`: the widest vector, so that the runs of a walking
-/// stretch and of the straight hole around it meet at whole vectors of every path.
-const ROOT_CHUNK: usize = 8;
+/// The nodes of a block: the widest vector (AVX-512's, a 64-byte line). Blocks start at node 1
+/// (the first the sweep takes, which `NodeArray` puts at the start of a line), so every vector
+/// of every path lies within one line, and runs begin and end at blocks.
+const BLOCK: usize = 8;
 
 impl NodeCoefficients {
     pub(super) fn new(
@@ -349,23 +364,28 @@ impl NodeCoefficients {
         let mut c = NodeCoefficients {
             dt_s: dt,
             spring_per_normal: (0..n).map(|i| m.mu_static[i] * dt / slip_m).collect(),
+            mu_span: (0..n).map(|i| m.mu_static[i] - m.mu_dynamic[i]).collect(),
             keep: (0..n).map(|i| m.mass_kg[i] / damped(i)).collect(),
             gain: (0..n).map(|i| dt / damped(i)).collect(),
-            steady_force_n: (0..n).map(|i| m.steady_axial_force_n(i)).collect(),
+            steady_force_n: NodeArray::from_fn(n, |i| m.steady_axial_force_n(i)),
+            lateral_weight_n: NodeArray::from_slice(&m.lateral_weight_n),
+            build_factor: NodeArray::from_slice(&m.build_factor),
+            walk_factor: NodeArray::from_slice(&m.walk_factor),
+            helical_n: NodeArray::from_slice(&m.helical_n),
             helix_coefficient: if helix {
-                m.helix_contact_per_n2.clone()
+                NodeArray::from_slice(&m.helix_contact_per_n2)
             } else {
-                vec![0.0; n]
+                NodeArray::filled(n, 0.0)
             },
-            spring_normal_cap_n: initial_normal_n
-                .iter()
-                .map(|nf| CONTACT_FORCE_MARGIN * nf)
-                .collect(),
+            spring_normal_cap_n: NodeArray::from_fn(initial_normal_n.len(), |i| {
+                CONTACT_FORCE_MARGIN * initial_normal_n[i]
+            }),
             runs: Vec::new(),
             bit: Run {
                 start: 0,
                 end: 0,
                 root: true,
+                uniform: true,
                 stiffness_n_per_m: 0.0,
                 keep: 0.0,
                 gain: 0.0,
@@ -386,6 +406,7 @@ impl NodeCoefficients {
             start: i,
             end: i + 1,
             root: m.walk_factor[i] != 0.0,
+            uniform: true,
             stiffness_n_per_m,
             keep: self.keep[i],
             gain: self.gain[i],
@@ -398,7 +419,7 @@ impl NodeCoefficients {
     fn interior_runs(&self, m: &StringModel) -> Vec<Run> {
         let n = m.n_nodes();
         let k = &m.segment_stiffness_n_per_m;
-        let mut runs = Vec::new();
+        let mut runs: Vec<Run> = Vec::new();
         if n < 3 {
             return runs;
         }
@@ -416,35 +437,35 @@ impl NodeCoefficients {
         };
         let bit = n - 1;
         let mut start = 1;
-        for i in 2..=bit {
-            if i < bit && key(i) == key(start) {
-                continue;
-            }
-            // Nodes start..i share their constants; split them where the well walks.
-            let same = self.run_at(m, start, k[start]);
-            let mut chunk = start;
-            while chunk < i {
-                let end = (chunk + ROOT_CHUNK).min(i);
-                let root = m.walk_factor[chunk..end].iter().any(|&w| w != 0.0);
-                match runs.last_mut() {
-                    Some(r) if chunk > start && r.root == root => r.end = end,
-                    _ => runs.push(Run {
-                        start: chunk,
-                        end,
-                        root,
-                        ..same
-                    }),
+        while start < bit {
+            let end = (start + BLOCK).min(bit);
+            let uniform = end - start == BLOCK && (start..end).all(|i| key(i) == key(start));
+            let root = m.walk_factor[start..end].iter().any(|&w| w != 0.0);
+            match runs.last_mut() {
+                Some(r)
+                    if r.root == root
+                        && r.uniform == uniform
+                        && (!uniform || key(r.start) == key(start)) =>
+                {
+                    r.end = end
                 }
-                chunk = end;
+                _ => runs.push(Run {
+                    start,
+                    end,
+                    root,
+                    uniform,
+                    ..self.run_at(m, start, k[start])
+                }),
             }
-            start = i;
+            start = end;
         }
         runs
     }
 }
 
 /// The arrays a sweep reads and writes, as pointers to node 0 (each holds every node): the
-/// state (updated in place), the well's shape, and the window sums.
+/// state (updated in place), the well's shape, the window sums (all placed for the vectors),
+/// and the constants that runs without `uniform` read per node.
 struct Nodes<'a> {
     n: usize,
     u: *mut f64,
@@ -463,6 +484,12 @@ struct Nodes<'a> {
     axial_min: *mut f64,
     axial_max: *mut f64,
     friction_work: *mut f64,
+    stiffness: *const f64,
+    keep: *const f64,
+    gain: *const f64,
+    spring_per_normal: *const f64,
+    mu_dynamic: *const f64,
+    mu_span: *const f64,
     _borrows: std::marker::PhantomData<&'a mut [f64]>,
 }
 
@@ -470,9 +497,9 @@ impl<'a> Nodes<'a> {
     fn new(
         m: &'a StringModel,
         c: &'a NodeCoefficients,
-        u: &'a mut [f64],
-        v: &'a mut [f64],
-        friction: &'a mut [f64],
+        u: &'a mut NodeArray,
+        v: &'a mut NodeArray,
+        friction: &'a mut NodeArray,
         w: &'a mut super::recorder::WindowSums,
     ) -> Nodes<'a> {
         let n = m.n_nodes();
@@ -489,12 +516,12 @@ impl<'a> Nodes<'a> {
             u: all_mut(u),
             v: all_mut(v),
             friction: all_mut(friction),
-            lateral_weight: all(&m.lateral_weight_n),
-            build: all(&m.build_factor),
-            walk: all(&m.walk_factor),
+            lateral_weight: all(&c.lateral_weight_n),
+            build: all(&c.build_factor),
+            walk: all(&c.walk_factor),
             steady: all(&c.steady_force_n),
             // Read only with a helix, which has them for every node.
-            helical: m.helical_n.as_ptr(),
+            helical: c.helical_n.as_ptr(),
             helix_coefficient: all(&c.helix_coefficient),
             spring_normal_cap: all(&c.spring_normal_cap_n),
             friction_sum: all_mut(&mut w.friction_sum_n),
@@ -503,6 +530,20 @@ impl<'a> Nodes<'a> {
             axial_min: all_mut(&mut w.axial_min_n),
             axial_max: all_mut(&mut w.axial_max_n),
             friction_work: all_mut(&mut w.friction_work_j),
+            // No segment below the bit: the interior's n − 1 segments.
+            stiffness: {
+                let k = &m.segment_stiffness_n_per_m;
+                assert!(
+                    k.len() + 1 >= n,
+                    "a segment array is shorter than the string"
+                );
+                k.as_ptr()
+            },
+            keep: all(&c.keep),
+            gain: all(&c.gain),
+            spring_per_normal: all(&c.spring_per_normal),
+            mu_dynamic: all(&m.mu_dynamic),
+            mu_span: all(&c.mu_span),
             _borrows: std::marker::PhantomData,
         }
     }
@@ -530,6 +571,23 @@ impl<V: Lanes> Constants<V> {
             spring_per_normal: V::splat(r.spring_per_normal),
             mu_dynamic: V::splat(r.mu_dynamic),
             mu_span: V::splat(r.mu_span),
+            dt: V::splat(dt),
+        }
+    }
+
+    /// Nodes `i..i + N`'s own constants.
+    ///
+    /// # Safety
+    /// `i + N` at most the bit.
+    #[inline(always)]
+    unsafe fn at(p: &Nodes, i: usize, dt: f64) -> Constants<V> {
+        Constants {
+            stiffness: V::load(p.stiffness.add(i)),
+            keep: V::load(p.keep.add(i)),
+            gain: V::load(p.gain.add(i)),
+            spring_per_normal: V::load(p.spring_per_normal.add(i)),
+            mu_dynamic: V::load(p.mu_dynamic.add(i)),
+            mu_span: V::load(p.mu_span.add(i)),
             dt: V::splat(dt),
         }
     }
@@ -679,10 +737,18 @@ unsafe fn sweep<V: Lanes, L: TransitionLaw, const ACCUMULATE: bool, const HELIX:
 ) {
     let mut above = top_segment_n;
     for run in &c.runs {
-        above = if run.root {
-            sweep_run::<V, L, ACCUMULATE, true, HELIX>(law, p, run, c.dt_s, above)
-        } else {
-            sweep_run::<V, L, ACCUMULATE, false, HELIX>(law, p, run, c.dt_s, above)
+        // Runs that read their constants per node are few and short: the root's choice per
+        // node (`contact_force`) serves them whether they walk or not.
+        above = match (run.uniform, run.root) {
+            (true, true) => {
+                sweep_run::<V, L, ACCUMULATE, true, HELIX, true>(law, p, run, c.dt_s, above)
+            }
+            (true, false) => {
+                sweep_run::<V, L, ACCUMULATE, false, HELIX, true>(law, p, run, c.dt_s, above)
+            }
+            (false, _) => {
+                sweep_run::<V, L, ACCUMULATE, true, HELIX, false>(law, p, run, c.dt_s, above)
+            }
         };
     }
     let bit = p.n - 1;
@@ -706,6 +772,7 @@ unsafe fn sweep_run<
     const ACCUMULATE: bool,
     const ROOT: bool,
     const HELIX: bool,
+    const UNIFORM: bool,
 >(
     law: L,
     p: &Nodes,
@@ -714,15 +781,25 @@ unsafe fn sweep_run<
     above: f64,
 ) -> f64 {
     let mut i = run.start;
-    let k = Constants::<V>::of(run, dt);
+    let shared = Constants::<V>::of(run, dt);
     let mut below = V::splat(above);
     while i + V::N <= run.end {
+        let k = if UNIFORM {
+            shared
+        } else {
+            Constants::<V>::at(p, i, dt)
+        };
         below = interior::<V, L, ACCUMULATE, ROOT, HELIX>(law, p, &k, i, below);
         i += V::N;
     }
     let mut below = below.last();
-    let k = Constants::<f64>::of(run, dt);
+    let shared = Constants::<f64>::of(run, dt);
     while i < run.end {
+        let k = if UNIFORM {
+            shared
+        } else {
+            Constants::<f64>::at(p, i, dt)
+        };
         below = interior::<f64, L, ACCUMULATE, ROOT, HELIX>(law, p, &k, i, below);
         i += 1;
     }
@@ -750,7 +827,10 @@ unsafe fn interior<
     below_before: V,
 ) -> V {
     let u_here = V::load(p.u.add(i));
-    let below = k.stiffness.mul(V::load(p.u.add(i + 1)).sub(u_here));
+    // u^j of the nodes below: from the next vector's first lane where the string has one
+    // (two loads within a line each), else at node i + 1 (across two lines).
+    let u_below = V::load(p.u.add(i + 1));
+    let below = k.stiffness.mul(u_below.sub(u_here));
     let above = below.shift_in(below_before);
     update::<V, L, ACCUMULATE, ROOT, HELIX>(law, p, k, i, u_here, above, below);
     below
@@ -1086,7 +1166,7 @@ mod tests {
     }
 
     #[test]
-    fn runs_cover_the_interior_with_each_nodes_own_constants() {
+    fn runs_cover_the_interior_in_blocks_with_each_nodes_own_constants() {
         let c = varied_case();
         let sim = Simulation::new(&c);
         let (m, k) = (&sim.model, &sim.coefficients);
@@ -1096,6 +1176,11 @@ mod tests {
         for r in &k.runs {
             assert_eq!(r.start, next, "runs in order, without gaps");
             assert!(r.end > r.start);
+            assert_eq!((r.start - 1) % BLOCK, 0, "runs start at a block");
+            assert!(
+                (r.end - 1) % BLOCK == 0 || r.end == n - 1,
+                "runs end at a block or above the bit"
+            );
             for i in r.start..r.end {
                 let own = k.run_at(m, i, m.segment_stiffness_n_per_m[i]);
                 let bits = |r: &Run| {
@@ -1109,17 +1194,39 @@ mod tests {
                     ]
                     .map(f64::to_bits)
                 };
-                assert_eq!(bits(r), bits(&own), "node {i}");
+                if r.uniform {
+                    assert_eq!(bits(r), bits(&own), "node {i}");
+                }
+                // What a run without `uniform` reads per node is each node's own.
+                assert_eq!(k.mu_span[i].to_bits(), own.mu_span.to_bits());
                 assert!(r.root || m.walk_factor[i] == 0.0, "node {i} walks");
             }
-            lengths.push(r.end - r.start);
+            lengths.push((r.end - r.start, r.uniform));
             next = r.end;
         }
         assert_eq!(next, n - 1, "the runs end above the bit");
-        // The case has runs of several constants and remainders of every vector width.
-        assert!(k.runs.len() >= 4, "{lengths:?}");
+        // The case has runs of several constants, blocks where sections meet, and nodes short
+        // of a block above the bit.
+        assert!(
+            k.runs.iter().filter(|r| r.uniform).count() >= 4,
+            "{lengths:?}"
+        );
+        assert!(k.runs.iter().any(|r| !r.uniform), "{lengths:?}");
         assert!(k.runs.iter().any(|r| r.root) && k.runs.iter().any(|r| !r.root));
-        assert!(lengths.iter().any(|l| l % 8 != 0));
+        assert!((n - 2) % BLOCK != 0, "{n} nodes");
+        // Node 1 of every array the sweep streams starts a line.
+        let node_1 = |a: &[f64]| a.as_ptr().wrapping_add(1) as usize % 64;
+        for a in [
+            &sim.displacement_m[..],
+            &sim.velocity_m_s,
+            &sim.friction_n,
+            &k.lateral_weight_n,
+            &k.build_factor,
+            &k.steady_force_n,
+            &sim.recorder.window.axial_max_n,
+        ] {
+            assert_eq!(node_1(a), 0);
+        }
     }
 
     #[test]

@@ -174,7 +174,7 @@ impl LiveRun {
             interval: Interval::EMPTY,
             samples: LiveSamples::default(),
             hook_load_n: f64::NAN,
-            profile_friction_n: sim.friction_n.clone(),
+            profile_friction_n: sim.friction_n.to_vec(),
             profile_normal_n: vec![0.0; n],
             profile_time_s: 1.0,
             profile_weight: 0.0,

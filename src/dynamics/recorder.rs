@@ -1,6 +1,7 @@
 //! Bounded-memory recording: decimated time series at the hook and probe depths, snapshots along
 //! MD at chosen times, and per-node sums over the analysis window. Never every node every step.
 
+use super::kernel::NodeArray;
 use crate::statics::StaticState;
 use crate::string::StringModel;
 use serde::Serialize;
@@ -33,12 +34,13 @@ pub struct WindowSums {
     pub hook_load_sum_n: f64,
     pub hook_load_min_n: f64,
     pub hook_load_max_n: f64,
-    pub friction_sum_n: Vec<f64>,
-    pub normal_sum_n: Vec<f64>,
-    pub axial_sum_n: Vec<f64>,
-    pub axial_min_n: Vec<f64>,
-    pub axial_max_n: Vec<f64>,
-    pub friction_work_j: Vec<f64>,
+    /// Per node, placed for the sweep's vectors.
+    pub friction_sum_n: NodeArray,
+    pub normal_sum_n: NodeArray,
+    pub axial_sum_n: NodeArray,
+    pub axial_min_n: NodeArray,
+    pub axial_max_n: NodeArray,
+    pub friction_work_j: NodeArray,
     pub oscillator_work_j: f64,
     pub speed_fit: SpeedFit,
     /// The mean cycle at the tools' frequency: the segment forces (bin-major: one whole copy of
@@ -281,12 +283,12 @@ impl WindowSums {
             hook_load_sum_n: 0.0,
             hook_load_min_n: f64::INFINITY,
             hook_load_max_n: f64::NEG_INFINITY,
-            friction_sum_n: vec![0.0; n_nodes],
-            normal_sum_n: vec![0.0; n_nodes],
-            axial_sum_n: vec![0.0; n_nodes],
-            axial_min_n: vec![f64::INFINITY; n_nodes],
-            axial_max_n: vec![f64::NEG_INFINITY; n_nodes],
-            friction_work_j: vec![0.0; n_nodes],
+            friction_sum_n: NodeArray::filled(n_nodes, 0.0),
+            normal_sum_n: NodeArray::filled(n_nodes, 0.0),
+            axial_sum_n: NodeArray::filled(n_nodes, 0.0),
+            axial_min_n: NodeArray::filled(n_nodes, f64::INFINITY),
+            axial_max_n: NodeArray::filled(n_nodes, f64::NEG_INFINITY),
+            friction_work_j: NodeArray::filled(n_nodes, 0.0),
             oscillator_work_j: 0.0,
             speed_fit: SpeedFit::default(),
             cycle_segment_sum_n: Vec::new(),
@@ -359,10 +361,10 @@ impl WindowSums {
         add(&mut self.normal_sum_n, &other.normal_sum_n);
         add(&mut self.axial_sum_n, &other.axial_sum_n);
         add(&mut self.friction_work_j, &other.friction_work_j);
-        for (a, b) in self.axial_min_n.iter_mut().zip(&other.axial_min_n) {
+        for (a, b) in self.axial_min_n.iter_mut().zip(other.axial_min_n.iter()) {
             *a = a.min(*b);
         }
-        for (a, b) in self.axial_max_n.iter_mut().zip(&other.axial_max_n) {
+        for (a, b) in self.axial_max_n.iter_mut().zip(other.axial_max_n.iter()) {
             *a = a.max(*b);
         }
         self.oscillator_work_j += other.oscillator_work_j;
@@ -742,8 +744,8 @@ impl Recorder {
             mean_contact_n_per_m: mean_contact,
             avg_friction_coefficient: avg_mu,
             axial_force_mean_n: w.axial_sum_n.iter().map(|a| a / steps).collect(),
-            axial_force_min_n: w.axial_min_n.clone(),
-            axial_force_max_n: w.axial_max_n.clone(),
+            axial_force_min_n: w.axial_min_n.to_vec(),
+            axial_force_max_n: w.axial_max_n.to_vec(),
             axial_force_cycle_amplitude_n: cycle_force,
             static_axial_force_n: initial.node_force_n.clone(),
             static_contact_n_per_m: initial
