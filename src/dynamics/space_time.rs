@@ -122,6 +122,8 @@ pub struct SpaceTimeRecorder {
     displacement_sum: Vec<f64>,
     /// Each bin's mean displacement at the first sample: displacements are kept from there.
     displacement_start: Vec<f64>,
+    /// Each bin's state at the step offered (kept to reuse its allocation).
+    states: Vec<i8>,
 }
 
 impl SpaceTimeRecorder {
@@ -175,6 +177,7 @@ impl SpaceTimeRecorder {
             force_sum: vec![0.0; bins],
             displacement_sum: vec![0.0; bins],
             displacement_start: Vec::new(),
+            states: Vec::with_capacity(bins),
         }
     }
 
@@ -235,29 +238,26 @@ impl SpaceTimeRecorder {
         if !sample && !frame {
             return;
         }
-        for c in &mut self.counts {
-            *c = [0; 3];
-        }
-        self.velocity_sum.fill(0.0);
-        self.force_sum.fill(0.0);
-        self.displacement_sum.fill(0.0);
-        for (i, &b) in self.bin_of_node.iter().enumerate() {
-            let (state, force_n) = node(i);
-            self.counts[b][(state + 1) as usize] += 1;
-            self.velocity_sum[b] += velocity_m_s[i];
-            self.force_sum[b] += force_n;
-            self.displacement_sum[b] += displacement_m[i];
-        }
-        for ((v, f), (u, c)) in self
-            .velocity_sum
-            .iter_mut()
-            .zip(self.force_sum.iter_mut())
-            .zip(self.displacement_sum.iter_mut().zip(&self.nodes_in_bin))
-        {
-            let c = c.max(1.0);
-            *v /= c;
-            *f /= c;
-            *u /= c;
+        // A bin's nodes follow each other (`bin_of_node` rises with the node): each bin's
+        // counts and sums are kept in registers over its nodes, added in node order.
+        let n = self.bin_of_node.len();
+        let mut i = 0;
+        for b in 0..self.counts.len() {
+            let mut counts = [0; 3];
+            let (mut v, mut f, mut u) = (0.0, 0.0, 0.0);
+            while i < n && self.bin_of_node[i] == b {
+                let (state, force_n) = node(i);
+                counts[(state + 1) as usize] += 1;
+                v += velocity_m_s[i];
+                f += force_n;
+                u += displacement_m[i];
+                i += 1;
+            }
+            let c = self.nodes_in_bin[b].max(1.0);
+            self.counts[b] = counts;
+            self.velocity_sum[b] = v / c;
+            self.force_sum[b] = f / c;
+            self.displacement_sum[b] = u / c;
         }
         if self.displacement_start.is_empty() {
             self.displacement_start = self.displacement_sum.clone();
@@ -269,7 +269,9 @@ impl SpaceTimeRecorder {
         {
             *u -= u0;
         }
-        let states: Vec<i8> = self.counts.iter().map(|&c| majority(c)).collect();
+        let mut states = std::mem::take(&mut self.states);
+        states.clear();
+        states.extend(self.counts.iter().map(|&c| majority(c)));
         if sample {
             let m = &mut self.map;
             m.time_s.push(time_s);
@@ -286,33 +288,35 @@ impl SpaceTimeRecorder {
         if frame {
             self.push_frame(time_s, &states);
         }
+        self.states = states;
     }
 
     /// Add a frame to the window's ring, over the oldest once it is full.
     fn push_frame(&mut self, time_s: f64, states: &[i8]) {
         let bins = states.len();
         let w = &mut self.map.window;
-        let f32s = |x: &[f64]| x.iter().map(|&v| v as f32).collect::<Vec<f32>>();
-        let (v, f, u) = (
-            f32s(&self.velocity_sum),
-            f32s(&self.force_sum),
-            f32s(&self.displacement_sum),
-        );
+        let (v, f, u) = (&self.velocity_sum, &self.force_sum, &self.displacement_sum);
+        fn f32s(x: &[f64]) -> impl Iterator<Item = f32> + '_ {
+            x.iter().map(|&v| v as f32)
+        }
         if w.time_s.len() < WINDOW_FRAMES {
             w.time_s.push(time_s);
             w.state.extend_from_slice(states);
-            w.velocity_m_s.extend_from_slice(&v);
-            w.axial_force_n.extend_from_slice(&f);
-            w.displacement_m.extend_from_slice(&u);
+            w.velocity_m_s.extend(f32s(v));
+            w.axial_force_n.extend(f32s(f));
+            w.displacement_m.extend(f32s(u));
             return;
         }
         let k = self.window_head;
         let cells = k * bins..(k + 1) * bins;
         w.time_s[k] = time_s;
         w.state[cells.clone()].copy_from_slice(states);
-        w.velocity_m_s[cells.clone()].copy_from_slice(&v);
-        w.axial_force_n[cells.clone()].copy_from_slice(&f);
-        w.displacement_m[cells].copy_from_slice(&u);
+        let put = |to: &mut [f32], from: &[f64]| {
+            to.iter_mut().zip(f32s(from)).for_each(|(t, x)| *t = x);
+        };
+        put(&mut w.velocity_m_s[cells.clone()], v);
+        put(&mut w.axial_force_n[cells.clone()], f);
+        put(&mut w.displacement_m[cells], u);
         self.window_head = (k + 1) % WINDOW_FRAMES;
     }
 
