@@ -243,18 +243,20 @@ impl SpaceTimeRecorder {
         let n = self.bin_of_node.len();
         let mut i = 0;
         for b in 0..self.counts.len() {
-            let mut counts = [0; 3];
+            let (mut up, mut stuck, mut down) = (0, 0, 0);
             let (mut v, mut f, mut u) = (0.0, 0.0, 0.0);
             while i < n && self.bin_of_node[i] == b {
                 let (state, force_n) = node(i);
-                counts[(state + 1) as usize] += 1;
+                up += u32::from(state == SLIDING_UP);
+                stuck += u32::from(state == STUCK);
+                down += u32::from(state == SLIDING_DOWN);
                 v += velocity_m_s[i];
                 f += force_n;
                 u += displacement_m[i];
                 i += 1;
             }
             let c = self.nodes_in_bin[b].max(1.0);
-            self.counts[b] = counts;
+            self.counts[b] = [up, stuck, down];
             self.velocity_sum[b] = v / c;
             self.force_sum[b] = f / c;
             self.displacement_sum[b] = u / c;
@@ -371,19 +373,21 @@ fn every_other_row<T: Copy>(cells: &mut Vec<T>, width: usize) {
 
 /// A node's state from its friction element after a step: sliding when the element is at its
 /// limit ±μ(v)·N, in the direction of its velocity; stuck inside it. A node without wall
-/// contact (no limit) is held by nothing: it slides whenever it moves.
+/// contact (no limit, or a limit that is not a number) is held by nothing: it slides whenever
+/// it moves.
 #[inline]
 pub fn node_state(friction_n: f64, limit_n: f64, velocity_m_s: f64) -> i8 {
-    let free = (limit_n.is_nan() || limit_n <= 0.0) && velocity_m_s != 0.0;
-    if free || (limit_n > 0.0 && friction_n.abs() >= limit_n * (1.0 - 1e-9)) {
-        if velocity_m_s >= 0.0 {
-            SLIDING_DOWN
-        } else {
-            SLIDING_UP
-        }
+    // Without branches (`&`, `|`, no `&&`): stuck and sliding nodes mix along the string, and
+    // a branch on them would be mispredicted at every change.
+    let contact = limit_n > 0.0;
+    let free = !contact & (velocity_m_s != 0.0);
+    let at_limit = contact & (friction_n.abs() >= limit_n * (1.0 - 1e-9));
+    let direction = if velocity_m_s >= 0.0 {
+        SLIDING_DOWN
     } else {
-        STUCK
-    }
+        SLIDING_UP
+    };
+    i8::from(free | at_limit) * direction
 }
 
 #[cfg(test)]
