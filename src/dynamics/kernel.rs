@@ -900,9 +900,16 @@ unsafe fn update<
         add(p.friction_sum.add(i), f);
         add(p.normal_sum.add(i), normal);
         add(p.axial_sum.add(i), tn);
+        // The extremes change less and less often as the window goes on: they are stored only
+        // when a lane's does (the window's steps are bound by their stores).
         let (lo, hi) = (p.axial_min.add(i), p.axial_max.add(i));
-        tn.min(V::load(lo)).store(lo);
-        tn.max(V::load(hi)).store(hi);
+        let (lo_before, hi_before) = (V::load(lo), V::load(hi));
+        if V::any_gt(lo_before, tn) {
+            tn.min(lo_before).store(lo);
+        }
+        if V::any_gt(tn, hi_before) {
+            tn.max(hi_before).store(hi);
+        }
         add(p.friction_work.add(i), f.mul(v_new).mul(k.dt));
     }
 }

@@ -33,6 +33,8 @@ pub trait Lanes: Copy {
     fn select_gt(a: Self, b: Self, x: Self, y: Self) -> Self;
     /// `if a == 0 { x } else { y }` per lane.
     fn select_zero(a: Self, x: Self, y: Self) -> Self;
+    /// Whether `a > b` in any lane.
+    fn any_gt(a: Self, b: Self) -> bool;
     /// `[prev[N − 1], self[0], …, self[N − 2]]`: the lanes moved up by one, the first taken
     /// from the last lane of `prev` (the value of the node before, from the vector before).
     fn shift_in(self, prev: Self) -> Self;
@@ -118,6 +120,10 @@ impl Lanes for f64 {
         } else {
             y
         }
+    }
+    #[inline(always)]
+    fn any_gt(a: f64, b: f64) -> bool {
+        a > b
     }
     #[inline(always)]
     fn shift_in(self, prev: f64) -> f64 {
@@ -242,6 +248,10 @@ mod x86 {
             }
         }
         #[inline(always)]
+        fn any_gt(a: Self, b: Self) -> bool {
+            unsafe { _mm_movemask_pd(_mm_cmpgt_pd(a.0, b.0)) != 0 }
+        }
+        #[inline(always)]
         fn shift_in(self, prev: Self) -> Self {
             unsafe { Sse2(_mm_shuffle_pd::<0b01>(prev.0, self.0)) }
         }
@@ -307,6 +317,10 @@ mod x86 {
                 let m = _mm256_cmp_pd::<_CMP_EQ_OQ>(a.0, _mm256_setzero_pd());
                 Avx2(_mm256_blendv_pd(y.0, x.0, m))
             }
+        }
+        #[inline(always)]
+        fn any_gt(a: Self, b: Self) -> bool {
+            unsafe { _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_GT_OQ>(a.0, b.0)) != 0 }
         }
         #[inline(always)]
         fn shift_in(self, prev: Self) -> Self {
@@ -386,6 +400,10 @@ mod x86 {
             }
         }
         #[inline(always)]
+        fn any_gt(a: Self, b: Self) -> bool {
+            unsafe { _mm512_cmp_pd_mask::<_CMP_GT_OQ>(a.0, b.0) != 0 }
+        }
+        #[inline(always)]
         fn shift_in(self, prev: Self) -> Self {
             unsafe {
                 Avx512(_mm512_castsi512_pd(_mm512_alignr_epi64::<7>(
@@ -462,6 +480,10 @@ mod wasm {
         #[inline(always)]
         fn select_gt(a: Self, b: Self, x: Self, y: Self) -> Self {
             Simd128(v128_bitselect(x.0, y.0, f64x2_gt(a.0, b.0)))
+        }
+        #[inline(always)]
+        fn any_gt(a: Self, b: Self) -> bool {
+            v128_any_true(f64x2_gt(a.0, b.0))
         }
         #[inline(always)]
         fn select_zero(a: Self, x: Self, y: Self) -> Self {
