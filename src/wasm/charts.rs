@@ -6,19 +6,156 @@ use super::throw;
 use crate::plot::{self, LineChart, Marker};
 use crate::Error;
 use plotters::prelude::IntoDrawingArea;
+use plotters_backend::{
+    BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingBackend, DrawingErrorKind,
+};
 use plotters_canvas::CanvasBackend;
 use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+use web_sys::CanvasRenderingContext2d;
+
+/// plotters' canvas backend with text measured by the canvas (`measureText`). plotters' own
+/// measurement on wasm32 appends a `<span>` to the page and reads its size back, a forced layout
+/// of the whole page for every label, title size tried and legend entry: with a full results
+/// page that was a third of the time a chart took to draw. The canvas measures in the font
+/// `draw_text` sets, so the width is the one drawn; both round to whole pixels.
+struct Canvas {
+    inner: CanvasBackend,
+    context: Option<CanvasRenderingContext2d>,
+}
+
+impl DrawingBackend for Canvas {
+    type ErrorType = <CanvasBackend as DrawingBackend>::ErrorType;
+
+    fn get_size(&self) -> (u32, u32) {
+        self.inner.get_size()
+    }
+
+    fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.inner.ensure_prepared()
+    }
+
+    fn present(&mut self) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.inner.present()
+    }
+
+    fn draw_pixel(
+        &mut self,
+        point: BackendCoord,
+        color: BackendColor,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.inner.draw_pixel(point, color)
+    }
+
+    fn draw_line<S: BackendStyle>(
+        &mut self,
+        from: BackendCoord,
+        to: BackendCoord,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.inner.draw_line(from, to, style)
+    }
+
+    fn draw_rect<S: BackendStyle>(
+        &mut self,
+        upper_left: BackendCoord,
+        bottom_right: BackendCoord,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.inner.draw_rect(upper_left, bottom_right, style, fill)
+    }
+
+    fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        path: I,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.inner.draw_path(path, style)
+    }
+
+    fn draw_circle<S: BackendStyle>(
+        &mut self,
+        center: BackendCoord,
+        radius: u32,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.inner.draw_circle(center, radius, style, fill)
+    }
+
+    fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        vert: I,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.inner.fill_polygon(vert, style)
+    }
+
+    fn draw_text<S: BackendTextStyle>(
+        &mut self,
+        text: &str,
+        style: &S,
+        pos: BackendCoord,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.inner.draw_text(text, style, pos)
+    }
+
+    fn estimate_text_size<S: BackendTextStyle>(
+        &self,
+        text: &str,
+        style: &S,
+    ) -> Result<(u32, u32), DrawingErrorKind<Self::ErrorType>> {
+        let Some(g) = &self.context else {
+            return self.inner.estimate_text_size(text, style);
+        };
+        // The font string of plotters-canvas's draw_text.
+        g.set_font(&format!(
+            "{} {}px {}",
+            style.style().as_str(),
+            style.size(),
+            style.family().as_str(),
+        ));
+        match g.measure_text(text) {
+            Ok(m) => {
+                let height = m.font_bounding_box_ascent() + m.font_bounding_box_descent();
+                let height = if height > 0.0 {
+                    height
+                } else {
+                    1.15 * style.size()
+                };
+                Ok((m.width().round() as u32, height.round() as u32))
+            }
+            Err(_) => self.inner.estimate_text_size(text, style),
+        }
+    }
+
+    fn blit_bitmap(
+        &mut self,
+        pos: BackendCoord,
+        size: (u32, u32),
+        src: &[u8],
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.inner.blit_bitmap(pos, size, src)
+    }
+}
 
 /// Draw a chart on a canvas element (main thread only) and keep its pixel/data mapping.
 fn draw_on_canvas(
     canvas: web_sys::HtmlCanvasElement,
     draw: impl FnOnce(
-        &plotters::drawing::DrawingArea<CanvasBackend, plotters::coord::Shift>,
+        &plotters::drawing::DrawingArea<Canvas, plotters::coord::Shift>,
     ) -> Result<plot::ChartView, plot::DrawError>,
 ) -> Result<ChartViewJs, JsValue> {
-    let backend = CanvasBackend::with_canvas_object(canvas)
+    // The same context object plotters-canvas draws on (a canvas has one 2D context).
+    let context = canvas
+        .get_context("2d")
+        .ok()
+        .flatten()
+        .and_then(|c| c.dyn_into::<CanvasRenderingContext2d>().ok());
+    let inner = CanvasBackend::with_canvas_object(canvas)
         .ok_or_else(|| throw(Error::internal("no 2D context on the canvas")))?;
-    let root = backend.into_drawing_area();
+    let root = Canvas { inner, context }.into_drawing_area();
     let view = draw(&root).map_err(throw)?;
     Ok(ChartViewJs { view })
 }
