@@ -238,6 +238,20 @@ function withLineChart(plot, use, scale = 1) {
   }
 }
 
+// The picture of each canvas's last chart, to draw the hover crosshair over and take it off.
+// Copied when the chart is first hovered (the canvas shows the bare chart until then), not when
+// it is drawn: a copy makes the browser paint the canvas there and then, a few ms a chart.
+const pictures = new WeakMap();
+
+function pictureOf(canvas) {
+  let copy = pictures.get(canvas);
+  if (copy || typeof OffscreenCanvas === 'undefined' || !canvas.width || !canvas.height) return copy;
+  copy = new OffscreenCanvas(canvas.width, canvas.height);
+  copy.getContext('2d').drawImage(canvas, 0, 0);
+  pictures.set(canvas, copy);
+  return copy;
+}
+
 // The view (pixel ↔ data mapping) of the chart last drawn on each canvas.
 const views = new WeakMap();
 
@@ -245,6 +259,7 @@ const views = new WeakMap();
 export function releasePlot(canvas) {
   views.get(canvas)?.free();
   views.delete(canvas);
+  pictures.delete(canvas);
 }
 
 /**
@@ -256,17 +271,6 @@ export function drawPlot(plot, canvas, scale = canvasScale(canvas)) {
   releasePlot(canvas);
   const view = call(() => withLineChart(plot, (chart) => chart.draw(canvas), scale));
   views.set(canvas, view);
-  keepPicture(canvas);
-}
-
-// The picture of each canvas's last chart, to draw the hover crosshair over and take it off.
-const pictures = new WeakMap();
-
-function keepPicture(canvas) {
-  if (typeof OffscreenCanvas === 'undefined' || !canvas.width || !canvas.height) return;
-  const copy = new OffscreenCanvas(canvas.width, canvas.height);
-  copy.getContext('2d').drawImage(canvas, 0, 0);
-  pictures.set(canvas, copy);
 }
 
 /** The canvas pixel [px, py] of a data point of a canvas's last chart, or null. */
@@ -290,9 +294,9 @@ export function plotPixel(canvas, x, y) {
  * @param {{px?: number, points?: {px: number, py: number, color: string}[], band?: [number, number]}} [h]
  */
 export function drawHover(canvas, h = {}) {
-  const picture = pictures.get(canvas);
   const view = views.get(canvas);
-  if (!picture || !view) return;
+  const picture = view && pictureOf(canvas);
+  if (!picture) return;
   const g = canvas.getContext('2d');
   g.save();
   g.setTransform(1, 0, 0, 1, 0, 0);
