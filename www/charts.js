@@ -312,7 +312,8 @@ export function explain(canvas, text) {
     p.className = 'chart-how readout';
     fig.append(p);
   }
-  p.textContent = `How to read this: ${text}`;
+  const words = `How to read this: ${text}`;
+  if (p.textContent !== words) p.textContent = words;
 }
 
 /** The one-line "how to read this" under a chart. */
@@ -425,6 +426,12 @@ function plotEdgeX(canvas, px, py) {
 export function available(id, ctx) {
   const spec = CHART_SPECS[id];
   return !!ctx.withRun && (!spec.needs || spec.needs(ctx));
+}
+
+/** Whether an element is on screen now: shown, and inside the viewport. */
+export function onScreen(element) {
+  const r = element.getBoundingClientRect();
+  return r.width > 0 && r.height > 0 && r.bottom > 0 && r.top < window.innerHeight && r.right > 0 && r.left < window.innerWidth;
 }
 
 /** Device pixels per CSS pixel of the screen (2 on most phones), at least 1, at most 4. */

@@ -13,6 +13,7 @@ import {
   drawChart,
   howLine,
   isTimeChart,
+  onScreen,
   zoomControls,
 } from './charts.js';
 import { el } from './dom.js';
@@ -105,23 +106,119 @@ export function buildChartFrames() {
   });
 }
 
-export function drawCharts() {
-  if (!state.results) return;
+// Drawing in two steps: what is on screen in the task that has the results, the rest in the
+// tasks after the browser has shown that (one chart or view a task, in page order), so the
+// first frame after a run shows the summary and the charts in view without waiting for the
+// charts below the fold, the space-time map and the animation. A newer drawing replaces the
+// rest of an older one.
+let drawing = { parts: [], done: Promise.resolve(), finish: () => {} };
+
+/**
+ * Draw `parts` ({element, draw}): those in view now, the others later. Returns a promise that
+ * resolves once every part is drawn (or a newer drawing took over). An element drawn later
+ * keeps the picture it had until its turn (off screen: nobody sees it).
+ */
+function drawInTwoSteps(parts) {
+  drawing.finish();
+  const later = [];
+  for (const part of parts) {
+    if (onScreen(part.element)) part.draw();
+    else later.push(part);
+  }
+  const mine = { parts: later, over: false, done: null, finish: () => {} };
+  mine.done = new Promise((resolve) => {
+    mine.finish = () => {
+      mine.over = true;
+      mine.parts = [];
+      resolve();
+    };
+  });
+  drawing = mine;
+  // A part or a few a task (about half a frame's work), yielding through a message port:
+  // nested timeouts would wait 4 ms each.
+  port ??= yieldPort();
+  const next = () => {
+    if (mine.over) return;
+    const t0 = performance.now();
+    while (mine.parts.length && performance.now() - t0 < 8) mine.parts.shift().draw();
+    if (mine.parts.length) {
+      port.next(next);
+      return;
+    }
+    performance.mark('slidelab:drawn');
+    mine.finish();
+  };
+  // The task after the next frame: by then the parts in view are on screen.
+  requestAnimationFrame(() =>
+    setTimeout(() => {
+      if (!mine.over) performance.mark('slidelab:shown');
+      next();
+    }, 0),
+  );
+  return mine.done;
+}
+
+/** A task after this one, at once: `next(fn)` runs fn in a task of its own (one at a time). */
+let port = null;
+function yieldPort() {
+  const channel = new MessageChannel();
+  let fn = null;
+  channel.port1.onmessage = () => {
+    const f = fn;
+    fn = null;
+    f?.();
+  };
+  return {
+    next(f) {
+      fn = f;
+      channel.port2.postMessage(null);
+    },
+  };
+}
+
+/** The chart figures of the Calculator tab as parts to draw (only those in `ids`, if given). */
+function chartParts(ids) {
+  if (!state.results) return [];
   const ctx = chartContext();
+  const parts = [];
   for (const fig of $('charts').querySelectorAll('figure.chart')) {
     const id = fig.dataset.chart;
-    clearChart(fig.querySelector('canvas'));
-    delete state.hover[id];
+    if (ids && !ids.includes(id)) continue;
+    const canvas = fig.querySelector('canvas');
     const ok = available(id, ctx);
     fig.hidden = !ok;
-    if (!ok) continue;
-    try {
-      state.hover[id] = drawChart(id, fig.querySelector('canvas'), ctx);
-      fig.dataset.drawn = 'true';
-    } catch (e) {
-      console.error(`chart ${id} failed:`, e);
+    if (!ok) {
+      clearChart(canvas);
+      delete state.hover[id];
+      continue;
     }
+    // Until it is drawn a chart has no hover (its picture is of the results before).
+    delete state.hover[id];
+    clearChart(canvas);
+    parts.push({
+      element: fig,
+      draw: () => {
+        try {
+          state.hover[id] = drawChart(id, canvas, ctx);
+          fig.dataset.drawn = 'true';
+        } catch (e) {
+          console.error(`chart ${id} failed:`, e);
+        }
+      },
+    });
   }
+  return parts;
+}
+
+/**
+ * Draw the charts now (`ids`: only these, e.g. the probe's three when the probe changes); a
+ * drawing of a run's results still going on leaves them to this one.
+ */
+export function drawCharts(ids) {
+  const parts = chartParts(Array.isArray(ids) ? ids : null);
+  const drawn = new Set(parts.map((p) => p.element));
+  drawing.parts = drawing.parts.filter((p) => !drawn.has(p.element));
+  for (const part of parts) part.draw();
 }
 
 /** When a run settled: "settled by 30 s", "settled at 42 s", "not settled by 30 s: …". */
@@ -654,8 +751,13 @@ export function postEmbedSize() {
   window.parent.postMessage({ type: 'slidelab-size', height }, '*');
 }
 
-export function renderResults() {
-  if (!state.results) return;
+/**
+ * Show the results. `staged` (after a run): the summary and whatever is in view at once, the
+ * charts and views below the fold in the tasks after (drawInTwoSteps); else everything now.
+ * Returns a promise of everything drawn.
+ */
+export function renderResults({ staged = false } = {}) {
+  if (!state.results) return Promise.resolve();
   if (MODE.embed) renderEmbedHead();
   if (MODE.details) {
     state.showPlacement?.(placementWords(state.results, state.system));
@@ -663,10 +765,20 @@ export function renderResults() {
     renderGrid();
     renderChartControls();
   }
-  drawCharts();
-  if (MODE.charts.includes('space_time')) renderSpaceTime();
-  if (MODE.charts.includes('animation')) animation.render(state.results, state.system);
+  const parts = chartParts();
+  const r = state.results;
+  const sys = state.system;
+  if (MODE.charts.includes('space_time')) parts.push({ element: $('space-time'), draw: () => renderSpaceTime() });
+  if (MODE.charts.includes('animation')) parts.push({ element: $('animation'), draw: () => animation.render(r, sys) });
+  if (!staged) {
+    drawing.finish();
+    for (const part of parts) part.draw();
+    postEmbedSize();
+    return Promise.resolve();
+  }
   postEmbedSize();
+  // The sections below the fold can change the page's height (the map's, shown after a first run).
+  return drawInTwoSteps(parts).then(postEmbedSize);
 }
 
 let spaceTimeLayout = null;

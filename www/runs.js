@@ -91,8 +91,18 @@ function reductionWords(s) {
     : `friction reduction ${(s.friction_reduction * 100).toFixed(1)} %`;
 }
 
+// Marks of a run's progress (performance.getEntriesByName; the page benchmark reads them):
+// the run started, both results are in, what is in view is on screen, everything is drawn.
+const MARKS = ['slidelab:run', 'slidelab:results', 'slidelab:shown', 'slidelab:drawn'];
+
+/** Runs started so far: a run's late drawing must not mark a newer run done. */
+let runsStarted = 0;
+
 export async function runCase() {
   if (page.runBlockReason()) return;
+  for (const m of MARKS) performance.clearMarks(m);
+  performance.mark('slidelab:run');
+  const runNumber = ++runsStarted;
   const runState = beginJob('run');
   const caseObj = structuredClone(state.case);
   const editVersion = state.editVersion;
@@ -108,15 +118,21 @@ export async function runCase() {
     } catch (e) {
       console.warn('no well profile', e);
     }
-    state.results = { case: caseObj, editVersion, withRun, withoutRun, summary, profile, runMs: performance.now() - t0 };
+    const results = { case: caseObj, editVersion, withRun, withoutRun, summary, profile, runMs: performance.now() - t0 };
+    performance.mark('slidelab:results');
+    state.results = results;
     clearGrid();
     state.probe = Math.min(state.probe, Math.max(0, withRun.probes.length - 1));
     state.snapshot = Math.min(state.snapshot, Math.max(0, withRun.snapshots.length - 1));
-    renderResults();
+    // The summary and what is in view now, the rest in the tasks after the next frame.
+    const drawn = renderResults({ staged: true });
     page.studies()?.drawBuckling();
     const ms = performance.now() - t0;
     page.setStatus(`Done in ${(ms / 1000).toFixed(2)} s · ${reductionWords(summary)}`);
-    document.body.dataset.runState = 'done';
+    endJob(runState);
+    await drawn;
+    // Done once every chart and view is drawn (the browser tests read them then).
+    if (runNumber === runsStarted && state.results === results) document.body.dataset.runState = 'done';
   } catch (err) {
     runState.controller.abort();
     if (err.name === 'AbortError') {

@@ -31,37 +31,66 @@ test('benchmark: wasm size, navigation to drawn charts, Run to results', async (
   await page.goto(b.url);
   await waitForRun(page, 'done');
   const loadMs = Date.now() - t0;
-  const runs = [];
-  const parts = [];
-  for (let i = 0; i < 3; i++) {
+  // After Run the page draws what is in view first (the summary, and the charts on screen),
+  // then the charts below the fold, the space-time map and the animation in the tasks after
+  // the next frame; the run is done (body[data-run-state]) when all of them are drawn. Each
+  // run: the time to the frame that shows what is in view, and to every chart drawn (the
+  // page's marks, from the Run click's handler), and the wall clock from the click to done.
+  const measure = async () => {
     const r0 = Date.now();
     await page.click('#run');
     await waitForRun(page, 'done');
-    const ms = Date.now() - r0;
-    runs.push(ms);
-    // Where the time went: each worker's run (set-up, steps, result), the rest until both
-    // results were in, then drawing.
+    const wallMs = Date.now() - r0;
     const r = await page.evaluate(() => {
-      const { runMs, withRun, withoutRun } = window.slidelab.state.results;
-      return { runMs, workers: [withRun.elapsed_ms, withoutRun.elapsed_ms] };
+      const at = (name) => performance.getEntriesByName(name, 'mark').at(-1)?.startTime ?? NaN;
+      const { withRun, withoutRun } = window.slidelab.state.results;
+      const run = at('slidelab:run');
+      const inView = [...document.querySelectorAll('#charts figure.chart')].filter((f) => {
+        const box = f.getBoundingClientRect();
+        return box.bottom > 0 && box.top < window.innerHeight && box.height > 0;
+      }).length;
+      return {
+        workers: [withRun.elapsed_ms, withoutRun.elapsed_ms],
+        results: at('slidelab:results') - run,
+        shown: at('slidelab:shown') - run,
+        drawn: at('slidelab:drawn') - run,
+        inView,
+      };
     });
-    parts.push(
-      `workers ${r.workers.map((w) => w.toFixed(0)).join(' / ')} ms, both results in ${r.runMs.toFixed(0)} ms, ` +
-        `drawn ${(ms - r.runMs).toFixed(0)} ms later`,
-    );
+    return { wallMs, ...r };
+  };
+  const series = [];
+  for (const where of ['top', 'charts']) {
+    // 'charts': scrolled to the hook-load chart, as after a look at the charts (Run stays in the page's header).
+    if (where === 'charts') await page.locator('#chart-hook').evaluate((c) => c.scrollIntoView({ block: 'start' }));
+    const runs = [];
+    for (let i = 0; i < 3; i++) runs.push(await measure());
+    series.push({ where, runs });
   }
+  const ms = (x) => x.toFixed(0);
   const lines = [
     `wasm: ${(wasmGzipBytes / 1024).toFixed(0)} KiB to download, gzip (limit 512 KiB); ${(wasmBytes / 1024).toFixed(0)} KiB uncompressed (limit 1536 KiB)`,
     `navigation to paper case drawn: ${loadMs} ms (target 2000 ms)`,
-    `Run to results drawn, paper case and its twin: ${runs.join(', ')} ms (target 350 ms)`,
-    ...parts.map((p, i) => `  run ${i + 1}: ${p}`),
   ];
+  for (const { where, runs } of series) {
+    const view = where === 'top' ? 'at the top of the page' : 'scrolled to the hook-load chart';
+    lines.push(
+      `Run to what is in view shown, paper case and its twin, ${view} (${runs[0].inView} charts in view): ${runs.map((r) => ms(r.shown)).join(', ')} ms (target 350 ms)`,
+      `  Run to every chart and view drawn: ${runs.map((r) => ms(r.drawn)).join(', ')} ms; click to done, wall clock: ${runs.map((r) => r.wallMs).join(', ')} ms`,
+      ...runs.map(
+        (r, i) =>
+          `  run ${i + 1}: workers ${r.workers.map(ms).join(' / ')} ms, both results in ${ms(r.results)} ms, ` +
+          `in view shown ${ms(r.shown - r.results)} ms later, everything drawn ${ms(r.drawn - r.results)} ms later`,
+      ),
+    );
+  }
   for (const l of lines) {
     t.diagnostic(l);
     console.log(`bench: ${l}`);
   }
   assert.ok(wasmGzipBytes <= 512 * 1024, `the wasm's download is ${wasmGzipBytes} bytes gzipped`);
   assert.ok(wasmBytes <= 1536 * 1024, `the wasm is ${wasmBytes} bytes`);
+  for (const { runs } of series) for (const r of runs) assert.ok(r.results <= r.shown && r.shown <= r.drawn, JSON.stringify(r));
   assert.deepEqual(page.errors, []);
   await page.close();
 });
