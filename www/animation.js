@@ -163,7 +163,8 @@ export class StringAnimation {
       let lo = Infinity;
       let hi = -Infinity;
       for (const a of arrays) {
-        for (const x of a) {
+        for (let i = 0, n = a.length; i < n; i++) {
+          const x = a[i];
           if (x < lo) lo = x;
           if (x > hi) hi = x;
         }

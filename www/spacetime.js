@@ -21,6 +21,17 @@ for (const [name, s] of [
   globalThis.document?.documentElement.style.setProperty(`--state-${name}`, STATE_COLOURS[s]);
 }
 
+/** An opaque RGB colour as one pixel of an ImageData seen as 32-bit words (RGBA bytes in memory
+ * order, little-endian words). */
+const LITTLE_ENDIAN = new Uint8Array(new Uint32Array([1]).buffer)[0] === 1;
+// Rounded and clamped as ImageData's own bytes would take the values.
+const clamped = new Uint8ClampedArray(3);
+function packRgb(rgb) {
+  clamped.set(rgb);
+  const [R, G, B] = clamped;
+  return (LITTLE_ENDIAN ? (255 << 24) | (B << 16) | (G << 8) | R : (R << 24) | (G << 16) | (B << 8) | 255) >>> 0;
+}
+
 /** RGB of a velocity on a diverging ramp: blue down, orange up, white at rest. */
 function velocityRgb(v, scale) {
   const t = Math.max(-1, Math.min(1, v / scale));
@@ -54,7 +65,10 @@ export function drawSpaceTime(canvas, runs, o) {
   const plotHeight = cssHeight - top - bottom;
   const depthUnit = unitLabel('depth', o.system);
   let vScale = 0;
-  for (const r of runs) for (const v of r.map.velocity_m_s) vScale = Math.max(vScale, Math.abs(v));
+  for (const r of runs) {
+    const v = r.map.velocity_m_s;
+    for (let i = 0, n = v.length; i < n; i++) vScale = Math.max(vScale, Math.abs(v[i]));
+  }
   vScale = vScale || 1;
   const panels = [];
   runs.forEach((r, k) => {
@@ -64,17 +78,18 @@ export function drawSpaceTime(canvas, runs, o) {
     const x0 = left + k * (panelWidth + gap);
     panels.push({ x0, width: panelWidth, run: r });
     if (!bins || !samples) return;
-    // Cells into an image of samples × bins, scaled onto the panel.
+    // Cells into an image of samples × bins, scaled onto the panel: one 32-bit pixel a cell,
+    // the state's colours packed once.
     const img = new ImageData(samples, bins);
+    const pixels = new Uint32Array(img.data.buffer);
+    const byVelocity = o.colour === 'velocity';
+    const stateColour = [-1, 0, 1].map((k) => packRgb(STATE_RGB[k]));
     for (let s = 0; s < samples; s++) {
       for (let b = 0; b < bins; b++) {
         const i = s * bins + b;
-        const rgb = o.colour === 'velocity' ? velocityRgb(m.velocity_m_s[i], vScale) : STATE_RGB[m.state[i]] || STATE_RGB[0];
-        const p = (b * samples + s) * 4;
-        img.data[p] = rgb[0];
-        img.data[p + 1] = rgb[1];
-        img.data[p + 2] = rgb[2];
-        img.data[p + 3] = 255;
+        pixels[b * samples + s] = byVelocity
+          ? packRgb(velocityRgb(m.velocity_m_s[i], vScale))
+          : (stateColour[m.state[i] + 1] ?? stateColour[1]);
       }
     }
     const tile = document.createElement('canvas');
