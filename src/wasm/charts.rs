@@ -24,6 +24,15 @@ struct Canvas {
     context: Option<CanvasRenderingContext2d>,
 }
 
+// Text measured before, by font and text: the same tick labels, titles and legends come back
+// at every drawing, and each measurement makes the canvas parse its font again. The browser's
+// fonts do not change while the page is open; the cache is emptied when it is full.
+const MEASURED_MAX: usize = 4096;
+thread_local! {
+    static MEASURED: std::cell::RefCell<std::collections::HashMap<(String, String), (u32, u32)>> =
+        std::cell::RefCell::new(std::collections::HashMap::new());
+}
+
 impl DrawingBackend for Canvas {
     type ErrorType = <CanvasBackend as DrawingBackend>::ErrorType;
 
@@ -110,12 +119,17 @@ impl DrawingBackend for Canvas {
             return self.inner.estimate_text_size(text, style);
         };
         // The font string of plotters-canvas's draw_text.
-        g.set_font(&format!(
+        let font = format!(
             "{} {}px {}",
             style.style().as_str(),
             style.size(),
             style.family().as_str(),
-        ));
+        );
+        let key = (font, text.to_string());
+        if let Some(size) = MEASURED.with(|m| m.borrow().get(&key).copied()) {
+            return Ok(size);
+        }
+        g.set_font(&key.0);
         match g.measure_text(text) {
             Ok(m) => {
                 let height = m.font_bounding_box_ascent() + m.font_bounding_box_descent();
@@ -124,7 +138,15 @@ impl DrawingBackend for Canvas {
                 } else {
                     1.15 * style.size()
                 };
-                Ok((m.width().round() as u32, height.round() as u32))
+                let size = (m.width().round() as u32, height.round() as u32);
+                MEASURED.with(|m| {
+                    let mut m = m.borrow_mut();
+                    if m.len() >= MEASURED_MAX {
+                        m.clear();
+                    }
+                    m.insert(key, size);
+                });
+                Ok(size)
             }
             Err(_) => self.inner.estimate_text_size(text, style),
         }
