@@ -49,11 +49,12 @@ export class SolverWorker {
    * Run a case. Resolves with the result object; rejects with a SolverError, or with an
    * AbortError DOMException when the signal aborts (the worker is terminated then) or a newer
    * job pre-empts this one.
+   * `digestOnly`: the result is only `{digest}` (what a sweep reads), not the series.
    * @param {object} caseObj
-   * @param {{signal?: AbortSignal, onProgress?: (p: ProgressMessage) => void, fault?: string | null}} [options]
+   * @param {{signal?: AbortSignal, onProgress?: (p: ProgressMessage) => void, fault?: string | null, digestOnly?: boolean}} [options]
    */
-  run(caseObj, { signal, onProgress, fault } = {}) {
-    return this.request((id) => runMessage(id, caseObj, fault), { signal, onProgress });
+  run(caseObj, { signal, onProgress, fault, digestOnly = false } = {}) {
+    return this.request((id) => runMessage(id, caseObj, fault, digestOnly), { signal, onProgress });
   }
 
   /**
@@ -168,6 +169,11 @@ export class WorkerPool {
     for (const w of this.workers) w.terminate();
   }
 
+  /** Start every worker now (each loads its wasm), so that they are ready when the jobs come. */
+  start() {
+    for (const w of this.workers) w.ensure();
+  }
+
   /** Terminate the workers that have no job (after a study, they all are idle). */
   retireIdle() {
     for (const w of this.workers) if (!w.busy) w.stop();
@@ -208,21 +214,25 @@ export class WorkerPool {
           console.error('SlideLab study callback failed:', e);
         }
       };
+      // A worker's next job is sent before its last result is handed on, so that it does not
+      // wait while the page reads the result (or draws it).
+      const settle = (worker, report) => {
+        if (stopped) return;
+        take(worker);
+        report();
+        if (stopped) return;
+        settled++;
+        if (settled === items.length) finish();
+      };
       const take = (worker) => {
         if (stopped || next >= items.length) return;
         const i = next++;
         Promise.resolve()
           .then(() => job(worker, items[i], i))
           .then(
-            (v) => !stopped && safely(onResult, i, v),
-            (e) => !stopped && e?.name !== 'AbortError' && safely(onError, i, e),
-          )
-          .finally(() => {
-            if (stopped) return;
-            settled++;
-            if (settled === items.length) finish();
-            else take(worker);
-          });
+            (v) => settle(worker, () => safely(onResult, i, v)),
+            (e) => settle(worker, () => e?.name !== 'AbortError' && safely(onError, i, e)),
+          );
       };
       if (items.length === 0) finish();
       for (const w of this.workers) take(w);

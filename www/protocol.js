@@ -2,8 +2,10 @@
 // The solver worker's protocol: message kinds, a constructor for each message, the result fields.
 // worker.js and jobs.js build and read messages only through this module.
 //
-// Page → worker:  run     {type, id, case, fault?}   fault: FAULTS.THROW (a JS error) or
-//                                                     FAULTS.PANIC (a real wasm trap), for tests
+// Page → worker:  run     {type, id, case, fault?, digestOnly?}   fault: FAULTS.THROW (a JS
+//                                                     error) or FAULTS.PANIC (a real wasm trap),
+//                                                     for tests; digestOnly: the result is only
+//                                                     {digest} (a sweep's run)
 //                 limit   {type, id, case, settings}  one sliding-limit search (blocks until done)
 // Worker → page:  progress {type, id, fraction, stepsDone, totalSteps, elapsedMs}
 //                 result   {type, id, result}         result.total_steps, result.elapsed_ms added
@@ -24,7 +26,7 @@ export const MSG = Object.freeze({
 export const FAULTS = Object.freeze({ THROW: 'throw', PANIC: 'panic' });
 
 /**
- * @typedef {{type: 'run', id: number, case: object, fault?: string | null}} RunMessage
+ * @typedef {{type: 'run', id: number, case: object, fault?: string | null, digestOnly?: boolean}} RunMessage
  * @typedef {{type: 'limit', id: number, case: object, settings: object}} LimitMessage
  * @typedef {{type: 'progress', id: number, fraction: number, stepsDone: number, totalSteps: number, elapsedMs: number}} ProgressMessage
  * @typedef {{type: 'result', id: number, result: any}} ResultMessage
@@ -34,7 +36,8 @@ export const FAULTS = Object.freeze({ THROW: 'throw', PANIC: 'panic' });
  */
 
 /** @returns {RunMessage} */
-export const runMessage = (id, caseObj, fault = null) => ({ type: MSG.RUN, id, case: caseObj, fault });
+export const runMessage = (id, caseObj, fault = null, digestOnly = false) =>
+  digestOnly ? { type: MSG.RUN, id, case: caseObj, fault, digestOnly } : { type: MSG.RUN, id, case: caseObj, fault };
 
 /** @returns {LimitMessage} */
 export const limitMessage = (id, caseObj, settings) => ({ type: MSG.LIMIT, id, case: caseObj, settings });

@@ -139,12 +139,13 @@ const CHUNK_TARGET_MS = 40;
 /**
  * Run a case to its end in chunks of about 40 ms. `onChunk(stepsDone, totalSteps, done)` is
  * called after every chunk, the last one too (it may throw, which stops the run before its result
- * is taken). Blocks: run it in a worker.
+ * is taken). `digestOnly`: the result is only `{digest}` (a study's run). Blocks: run it in a worker.
  * @param {Case} c
  * @param {(stepsDone: number, totalSteps: number, done: boolean) => void} [onChunk]
+ * @param {{digestOnly?: boolean}} [options]
  * @returns {{result: RunResult, totalSteps: number}}
  */
-export function simulate(c, onChunk) {
+export function simulate(c, onChunk, { digestOnly = false } = {}) {
   let run;
   try {
     run = new wasm.Run(c);
@@ -158,7 +159,7 @@ export function simulate(c, onChunk) {
       if (dt > 0) chunk = Math.max(50, Math.min(200000, Math.round((chunk * CHUNK_TARGET_MS) / dt)));
       onChunk?.(run.stepsDone(), total, done);
     }
-    return { result: run.result(), totalSteps: total };
+    return { result: digestOnly ? run.digestOnly() : run.result(), totalSteps: total };
   } catch (e) {
     throw toSolverError(e);
   } finally {

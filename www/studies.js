@@ -131,8 +131,11 @@ export class Studies {
     this.end('cancelled', 'Study cancelled.');
   }
 
-  /** Run cases on the pool; progress over all of them; onResult(i, result) as each finishes. */
-  async runCases(cases, controller, { onResult, onError, label }) {
+  /**
+   * Run cases on the pool; progress over all of them; onResult(i, result) as each finishes
+   * (`digestOnly`: each result only `{digest}`).
+   */
+  async runCases(cases, controller, { onResult, onError, label, digestOnly = false }) {
     const fractions = new Float64Array(cases.length);
     let done = 0;
     const t0 = performance.now();
@@ -153,6 +156,7 @@ export class Studies {
       (w, c, i) =>
         w.run(c, {
           signal: controller.signal,
+          digestOnly,
           onProgress: (p) => {
             fractions[i] = p.fraction;
             update();

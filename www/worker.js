@@ -37,11 +37,15 @@ async function runCase(msg) {
   const t0 = performance.now();
   try {
     await loaded;
-    const { result, totalSteps } = simulate(msg.case, (stepsDone, total, done) => {
-      const fraction = total > 0 ? Math.min(1, stepsDone / total) : 1;
-      injectFault(msg.fault, fraction);
-      if (!done) self.postMessage(progressMessage(id, { fraction, stepsDone, totalSteps: total, elapsedMs: performance.now() - t0 }));
-    });
+    const { result, totalSteps } = simulate(
+      msg.case,
+      (stepsDone, total, done) => {
+        const fraction = total > 0 ? Math.min(1, stepsDone / total) : 1;
+        injectFault(msg.fault, fraction);
+        if (!done) self.postMessage(progressMessage(id, { fraction, stepsDone, totalSteps: total, elapsedMs: performance.now() - t0 }));
+      },
+      { digestOnly: !!msg.digestOnly },
+    );
     self.postMessage(resultMessage(id, result, { totalSteps, elapsedMs: performance.now() - t0 }), buffersOf(result));
   } catch (err) {
     self.postMessage(errorMessage(id, toSolverError(err)));

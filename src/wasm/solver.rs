@@ -117,6 +117,19 @@ impl Run {
         Ok(true)
     }
 
+    /// Only the digest of a completed run, `{digest}`: what a sweep reads of each of its runs,
+    /// without copying out the series, snapshots and space-time map (megabytes a run).
+    #[wasm_bindgen(js_name = digestOnly, unchecked_return_type = "{ digest: RunDigest }")]
+    pub fn digest_only(&self) -> Result<JsValue, JsValue> {
+        let out = self
+            .output
+            .as_ref()
+            .ok_or_else(|| throw(Error::internal("the run has not finished")))?;
+        let o = Object::new();
+        Reflect::set(&o, &JsValue::from_str("digest"), &to_js(&out.digest))?;
+        Ok(o.into())
+    }
+
     /// The results of a completed run: `{digest, md_m, time_s, hook_load_n, …}` with every
     /// series as a fresh Float64Array (transferable), probes and snapshots as arrays of such
     /// objects. `axial_force_mean_n` is the window mean along the string (for the buckling chart).

@@ -148,6 +148,7 @@ test('the pool retires its idle workers when a study finishes', async () => {
 
 test('the protocol: one constructor per message, result fields added in one place', () => {
   assert.deepEqual(runMessage(7, { a: 1 }, 'throw'), { type: 'run', id: 7, case: { a: 1 }, fault: 'throw' });
+  assert.deepEqual(runMessage(8, { a: 1 }, null, true), { type: 'run', id: 8, case: { a: 1 }, fault: null, digestOnly: true });
   const r = resultMessage(3, { x: 1 }, { elapsedMs: 12.5 });
   assert.deepEqual(r, { type: 'result', id: 3, result: { x: 1, elapsed_ms: 12.5 } });
   assert.deepEqual(errorMessage(4, new SolverError({ kind: 'diverged', message: 'non-finite' })), {

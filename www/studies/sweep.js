@@ -1,5 +1,5 @@
 // The Studies tab's parameter sweep: what can be swept, setup, runs on the pool, table, charts, CSV.
-import { explain, fitCanvas, PALETTE } from '../charts.js';
+import { explain, fitCanvas, onScreen, PALETTE } from '../charts.js';
 import { el } from '../dom.js';
 import { download, fileStem } from '../exporter.js';
 import { show, withUnits } from '../numbers.js';
@@ -58,6 +58,9 @@ export function linspace(start, stop, count) {
   return Array.from({ length: n }, (_, i) => start + ((stop - start) * i) / (n - 1));
 }
 
+/** While a sweep runs its table and charts are drawn at most this often (ms). */
+const RENDER_EVERY_MS = 200;
+
 export class SweepStudy {
   /** @param tab the Studies tab (studies.js): inputs, pool, progress and status */
   constructor(tab) {
@@ -66,6 +69,9 @@ export class SweepStudy {
     this.heatOutput = 'friction_reduction';
     /** The last sweep: {study, dims, plan, runs, caseName, done, ms}, or null. */
     this.current = null;
+    /** A drawing to come ({timer, frame}, renderSoon), and when the last one was. */
+    this.soon = null;
+    this.renderedAt = -Infinity;
     const $ = tab.$;
     $('sweep-run').addEventListener('click', () => this.run());
     $('sweep-csv').addEventListener('click', () => this.exportCsv());
@@ -241,10 +247,13 @@ export class SweepStudy {
     const tab = this.tab;
     if (tab.blockReason()) return;
     const study = this.studyFile();
+    // The workers load while the sweep is planned.
+    tab.pool.start();
     let planned;
     try {
       planned = planSweep(study);
     } catch (problems) {
+      tab.pool.retireIdle();
       tab.setStatus(`The sweep cannot start: ${problemsText(problems)}`);
       document.body.dataset.studyState = 'invalid';
       return;
@@ -263,7 +272,8 @@ export class SweepStudy {
     const plan = planned.points.map((p) => ({ ...p, row: null, error: null }));
     const controller = tab.begin('sweep', `Sweep: ${plan.length} points, ${runs.length} runs on ${tab.pool.size} workers`);
     this.current = { study, parameters: planned.parameters, dims, plan, runs, caseName: study.case.name, done: false };
-    this.render();
+    // The empty table and charts in the next frame: the runs start first.
+    this.renderSoon();
     const settle = () => {
       for (const p of plan) {
         if (p.row || p.error) continue;
@@ -285,6 +295,8 @@ export class SweepStudy {
         controller,
         {
           label: 'Sweep',
+          // A point reads only its runs' digests.
+          digestOnly: true,
           onResult: (i, r) => {
             runs[i].digest = r.digest;
             settle();
@@ -314,12 +326,14 @@ export class SweepStudy {
     }
   }
 
+  /**
+   * Draw the table and the charts soon: in a frame, at most every RENDER_EVERY_MS while points
+   * come in (each drawing takes the main thread, and its CPU, from the workers for a while).
+   */
   renderSoon() {
-    if (this.frame) return;
-    this.frame = requestAnimationFrame(() => {
-      this.frame = null;
-      this.render();
-    });
+    if (this.soon) return;
+    const wait = Math.max(0, this.renderedAt + RENDER_EVERY_MS - performance.now());
+    this.soon = { timer: setTimeout(() => (this.soon.frame = requestAnimationFrame(() => this.render())), wait), frame: 0 };
   }
 
   // -------------------------------------------------------------- results
@@ -330,6 +344,12 @@ export class SweepStudy {
   }
 
   render() {
+    if (this.soon) {
+      clearTimeout(this.soon.timer);
+      cancelAnimationFrame(this.soon.frame);
+      this.soon = null;
+    }
+    this.renderedAt = performance.now();
     const $ = this.tab.$;
     const s = this.current;
     const box = $('sweep-charts');
@@ -379,6 +399,11 @@ export class SweepStudy {
       const canvas = el('canvas', { id: `chart-${id}`, width: '560', height: '320', role: 'img', 'aria-label': label });
       fig = el('figure', { class: 'chart', 'data-chart': id }, canvas);
       box.append(fig);
+      // A chart left out while the sweep ran is drawn when it comes into view.
+      this.observer ??= new IntersectionObserver((entries) => {
+        if (entries.some((e) => e.isIntersecting && /** @type {HTMLElement} */ (e.target).dataset.stale)) this.renderSoon();
+      });
+      this.observer.observe(fig);
     }
     return fig.querySelector('canvas');
   }
@@ -391,9 +416,23 @@ export class SweepStudy {
     const xs = new Float64Array(pts.map((p) => p.x));
     const xName =
       d.type === 'forms' ? `waveform (${d.formLabels.map((l, i) => `${i} = ${l}`).join('; ')})` : withUnits(d.label, d.kind, sys);
-    for (const o of OUTPUTS) {
-      const canvas = this.canvasIn(box, `sweep-${o.key}`, `${o.label} against ${d.label}`);
-      fitCanvas(canvas);
+    // While the sweep runs only the charts on screen are drawn (the others when they come into
+    // view, and all of them at the end). Every canvas is sized first, then drawn: a size read
+    // after a drawing changed the page's words would make the browser lay the page out again.
+    const canvases = OUTPUTS.map((o) => this.canvasIn(box, `sweep-${o.key}`, `${o.label} against ${d.label}`));
+    const running = !s.done && this.tab.job?.what === 'sweep';
+    const now = canvases.map((c) => !running || onScreen(c.closest('figure')));
+    canvases.forEach((c, k) => {
+      if (now[k]) fitCanvas(c);
+    });
+    for (const [k, o] of OUTPUTS.entries()) {
+      const canvas = canvases[k];
+      const fig = canvas.closest('figure');
+      if (!now[k]) {
+        fig.dataset.stale = 'true';
+        continue;
+      }
+      delete fig.dataset.stale;
       const plot = new Plot(`${o.label} against ${d.label.toLowerCase()}`, xName, withUnits(o.label, o.kind, sys));
       try {
         const ys = new Float64Array(pts.map((p) => show(o.kind, sys, p.row[o.key])));
