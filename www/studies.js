@@ -12,6 +12,11 @@ import { StudyInputs } from './studies/inputs.js';
 import { LimitStudy } from './studies/limit.js';
 import { SweepStudy } from './studies/sweep.js';
 
+// The digests of the sweeps' runs, by case (its JSON), the most recent DIGESTS_KEPT: a run is
+// the same to the bit for the same case (tests/properties.rs), and one page holds one build of
+// the solver, so a case run before need not run again.
+const DIGESTS_KEPT = 500;
+
 export class Studies {
   /**
    * @param app {getCase(), getSystem(), getResults(), runBlockReason()}
@@ -20,6 +25,8 @@ export class Studies {
     this.app = app;
     this.pool = new WorkerPool(); // its workers start when first used
     this.job = null; // {controller, what}
+    /** @type {Map<string, object>} */
+    this.digests = new Map();
     this.$ = (id) => document.getElementById(id);
     this.inputs = new StudyInputs({ system: () => this.system, changed: () => this.updateButtons() });
     this.sweepStudy = new SweepStudy(this);
@@ -35,6 +42,21 @@ export class Studies {
 
   get system() {
     return this.app.getSystem();
+  }
+
+  /** The digest of a sweep's run of this case (JSON.stringify of it) done before, or null. */
+  knownDigest(key) {
+    const d = this.digests.get(key);
+    if (!d) return null;
+    // The most recently used are kept longest.
+    this.digests.delete(key);
+    this.digests.set(key, d);
+    return d;
+  }
+
+  keepDigest(key, digest) {
+    this.digests.set(key, digest);
+    if (this.digests.size > DIGESTS_KEPT) this.digests.delete(this.digests.keys().next().value);
   }
 
   /** The last sweep, sliding-limit search and design search (null before the first). */

@@ -95,6 +95,28 @@ test('a 3-point amplitude sweep runs in the pool, draws every output and exports
   await page.close();
 });
 
+test('a sweep run again with other values runs only the cases it has not run: its twin and the values it had are known', async () => {
+  const page = await studiesPage(4);
+  await page.fill('#study-p0-start', '10');
+  await page.fill('#study-p0-stop', '30');
+  await page.fill('#study-p0-count', '3');
+  await page.click('#sweep-run');
+  await waitForStudy(page);
+  const first = await page.$$eval('#sweep-table tbody tr', (rows) => rows.map((r) => r.textContent));
+  // 10, 20, 30 kN and the twin ran; 20 and 30 kN again with 40 kN: only 40 kN runs.
+  await page.fill('#study-p0-start', '20');
+  await page.fill('#study-p0-stop', '40');
+  await page.click('#sweep-run');
+  assert.match(await page.textContent('#study-status'), /Sweep: 3 points, 1 run on \d+ workers \(3 known from an earlier sweep\)/);
+  await waitForStudy(page);
+  assert.match(await page.textContent('#study-status'), /Sweep done: 3 of 3 points/);
+  const second = await page.$$eval('#sweep-table tbody tr', (rows) => rows.map((r) => r.textContent));
+  assert.deepEqual(second.slice(0, 2), first.slice(1));
+  assert.equal(await page.$$eval('#sweep-table tbody tr[data-done="true"]', (r) => r.length), 3);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
 test('a two-parameter sweep draws a heat map', async () => {
   const page = await studiesPage(4);
   await page.selectOption('#study-p0-mode', 'list');

@@ -268,9 +268,18 @@ export class SweepStudy {
       }));
     // Each point needs its twin without oscillators; the plan runs equal cases (the twins of an
     // amplitude sweep, or a point that has no oscillators) once.
-    const runs = planned.runs.map((c) => ({ case: c, digest: null, error: null }));
+    // A case an earlier sweep ran (its twin, say, when only the values changed) is not run again.
+    const runs = planned.runs.map((c) => {
+      const key = JSON.stringify(c);
+      return { case: c, key, digest: tab.knownDigest(key), error: null };
+    });
+    const toRun = runs.filter((r) => !r.digest);
+    const known = runs.length - toRun.length;
     const plan = planned.points.map((p) => ({ ...p, row: null, error: null }));
-    const controller = tab.begin('sweep', `Sweep: ${plan.length} points, ${runs.length} runs on ${tab.pool.size} workers`);
+    const controller = tab.begin(
+      'sweep',
+      `Sweep: ${plan.length} points, ${toRun.length} run${toRun.length === 1 ? '' : 's'} on ${tab.pool.size} workers${known ? ` (${known} known from an earlier sweep)` : ''}`,
+    );
     this.current = { study, parameters: planned.parameters, dims, plan, runs, caseName: study.case.name, done: false };
     // The empty table and charts in the next frame: the runs start first.
     this.renderSoon();
@@ -290,19 +299,21 @@ export class SweepStudy {
       this.renderSoon();
     };
     try {
+      if (known) settle();
       const ms = await tab.runCases(
-        runs.map((r) => r.case),
+        toRun.map((r) => r.case),
         controller,
         {
           label: 'Sweep',
           // A point reads only its runs' digests.
           digestOnly: true,
           onResult: (i, r) => {
-            runs[i].digest = r.digest;
+            toRun[i].digest = r.digest;
+            tab.keepDigest(toRun[i].key, r.digest);
             settle();
           },
           onError: (i, e) => {
-            runs[i].error = e.message;
+            toRun[i].error = e.message;
             settle();
           },
         },
