@@ -394,14 +394,15 @@ async function main() {
       live?.render();
     });
   }
+  // The probe and the snapshot change only the charts drawn from them.
   $('probe').addEventListener('change', () => {
     state.probe = Number($('probe').value);
-    drawCharts();
+    drawCharts(['displacement', 'velocity', 'probefriction']);
   });
   $('snapshot').addEventListener('input', () => {
     state.snapshot = Number($('snapshot').value);
     renderChartControls();
-    drawCharts();
+    drawCharts(['axial', 'contact']);
   });
   window.addEventListener('hashchange', async () => {
     if (isOwnHash(location.hash)) return;

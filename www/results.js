@@ -107,7 +107,7 @@ export function buildChartFrames() {
 }
 
 // Drawing in two steps: what is on screen in the task that has the results, the rest in the
-// tasks after the browser has shown that (one chart or view a task, in page order), so the
+// tasks after the browser has shown that (in page order, about 8 ms of drawing a task), so the
 // first frame after a run shows the summary and the charts in view without waiting for the
 // charts below the fold, the space-time map and the animation. A newer drawing replaces the
 // rest of an older one.
