@@ -139,12 +139,13 @@ const CHUNK_TARGET_MS = 40;
 /**
  * Run a case to its end in chunks of about 40 ms. `onChunk(stepsDone, totalSteps, done)` is
  * called after every chunk, the last one too (it may throw, which stops the run before its result
- * is taken). Blocks: run it in a worker.
+ * is taken). `digestOnly`: the result is only `{digest}` (a study's run). Blocks: run it in a worker.
  * @param {Case} c
  * @param {(stepsDone: number, totalSteps: number, done: boolean) => void} [onChunk]
+ * @param {{digestOnly?: boolean}} [options]
  * @returns {{result: RunResult, totalSteps: number}}
  */
-export function simulate(c, onChunk) {
+export function simulate(c, onChunk, { digestOnly = false } = {}) {
   let run;
   try {
     run = new wasm.Run(c);
@@ -158,7 +159,7 @@ export function simulate(c, onChunk) {
       if (dt > 0) chunk = Math.max(50, Math.min(200000, Math.round((chunk * CHUNK_TARGET_MS) / dt)));
       onChunk?.(run.stepsDone(), total, done);
     }
-    return { result: run.result(), totalSteps: total };
+    return { result: digestOnly ? run.digestOnly() : run.result(), totalSteps: total };
   } catch (e) {
     throw toSolverError(e);
   } finally {
@@ -238,6 +239,20 @@ function withLineChart(plot, use, scale = 1) {
   }
 }
 
+// The picture of each canvas's last chart, to draw the hover crosshair over and take it off.
+// Copied when the chart is first hovered (the canvas shows the bare chart until then), not when
+// it is drawn: a copy makes the browser paint the canvas there and then, a few ms a chart.
+const pictures = new WeakMap();
+
+function pictureOf(canvas) {
+  let copy = pictures.get(canvas);
+  if (copy || typeof OffscreenCanvas === 'undefined' || !canvas.width || !canvas.height) return copy;
+  copy = new OffscreenCanvas(canvas.width, canvas.height);
+  copy.getContext('2d').drawImage(canvas, 0, 0);
+  pictures.set(canvas, copy);
+  return copy;
+}
+
 // The view (pixel ↔ data mapping) of the chart last drawn on each canvas.
 const views = new WeakMap();
 
@@ -245,6 +260,7 @@ const views = new WeakMap();
 export function releasePlot(canvas) {
   views.get(canvas)?.free();
   views.delete(canvas);
+  pictures.delete(canvas);
 }
 
 /**
@@ -256,17 +272,6 @@ export function drawPlot(plot, canvas, scale = canvasScale(canvas)) {
   releasePlot(canvas);
   const view = call(() => withLineChart(plot, (chart) => chart.draw(canvas), scale));
   views.set(canvas, view);
-  keepPicture(canvas);
-}
-
-// The picture of each canvas's last chart, to draw the hover crosshair over and take it off.
-const pictures = new WeakMap();
-
-function keepPicture(canvas) {
-  if (typeof OffscreenCanvas === 'undefined' || !canvas.width || !canvas.height) return;
-  const copy = new OffscreenCanvas(canvas.width, canvas.height);
-  copy.getContext('2d').drawImage(canvas, 0, 0);
-  pictures.set(canvas, copy);
 }
 
 /** The canvas pixel [px, py] of a data point of a canvas's last chart, or null. */
@@ -290,9 +295,9 @@ export function plotPixel(canvas, x, y) {
  * @param {{px?: number, points?: {px: number, py: number, color: string}[], band?: [number, number]}} [h]
  */
 export function drawHover(canvas, h = {}) {
-  const picture = pictures.get(canvas);
   const view = views.get(canvas);
-  if (!picture || !view) return;
+  const picture = view && pictureOf(canvas);
+  if (!picture) return;
   const g = canvas.getContext('2d');
   g.save();
   g.setTransform(1, 0, 0, 1, 0, 0);
