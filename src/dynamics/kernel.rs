@@ -1077,13 +1077,17 @@ unsafe fn friction_limits_in<V: Lanes, L: TransitionLaw>(
     axial: &mut [f64],
 ) {
     let n = m.n_nodes();
-    let helix = m.has_helix_contact();
+    // Without walk anywhere (a well in one plane) no node takes the square root.
+    let shape = (
+        m.has_helix_contact(),
+        m.walk_factor.iter().any(|&w| w != 0.0),
+    );
     let seg = seg.as_ptr();
     #[inline(always)]
     unsafe fn limit<V: Lanes, L: TransitionLaw>(
         law: L,
         m: &StringModel,
-        helix: bool,
+        (helix, walks): (bool, bool),
         v_before: &[f64],
         i: usize,
         tn: V,
@@ -1092,30 +1096,37 @@ unsafe fn friction_limits_in<V: Lanes, L: TransitionLaw>(
         let (lateral, build) = (at(&m.lateral_weight_n), at(&m.build_factor));
         let walk = || at(&m.walk_factor);
         let coefficients = || (at(&m.helix_contact_per_n2), at(&m.helical_n));
-        let normal = if helix {
-            contact_force::<V, true, true>(tn, lateral, build, walk, coefficients)
-        } else {
-            contact_force::<V, true, false>(tn, lateral, build, walk, coefficients)
+        let normal = match (helix, walks) {
+            (true, true) => contact_force::<V, true, true>(tn, lateral, build, walk, coefficients),
+            (true, false) => {
+                contact_force::<V, false, true>(tn, lateral, build, walk, coefficients)
+            }
+            (false, true) => {
+                contact_force::<V, true, false>(tn, lateral, build, walk, coefficients)
+            }
+            (false, false) => {
+                contact_force::<V, false, false>(tn, lateral, build, walk, coefficients)
+            }
         };
         let (ms, md) = (at(&m.mu_static), at(&m.mu_dynamic));
         law.mu_lanes(md, ms.sub(md), at(v_before).abs()).mul(normal)
     }
     // The hook node's axial force is the segment below it; the bit's has −WOB below it.
     axial[0] = *seg;
-    out[0] = limit::<f64, L>(law, m, helix, v_before, 0, *seg);
+    out[0] = limit::<f64, L>(law, m, shape, v_before, 0, *seg);
     let half = V::splat(0.5);
     let mut i = 1;
     while i + V::N < n {
         let tn = half.mul(V::load(seg.add(i - 1)).add(V::load(seg.add(i))));
         tn.store(axial.as_mut_ptr().add(i));
-        limit::<V, L>(law, m, helix, v_before, i, tn).store(out.as_mut_ptr().add(i));
+        limit::<V, L>(law, m, shape, v_before, i, tn).store(out.as_mut_ptr().add(i));
         i += V::N;
     }
     while i < n {
         let below = if i < n - 1 { *seg.add(i) } else { -wob };
         let tn = 0.5 * (*seg.add(i - 1) + below);
         axial[i] = tn;
-        out[i] = limit::<f64, L>(law, m, helix, v_before, i, tn);
+        out[i] = limit::<f64, L>(law, m, shape, v_before, i, tn);
         i += 1;
     }
 }
