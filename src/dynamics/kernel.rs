@@ -1341,6 +1341,8 @@ mod tests {
                     lanes(V::select_zero(va, vb, vc)),
                     scalar(&|x, y, z| if x == 0.0 { y } else { z })
                 );
+                assert_eq!(V::any_gt(va, vb), (0..n).any(|i| a[i] > b[i]));
+                assert_eq!(V::any_gt(vb, va), (0..n).any(|i| b[i] > a[i]));
                 // Lane 0 from the last lane of c, then a's lanes moved up.
                 let shifted = lanes(va.shift_in(vc));
                 assert_eq!(shifted[0], c[n - 1].to_bits());
