@@ -1,5 +1,6 @@
 //! `slidelab bench`: run time, ns per node-step and peak memory for the paper case and a 6000 m
-//! well, one run at a time on one core.
+//! well, one run at a time on one core, and the cost of a step with and without the analysis
+//! window's sums (a window step stores seven values a node, a plain one three).
 
 use slidelab::case::paper_case;
 use slidelab::dynamics::{Simulation, VectorPath};
@@ -39,6 +40,52 @@ fn path_key(path: VectorPath) -> &'static str {
     }
 }
 
+/// Median wall and CPU seconds of `repeat` runs of `case` on `path`, its nodes and the steps
+/// taken (which a settling run may make more than it planned), and the fastest wall time.
+struct Timing {
+    median_s: f64,
+    min_s: f64,
+    cpu_median_s: Option<f64>,
+    nodes: usize,
+    steps: u64,
+}
+
+impl Timing {
+    fn of(case: &slidelab::case::Case, path: VectorPath, repeat: usize) -> Timing {
+        let mut times = Vec::with_capacity(repeat);
+        let mut cpu_times = Vec::with_capacity(repeat);
+        let (mut nodes, mut steps) = (0, 0);
+        for _ in 0..repeat.max(1) {
+            let start = Instant::now();
+            let cpu_start = thread_cpu_s();
+            let mut sim = Simulation::new(case);
+            sim.use_vector_path(path);
+            nodes = sim.model().n_nodes();
+            while !sim.advance(u64::MAX) {}
+            steps = sim.steps_done();
+            let out = sim.finish().expect("benchmark case runs");
+            std::hint::black_box(&out);
+            times.push(start.elapsed().as_secs_f64());
+            if let (Some(a), Some(b)) = (cpu_start, thread_cpu_s()) {
+                cpu_times.push(b - a);
+            }
+        }
+        times.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        cpu_times.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        Timing {
+            median_s: times[times.len() / 2],
+            min_s: times[0],
+            cpu_median_s: cpu_times.get(cpu_times.len() / 2).copied(),
+            nodes,
+            steps,
+        }
+    }
+
+    fn ns_per_node_step(&self, seconds: f64) -> f64 {
+        seconds * 1e9 / (self.nodes as f64 * self.steps as f64)
+    }
+}
+
 pub fn run(options: &Options) {
     let repeat = options.repeat;
     let mut cases = vec![("paper", "paper case, 3000 m", paper_case())];
@@ -64,39 +111,41 @@ pub fn run(options: &Options) {
             p.available() && options.path.as_deref().is_none_or(|k| k == path_key(**p))
         });
         for &path in paths {
-            let mut times = Vec::with_capacity(repeat);
-            let mut cpu_times = Vec::with_capacity(repeat);
-            let mut nodes = 0;
-            let mut steps = 0;
-            for _ in 0..repeat.max(1) {
-                let start = Instant::now();
-                let cpu_start = thread_cpu_s();
-                let mut sim = Simulation::new(&case);
-                sim.use_vector_path(path);
-                nodes = sim.model().n_nodes();
-                // The steps taken, which a settling run may make more than it planned.
-                while !sim.advance(u64::MAX) {}
-                steps = sim.steps_done();
-                let out = sim.finish().expect("benchmark case runs");
-                std::hint::black_box(&out);
-                times.push(start.elapsed().as_secs_f64());
-                if let (Some(a), Some(b)) = (cpu_start, thread_cpu_s()) {
-                    cpu_times.push(b - a);
-                }
-            }
-            times.sort_by(|a, b| a.partial_cmp(b).unwrap());
-            cpu_times.sort_by(|a, b| a.partial_cmp(b).unwrap());
-            let median = times[times.len() / 2];
-            let cpu_ns = cpu_times
-                .get(cpu_times.len() / 2)
-                .map_or(f64::NAN, |c| c * 1e9 / (nodes as f64 * steps as f64));
-            let ns = median * 1e9 / (nodes as f64 * steps as f64);
+            let t = Timing::of(&case, path, repeat);
+            let cpu_ns = t.cpu_median_s.map_or(f64::NAN, |c| t.ns_per_node_step(c));
             println!(
-                "{label:<22} {:<38} {nodes:>7} {steps:>9} {median:>11.4} {:>10.4} {ns:>14.2} {cpu_ns:>10.2}",
+                "{label:<22} {:<38} {:>7} {:>9} {:>11.4} {:>10.4} {:>14.2} {cpu_ns:>10.2}",
                 path.name(),
-                times[0]
+                t.nodes,
+                t.steps,
+                t.median_s,
+                t.min_s,
+                t.ns_per_node_step(t.median_s),
             );
         }
+    }
+    // The window's share: the paper case with its analysis window over the whole run and over
+    // its last step only (the same steps, each with or without the window's sums).
+    if options.case.as_deref().is_none_or(|c| c == "paper") {
+        let path = options
+            .path
+            .as_deref()
+            .and_then(|k| VectorPath::ALL.into_iter().find(|p| path_key(*p) == k))
+            .unwrap_or(widest);
+        let with_window_from = |fraction_of_duration: f64| {
+            let mut c = paper_case();
+            c.numerics.analysis_start_s = Some(fraction_of_duration * c.numerics.duration_s);
+            Timing::of(&c, path, repeat)
+        };
+        let window = with_window_from(0.0);
+        // The last step only: a window needs one step.
+        let plain = with_window_from(1.0 - 1e-6);
+        println!(
+            "paper case, {}: a step with the window's sums {:.2} ns per node, without {:.2} (CPU time)",
+            path.name(),
+            window.ns_per_node_step(window.cpu_median_s.unwrap_or(window.median_s)),
+            plain.ns_per_node_step(plain.cpu_median_s.unwrap_or(plain.median_s)),
+        );
     }
     if options.runs_only {
         return;
