@@ -74,6 +74,8 @@ pub fn twin_case(
 pub struct Run {
     sim: Option<Simulation>,
     output: Option<RunOutput>,
+    /// The steps the run took, once it is complete.
+    steps_taken: u64,
 }
 
 #[wasm_bindgen]
@@ -87,6 +89,7 @@ impl Run {
         Ok(Run {
             sim: Some(Simulation::new(&c)),
             output: None,
+            steps_taken: 0,
         })
     }
 
@@ -96,10 +99,13 @@ impl Run {
         self.sim.as_ref().map_or(0.0, |s| s.total_steps() as f64)
     }
 
-    /// Steps done so far.
+    /// Steps done so far; once complete, all the run took (a run that goes on until it
+    /// settles takes more than `totalSteps` planned).
     #[wasm_bindgen(js_name = stepsDone)]
     pub fn steps_done(&self) -> f64 {
-        self.sim.as_ref().map_or(0.0, |s| s.steps_done() as f64)
+        self.sim
+            .as_ref()
+            .map_or(self.steps_taken as f64, |s| s.steps_done() as f64)
     }
 
     /// Run up to `steps` more steps; true when the run is complete. Throws a "diverged" error if
@@ -112,6 +118,7 @@ impl Run {
             return Ok(false);
         }
         let sim = self.sim.take().expect("present");
+        self.steps_taken = sim.steps_done();
         let out = sim.finish().map_err(throw)?;
         self.output = Some(out);
         Ok(true)

@@ -41,10 +41,25 @@ test('real workers: pre-emption, a stale abort, the error shape and the pool ret
     const bad = structuredClone(c);
     bad.numerics.ds_m = -1;
     const invalid = await settle(w.run(bad));
+    // The twin without tools does not settle: it goes on past its planned steps, which the
+    // result's step count must say.
+    const twin = solver.twinCase(c);
+    twin.numerics.duration_s = 0.4;
+    const planned = await settle(w.run(twin));
+    twin.numerics.settle = { tolerance: 1e-9, max_duration_s: 0.8 };
+    const extended = await settle(w.run(twin));
     const pool = new WorkerPool(2);
     let results = 0;
     await pool.map([c, c, c], (worker, x) => worker.run(x), { onResult: () => results++ });
-    return { firstOutcome, secondOutcome, invalid, results, retired: pool.workers.map((x) => x.worker === null && !x.busy) };
+    return {
+      firstOutcome,
+      secondOutcome,
+      invalid,
+      planned,
+      extended,
+      results,
+      retired: pool.workers.map((x) => x.worker === null && !x.busy),
+    };
   });
   assert.equal(out.firstOutcome.name, 'AbortError', JSON.stringify(out.firstOutcome));
   assert.match(out.firstOutcome.message, /pre-empted/);
@@ -52,6 +67,7 @@ test('real workers: pre-emption, a stale abort, the error shape and the pool ret
     out.secondOutcome.steps > 0 && out.secondOutcome.elapsed > 0,
     `the newer run did not complete: ${JSON.stringify(out.secondOutcome)}`,
   );
+  assert.ok(out.extended.steps > out.planned.steps, `a run that went on reports its steps: ${JSON.stringify(out)}`);
   assert.equal(out.invalid.name, 'SolverError');
   assert.equal(out.invalid.kind, 'invalid');
   assert.ok(
