@@ -142,8 +142,10 @@ impl Simulation {
                 &mut c.axial_force_n,
             );
         }
-        let (f, v_before) = (&self.friction_n, &c.velocity_before_m_s);
-        let (limits, axial) = (&c.friction_limit_n, &c.axial_force_n);
+        // Each of the node's length, so that the closure's indexing needs one bounds check.
+        let n = self.model.n_nodes();
+        let (f, v_before) = (&self.friction_n[..n], &c.velocity_before_m_s[..n]);
+        let (limits, axial) = (&c.friction_limit_n[..n], &c.axial_force_n[..n]);
         // u^j and the velocities before the step: the instant the probe series record.
         self.space_time
             .offer(t, v_before, &c.displacement_before_m, |i| {

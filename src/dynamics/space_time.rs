@@ -241,6 +241,7 @@ impl SpaceTimeRecorder {
         // A bin's nodes follow each other (`bin_of_node` rises with the node): each bin's
         // counts and sums are kept in registers over its nodes, added in node order.
         let n = self.bin_of_node.len();
+        let (velocity_m_s, displacement_m) = (&velocity_m_s[..n], &displacement_m[..n]);
         let mut i = 0;
         for b in 0..self.counts.len() {
             let (mut up, mut stuck, mut down) = (0, 0, 0);
