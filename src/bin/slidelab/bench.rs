@@ -23,7 +23,7 @@ fn peak_rss_mb() -> Option<f64> {
 }
 
 /// What to time: `--case paper|6000`, `--path avx512|avx2|baseline` and `--runs-only` narrow
-/// the benchmark to one case, one path or the single runs, so that a hardware-counter tool
+/// the benchmark to one case, one path or the table of single runs, so that a hardware-counter tool
 /// (`perf stat -- slidelab bench --case paper --path avx2 --runs-only`) counts only that.
 pub struct Options {
     pub repeat: usize,
@@ -126,7 +126,7 @@ pub fn run(options: &Options) {
     }
     // The window's share: the paper case with its analysis window over the whole run and over
     // its last step only (the same steps, each with or without the window's sums).
-    if options.case.as_deref().is_none_or(|c| c == "paper") {
+    if !options.runs_only && options.case.as_deref().is_none_or(|c| c == "paper") {
         let path = options
             .path
             .as_deref()
