@@ -1080,10 +1080,7 @@ unsafe fn friction_limits_in<V: Lanes, L: TransitionLaw>(
 ) {
     let n = m.n_nodes();
     // Without walk anywhere (a well in one plane) no node takes the square root.
-    let shape = (
-        m.has_helix_contact(),
-        m.walk_factor.iter().any(|&w| w != 0.0),
-    );
+    let shape = (m.has_helix_contact(), m.walks);
     let seg = seg.as_ptr();
     #[inline(always)]
     unsafe fn limit<V: Lanes, L: TransitionLaw>(
@@ -1233,6 +1230,9 @@ mod tests {
         );
         assert!(k.runs.iter().any(|r| !r.uniform), "{lengths:?}");
         assert!(k.runs.iter().any(|r| r.root) && k.runs.iter().any(|r| !r.root));
+        // The turning survey walks; the paper's well, in one plane, nowhere.
+        assert!(m.walks);
+        assert!(!Simulation::new(&paper_case()).model.walks);
         assert!((n - 2) % BLOCK != 0, "{n} nodes");
         // Node 1 of every array the sweep streams starts a line.
         let node_1 = |a: &[f64]| a.as_ptr().wrapping_add(1) as usize % 64;

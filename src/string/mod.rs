@@ -35,6 +35,9 @@ pub struct StringModel {
     /// Multipliers of the node's axial force in the contact force: dθ/ds·ℓ and sin θ·dφ/ds·ℓ.
     pub build_factor: Vec<f64>,
     pub walk_factor: Vec<f64>,
+    /// Whether any node's walk factor is not zero (where none is, the contact force needs no
+    /// square root).
+    pub walks: bool,
     /// The trajectory's dθ/ds and sin θ·dφ/ds at each node, and the buoyed weight per metre
     /// q_e, whatever contact model the dynamics use (buckling needs them).
     pub build_rate_rad_per_m: Vec<f64>,
@@ -167,6 +170,7 @@ impl StringModel {
             lateral_weight_n: vec![0.0; n_nodes],
             build_factor: vec![0.0; n_nodes],
             walk_factor: vec![0.0; n_nodes],
+            walks: false,
             build_rate_rad_per_m: vec![0.0; n_nodes],
             walk_rate_rad_per_m: vec![0.0; n_nodes],
             buoyed_weight_n_per_m: vec![0.0; n_nodes],
@@ -255,6 +259,7 @@ impl StringModel {
                 .collect();
         }
         m.helical_n = b.helical_n;
+        m.walks = m.walk_factor.iter().any(|&w| w != 0.0);
         m
     }
 
