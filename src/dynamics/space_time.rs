@@ -116,14 +116,13 @@ pub struct SpaceTimeRecorder {
     window_every: u64,
     /// The ring's oldest frame once it is full.
     window_head: usize,
-    counts: Vec<[u32; 3]>,
+    /// Each bin's state, mean velocity, axial force and displacement at the step offered.
+    states: Vec<i8>,
     velocity_sum: Vec<f64>,
     force_sum: Vec<f64>,
     displacement_sum: Vec<f64>,
     /// Each bin's mean displacement at the first sample: displacements are kept from there.
     displacement_start: Vec<f64>,
-    /// Each bin's state at the step offered (kept to reuse its allocation).
-    states: Vec<i8>,
 }
 
 impl SpaceTimeRecorder {
@@ -172,12 +171,11 @@ impl SpaceTimeRecorder {
             window_from: u64::MAX,
             window_every: 1,
             window_head: 0,
-            counts: vec![[0; 3]; bins],
+            states: vec![STUCK; bins],
             velocity_sum: vec![0.0; bins],
             force_sum: vec![0.0; bins],
             displacement_sum: vec![0.0; bins],
             displacement_start: Vec::new(),
-            states: Vec::with_capacity(bins),
         }
     }
 
@@ -243,7 +241,7 @@ impl SpaceTimeRecorder {
         let n = self.bin_of_node.len();
         let (velocity_m_s, displacement_m) = (&velocity_m_s[..n], &displacement_m[..n]);
         let mut i = 0;
-        for b in 0..self.counts.len() {
+        for b in 0..self.states.len() {
             let (mut up, mut stuck, mut down) = (0, 0, 0);
             let (mut v, mut f, mut u) = (0.0, 0.0, 0.0);
             while i < n && self.bin_of_node[i] == b {
@@ -257,7 +255,7 @@ impl SpaceTimeRecorder {
                 i += 1;
             }
             let c = self.nodes_in_bin[b].max(1.0);
-            self.counts[b] = [up, stuck, down];
+            self.states[b] = majority([up, stuck, down]);
             self.velocity_sum[b] = v / c;
             self.force_sum[b] = f / c;
             self.displacement_sum[b] = u / c;
@@ -272,13 +270,10 @@ impl SpaceTimeRecorder {
         {
             *u -= u0;
         }
-        let mut states = std::mem::take(&mut self.states);
-        states.clear();
-        states.extend(self.counts.iter().map(|&c| majority(c)));
         if sample {
             let m = &mut self.map;
             m.time_s.push(time_s);
-            m.state.extend_from_slice(&states);
+            m.state.extend_from_slice(&self.states);
             m.velocity_m_s.extend_from_slice(&self.velocity_sum);
             m.axial_force_n
                 .extend(self.force_sum.iter().map(|&f| f as f32));
@@ -289,13 +284,13 @@ impl SpaceTimeRecorder {
             }
         }
         if frame {
-            self.push_frame(time_s, &states);
+            self.push_frame(time_s);
         }
-        self.states = states;
     }
 
     /// Add a frame to the window's ring, over the oldest once it is full.
-    fn push_frame(&mut self, time_s: f64, states: &[i8]) {
+    fn push_frame(&mut self, time_s: f64) {
+        let states = &self.states;
         let bins = states.len();
         let w = &mut self.map.window;
         let (v, f, u) = (&self.velocity_sum, &self.force_sum, &self.displacement_sum);
