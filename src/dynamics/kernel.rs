@@ -6,13 +6,12 @@
 //! vectors the CPU has (AVX-512, AVX2, SSE2; SIMD128 in the page), all with the same bits.
 
 mod lanes;
-mod node_array;
 
 use super::friction::TransitionLaw;
 use super::{Simulation, CONTACT_FORCE_MARGIN};
+use crate::string::NodeArray;
 use crate::string::StringModel;
 pub(super) use lanes::Lanes;
-pub(super) use node_array::NodeArray;
 
 impl Simulation {
     /// One step j → j+1. `ACCUMULATE` adds this step to the window averages.
@@ -288,12 +287,6 @@ pub(super) struct NodeCoefficients {
     gain: Vec<f64>,
     /// Weight along the hole minus the return flow's steady drag.
     steady_force_n: NodeArray,
-    /// The model's lateral weight, build and walk factors and helical buckling loads, placed
-    /// for the sweep's vectors.
-    lateral_weight_n: NodeArray,
-    build_factor: NodeArray,
-    walk_factor: NodeArray,
-    helical_n: NodeArray,
     /// With buckling contact: r·ℓ/(4EI) (zero without), and the contact force up to which
     /// the friction spring stiffens (the one the time step was chosen for, with its margin):
     /// past it the spring keeps that stiffness, so a helix pressing harder cannot make the
@@ -370,10 +363,6 @@ impl NodeCoefficients {
             keep: (0..n).map(|i| m.mass_kg[i] / damped(i)).collect(),
             gain: (0..n).map(|i| dt / damped(i)).collect(),
             steady_force_n: NodeArray::from_fn(n, |i| m.steady_axial_force_n(i)),
-            lateral_weight_n: NodeArray::from_slice(&m.lateral_weight_n),
-            build_factor: NodeArray::from_slice(&m.build_factor),
-            walk_factor: NodeArray::from_slice(&m.walk_factor),
-            helical_n: NodeArray::from_slice(&m.helical_n),
             helix_coefficient: if helix {
                 NodeArray::from_slice(&m.helix_contact_per_n2)
             } else {
@@ -518,12 +507,12 @@ impl<'a> Nodes<'a> {
             u: all_mut(u),
             v: all_mut(v),
             friction: all_mut(friction),
-            lateral_weight: all(&c.lateral_weight_n),
-            build: all(&c.build_factor),
-            walk: all(&c.walk_factor),
+            lateral_weight: all(&m.lateral_weight_n),
+            build: all(&m.build_factor),
+            walk: all(&m.walk_factor),
             steady: all(&c.steady_force_n),
             // Read only with a helix, which has them for every node.
-            helical: c.helical_n.as_ptr(),
+            helical: m.helical_n.as_ptr(),
             helix_coefficient: all(&c.helix_coefficient),
             spring_normal_cap: all(&c.spring_normal_cap_n),
             friction_sum: all_mut(&mut w.friction_sum_n),
@@ -829,10 +818,9 @@ unsafe fn interior<
     below_before: V,
 ) -> V {
     let u_here = V::load(p.u.add(i));
-    // u^j of the nodes below: from the next vector's first lane where the string has one
-    // (two loads within a line each), else at node i + 1 (across two lines).
-    let u_below = V::load(p.u.add(i + 1));
-    let below = k.stiffness.mul(u_below.sub(u_here));
+    // The one load across two lines: building it from the next vector's first lane was no
+    // faster with AVX-512 and slower with AVX2 and SSE2.
+    let below = k.stiffness.mul(V::load(p.u.add(i + 1)).sub(u_here));
     let above = below.shift_in(below_before);
     update::<V, L, ACCUMULATE, ROOT, HELIX>(law, p, k, i, u_here, above, below);
     below
@@ -840,8 +828,8 @@ unsafe fn interior<
 
 /// Nodes `i..i + N` with the forces of the segments above and below them: contact force from
 /// the axial force, μ(v), the Iwan element clipped to ±μN, the leapfrog update, and (on window
-/// steps) the window sums. Branch-free; no floating-point contraction, so every instruction
-/// set gives the same bits.
+/// steps) the window sums. No floating-point contraction, so every instruction set gives the
+/// same bits; no branch but the one that skips storing window extremes that did not change.
 ///
 /// The contact force is `string::normal_force` (with the helix's contact, as
 /// `StringModel::helix_contact_n`), except that where the well does not walk it is
@@ -1240,8 +1228,8 @@ mod tests {
             &sim.displacement_m[..],
             &sim.velocity_m_s,
             &sim.friction_n,
-            &k.lateral_weight_n,
-            &k.build_factor,
+            &m.lateral_weight_n,
+            &m.build_factor,
             &k.steady_force_n,
             &sim.recorder.window.axial_max_n,
         ] {

@@ -32,7 +32,7 @@ pub use setup::{
 
 use crate::case::{Case, FrictionTransition, HookMotion, Waveform, WobSchedule};
 use crate::statics::StaticState;
-use crate::string::StringModel;
+use crate::string::{NodeArray, StringModel};
 use friction::{Exponential, Parabolic, TransitionLaw};
 use kernel::NodeCoefficients;
 pub use kernel::VectorPath;
@@ -77,9 +77,9 @@ pub struct Simulation {
     settled_at_s: Option<f64>,
     hook: HookMotion,
     // State: displacement at step j, velocity at j − 1/2, friction at j − 1.
-    displacement_m: kernel::NodeArray,
-    velocity_m_s: kernel::NodeArray,
-    friction_n: kernel::NodeArray,
+    displacement_m: NodeArray,
+    velocity_m_s: NodeArray,
+    friction_n: NodeArray,
     segment_force_n: Vec<f64>,
     coefficients: NodeCoefficients,
     /// The contact force includes the helix's wall contact (`friction.buckling_contact`).
@@ -207,9 +207,9 @@ impl Simulation {
             window_steps,
             settle,
             settled_at_s: None,
-            displacement_m: kernel::NodeArray::from_slice(&initial.displacement_m),
-            velocity_m_s: kernel::NodeArray::filled(n, 0.0),
-            friction_n: kernel::NodeArray::from_slice(&initial.friction_n),
+            displacement_m: NodeArray::from_slice(&initial.displacement_m),
+            velocity_m_s: NodeArray::filled(n, 0.0),
+            friction_n: NodeArray::from_slice(&initial.friction_n),
             segment_force_n: initial.segment_force_n.clone(),
             coefficients,
             helix,

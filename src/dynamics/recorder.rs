@@ -1,8 +1,8 @@
 //! Bounded-memory recording: decimated time series at the hook and probe depths, snapshots along
 //! MD at chosen times, and per-node sums over the analysis window. Never every node every step.
 
-use super::kernel::NodeArray;
 use crate::statics::StaticState;
+use crate::string::NodeArray;
 use crate::string::StringModel;
 use serde::Serialize;
 

@@ -6,6 +6,9 @@
 //! construction. Each node carries half of each adjacent segment (mass, weight, contact).
 
 pub mod buckling;
+mod node_array;
+
+pub use node_array::NodeArray;
 
 use crate::case::{Case, NormalForceModel};
 use crate::well::WellPath;
@@ -31,10 +34,10 @@ pub struct StringModel {
     /// Buoyed weight along the hole axis, q_e·cos θ·ℓ (positive down).
     pub axial_weight_n: Vec<f64>,
     /// The weight part of the contact force, q_e·sin θ·ℓ (or the paper's ρ_s A_s g sin θ·ℓ).
-    pub lateral_weight_n: Vec<f64>,
+    pub lateral_weight_n: NodeArray,
     /// Multipliers of the node's axial force in the contact force: dθ/ds·ℓ and sin θ·dφ/ds·ℓ.
-    pub build_factor: Vec<f64>,
-    pub walk_factor: Vec<f64>,
+    pub build_factor: NodeArray,
+    pub walk_factor: NodeArray,
     /// Whether any node's walk factor is not zero (where none is, the contact force needs no
     /// square root).
     pub walks: bool,
@@ -45,7 +48,7 @@ pub struct StringModel {
     pub buoyed_weight_n_per_m: Vec<f64>,
     /// The helical buckling load of each node (`buckling::limits`), for the lock-up margins and
     /// the helix's contact.
-    pub helical_n: Vec<f64>,
+    pub helical_n: NodeArray,
     /// With `friction.buckling_contact`: r·ℓ/(4EI), which times F² is the helix's extra wall
     /// contact over the node (Mitchell). Empty when off.
     pub helix_contact_per_n2: Vec<f64>,
@@ -167,14 +170,14 @@ impl StringModel {
             segment_section: segment_section.clone(),
             mass_kg: vec![0.0; n_nodes],
             axial_weight_n: vec![0.0; n_nodes],
-            lateral_weight_n: vec![0.0; n_nodes],
-            build_factor: vec![0.0; n_nodes],
-            walk_factor: vec![0.0; n_nodes],
+            lateral_weight_n: NodeArray::filled(n_nodes, 0.0),
+            build_factor: NodeArray::filled(n_nodes, 0.0),
+            walk_factor: NodeArray::filled(n_nodes, 0.0),
             walks: false,
             build_rate_rad_per_m: vec![0.0; n_nodes],
             walk_rate_rad_per_m: vec![0.0; n_nodes],
             buoyed_weight_n_per_m: vec![0.0; n_nodes],
-            helical_n: Vec::new(),
+            helical_n: NodeArray::filled(0, 0.0),
             helix_contact_per_n2: Vec::new(),
             viscous_n_s_per_m: vec![0.0; n_nodes],
             annular_velocity_m_s: vec![0.0; n_nodes],
@@ -258,7 +261,7 @@ impl StringModel {
                 .map(|i| b.clearance_m[i] * m.tributary_m[i] / (4.0 * b.bending_stiffness_n_m2[i]))
                 .collect();
         }
-        m.helical_n = b.helical_n;
+        m.helical_n = NodeArray::from_slice(&b.helical_n);
         m.walks = m.walk_factor.iter().any(|&w| w != 0.0);
         m
     }

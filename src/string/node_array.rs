@@ -1,4 +1,4 @@
-//! Per-node arrays placed for the sweep's vectors.
+//! Per-node arrays placed for the time step's vectors (`dynamics::kernel`).
 
 use std::ops::{Deref, DerefMut};
 
