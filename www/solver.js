@@ -159,10 +159,8 @@ export function simulate(c, onChunk, { digestOnly = false } = {}) {
       if (dt > 0) chunk = Math.max(50, Math.min(200000, Math.round((chunk * CHUNK_TARGET_MS) / dt)));
       onChunk?.(run.stepsDone(), total, done);
     }
-    // The steps taken (a run that goes on until it settles takes more than it planned), read
-    // before the result is taken out of the run.
-    const stepsTaken = run.stepsDone();
-    return { result: digestOnly ? run.digestOnly() : run.result(), totalSteps: stepsTaken };
+    // The steps taken: a run that goes on until it settles takes more than it planned.
+    return { result: digestOnly ? run.digestOnly() : run.result(), totalSteps: run.stepsDone() };
   } catch (e) {
     throw toSolverError(e);
   } finally {
