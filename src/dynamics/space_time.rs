@@ -107,6 +107,8 @@ pub fn window_frequency_hz(oscillators: &[crate::case::Oscillator]) -> Option<f6
 pub struct SpaceTimeRecorder {
     map: SpaceTime,
     bin_of_node: Vec<usize>,
+    /// The node after each bin's last (bins take consecutive nodes).
+    bin_end: Vec<usize>,
     nodes_in_bin: Vec<f64>,
     every: u64,
     offered: u64,
@@ -163,6 +165,9 @@ impl SpaceTimeRecorder {
                 displacement_m: Vec::with_capacity(cells),
                 window: Frames::default(),
             },
+            bin_end: (0..bins)
+                .map(|b| bin_of_node.partition_point(|&x| x <= b))
+                .collect(),
             bin_of_node,
             nodes_in_bin,
             every,
@@ -236,26 +241,33 @@ impl SpaceTimeRecorder {
         if !sample && !frame {
             return;
         }
-        // A bin's nodes follow each other (`bin_of_node` rises with the node): each bin's
-        // counts and sums are kept in registers over its nodes, added in node order.
+        // A bin's nodes follow each other (`bin_end`): each bin's counts and sums are kept in
+        // registers over its nodes, added in node order. The counts come from two sums, of the
+        // states (down − up) and of the nodes not stuck (down + up): a state is −1, 0 or 1.
         let n = self.bin_of_node.len();
         let (velocity_m_s, displacement_m) = (&velocity_m_s[..n], &displacement_m[..n]);
-        let mut i = 0;
-        for b in 0..self.states.len() {
-            let (mut up, mut stuck, mut down) = (0, 0, 0);
+        let mut start = 0;
+        for (b, &end) in self.bin_end.iter().enumerate() {
+            let (mut net_down, mut moving) = (0_i32, 0_i32);
             let (mut v, mut f, mut u) = (0.0, 0.0, 0.0);
-            while i < n && self.bin_of_node[i] == b {
+            let nodes = start..end;
+            for ((i, &velocity), &displacement) in nodes
+                .clone()
+                .zip(&velocity_m_s[nodes.clone()])
+                .zip(&displacement_m[nodes])
+            {
                 let (state, force_n) = node(i);
-                up += u32::from(state == SLIDING_UP);
-                stuck += u32::from(state == STUCK);
-                down += u32::from(state == SLIDING_DOWN);
-                v += velocity_m_s[i];
+                net_down += i32::from(state);
+                moving += i32::from(state & 1);
+                v += velocity;
                 f += force_n;
-                u += displacement_m[i];
-                i += 1;
+                u += displacement;
             }
+            let (down, up) = ((moving + net_down) / 2, (moving - net_down) / 2);
+            let stuck = (end - start) as i32 - moving;
+            start = end;
             let c = self.nodes_in_bin[b].max(1.0);
-            self.states[b] = majority([up, stuck, down]);
+            self.states[b] = majority([up as u32, stuck as u32, down as u32]);
             self.velocity_sum[b] = v / c;
             self.force_sum[b] = f / c;
             self.displacement_sum[b] = u / c;
