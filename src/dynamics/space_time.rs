@@ -106,9 +106,8 @@ pub fn window_frequency_hz(oscillators: &[crate::case::Oscillator]) -> Option<f6
 #[derive(Clone, Debug)]
 pub struct SpaceTimeRecorder {
     map: SpaceTime,
-    bin_of_node: Vec<usize>,
-    /// The node after each bin's last (bins take consecutive nodes).
-    bin_end: Vec<usize>,
+    /// Bin b holds nodes ⌈b·n/bins⌉ to ⌈(b + 1)·n/bins⌉ (`bin_of`).
+    n_nodes: usize,
     nodes_in_bin: Vec<f64>,
     every: u64,
     offered: u64,
@@ -133,12 +132,12 @@ impl SpaceTimeRecorder {
     pub fn new(md_m: &[f64], expected_offers: u64) -> SpaceTimeRecorder {
         let n = md_m.len();
         let bins = n.clamp(1, MAX_BINS);
-        let bin_of_node: Vec<usize> = (0..n).map(|i| i * bins / n.max(1)).collect();
         let mut nodes_in_bin = vec![0.0_f64; bins];
         let mut md_sum = vec![0.0_f64; bins];
-        for (i, &b) in bin_of_node.iter().enumerate() {
+        for (i, &md) in md_m.iter().enumerate() {
+            let b = bin_of(i, n, bins);
             nodes_in_bin[b] += 1.0;
-            md_sum[b] += md_m[i];
+            md_sum[b] += md;
         }
         let md = md_sum
             .iter()
@@ -165,10 +164,7 @@ impl SpaceTimeRecorder {
                 displacement_m: Vec::with_capacity(cells),
                 window: Frames::default(),
             },
-            bin_end: (0..bins)
-                .map(|b| bin_of_node.partition_point(|&x| x <= b))
-                .collect(),
-            bin_of_node,
+            n_nodes: n,
             nodes_in_bin,
             every,
             offered: 0,
@@ -241,13 +237,15 @@ impl SpaceTimeRecorder {
         if !sample && !frame {
             return;
         }
-        // A bin's nodes follow each other (`bin_end`): each bin's counts and sums are kept in
+        // A bin's nodes follow each other (`bin_of`): each bin's counts and sums are kept in
         // registers over its nodes, added in node order. The counts come from two sums, of the
         // states (down − up) and of the nodes not stuck (down + up): a state is −1, 0 or 1.
-        let n = self.bin_of_node.len();
+        let (n, bins) = (self.n_nodes, self.states.len());
         let (velocity_m_s, displacement_m) = (&velocity_m_s[..n], &displacement_m[..n]);
         let mut start = 0;
-        for (b, &end) in self.bin_end.iter().enumerate() {
+        for b in 0..bins {
+            // The first node past bin b: ⌈(b + 1)·n/bins⌉.
+            let end = ((b + 1) * n).div_ceil(bins);
             let (mut net_down, mut moving) = (0_i32, 0_i32);
             let (mut v, mut f, mut u) = (0.0, 0.0, 0.0);
             let nodes = start..end;
@@ -370,6 +368,11 @@ fn majority([up, stuck, down]: [u32; 3]) -> i8 {
     }
 }
 
+/// The bin of node `i` of `n` in `bins` (≤ n) bins of consecutive nodes.
+fn bin_of(i: usize, n: usize, bins: usize) -> usize {
+    i * bins / n.max(1)
+}
+
 /// Keep rows 0, 2, 4, … of a row-major array of `width`-long rows, in place.
 fn every_other_row<T: Copy>(cells: &mut Vec<T>, width: usize) {
     let rows = cells.len() / width.max(1);
@@ -431,6 +434,20 @@ mod tests {
         assert_eq!(m.displacement_m[6..], [0.25; 6]);
         // No window asked for: none kept.
         assert!(m.window.time_s.is_empty());
+    }
+
+    /// `offer` takes bin b's nodes as ⌈b·n/bins⌉ to ⌈(b + 1)·n/bins⌉: exactly those `bin_of`
+    /// puts in it.
+    #[test]
+    fn each_bins_range_holds_the_nodes_of_that_bin() {
+        for n in (1..40).chain([299, 300, 301, 1001, 2001, 6007]) {
+            let bins = n.clamp(1, MAX_BINS);
+            for i in 0..n {
+                let b = bin_of(i, n, bins);
+                assert!(b < bins);
+                assert!((b * n).div_ceil(bins) <= i && i < ((b + 1) * n).div_ceil(bins));
+            }
+        }
     }
 
     #[test]
