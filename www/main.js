@@ -58,6 +58,8 @@ const state = {
   system: URL_UNITS || (storage.get('slidelab.units') === 'oilfield' ? 'oilfield' : 'si'),
   errors: [],
   results: null,
+  // The last twin run ({key: its case's JSON, result}), for a run whose twin is the same.
+  lastTwin: null,
   // The last grid check of `results` ({results, check, refinedSummary, ms}), or null.
   grid: null,
   run: null,

@@ -65,7 +65,14 @@ function endJob(runState) {
  * front of it). Resolves with {withRun, withoutRun, summary}; rejects as SolverWorker.run does.
  */
 async function runPair(caseObj, runState, { fault = null, label = '' } = {}) {
-  const fractions = [0, 0];
+  // The twin has every tool's force zero, so a run that changes only the tools' forces (the
+  // amplitudes, a spec's pressure drop) has the same twin, to the bit: it takes the last one
+  // (`state.lastTwin`, by its case's JSON) instead of running it again, and the case alone
+  // then has a core to itself.
+  const twin = solver.twinCase(caseObj);
+  const twinKey = JSON.stringify(twin);
+  const known = state.lastTwin?.key === twinKey ? state.lastTwin.result : null;
+  const fractions = [0, known ? 1 : 0];
   const t0 = performance.now();
   const onProgress = (k) => (p) => {
     if (state.run !== runState) return;
@@ -79,9 +86,15 @@ async function runPair(caseObj, runState, { fault = null, label = '' } = {}) {
   const { signal } = runState.controller;
   const [withRun, withoutRun] = await Promise.all([
     workers[0].run(caseObj, { signal, onProgress: onProgress(0), fault }),
-    workers[1].run(solver.twinCase(caseObj), { signal, onProgress: onProgress(1) }),
+    known ?? workers[1].run(twin, { signal, onProgress: onProgress(1) }),
   ]);
-  return { withRun, withoutRun, summary: solver.summarise(caseObj, withRun.digest, withoutRun.digest) };
+  state.lastTwin = { key: twinKey, result: withoutRun };
+  return {
+    withRun,
+    withoutRun,
+    twinReused: !!known,
+    summary: solver.summarise(caseObj, withRun.digest, withoutRun.digest),
+  };
 }
 
 /** "friction reduction 95.0 %", or the ratchet in words where net friction pushes the string down. */
@@ -111,14 +124,14 @@ export async function runCase() {
   document.body.dataset.runState = 'running';
   page.setStatus('Running the case and its twin without oscillators…');
   try {
-    const { withRun, withoutRun, summary } = await runPair(caseObj, runState, { fault });
+    const { withRun, withoutRun, twinReused, summary } = await runPair(caseObj, runState, { fault });
     let profile = null;
     try {
       profile = solver.wellProfile(caseObj, Math.max(5, caseObj.well.td_md_m / 400));
     } catch (e) {
       console.warn('no well profile', e);
     }
-    const results = { case: caseObj, editVersion, withRun, withoutRun, summary, profile, runMs: performance.now() - t0 };
+    const results = { case: caseObj, editVersion, withRun, withoutRun, twinReused, summary, profile, runMs: performance.now() - t0 };
     performance.mark('slidelab:results');
     state.results = results;
     clearGrid();
@@ -128,7 +141,8 @@ export async function runCase() {
     const drawn = renderResults({ staged: true });
     page.studies()?.drawBuckling();
     const ms = performance.now() - t0;
-    page.setStatus(`Done in ${(ms / 1000).toFixed(2)} s · ${reductionWords(summary)}`);
+    const reused = twinReused ? ' · the twin without oscillators is the last run’s (the tools’ forces do not change it)' : '';
+    page.setStatus(`Done in ${(ms / 1000).toFixed(2)} s · ${reductionWords(summary)}${reused}`);
     endJob(runState);
     await drawn;
     // Done once every chart and view is drawn (the browser tests read them then).

@@ -36,7 +36,15 @@ test('benchmark: wasm size, navigation to drawn charts, Run to results', async (
   // the next frame; the run is done (body[data-run-state]) when all of them are drawn. Each
   // run: the time to the frame that shows what is in view, and to every chart drawn (the
   // page's marks, from the Run click's handler), and the wall clock from the click to done.
-  const measure = async () => {
+  // `twin`: 'computed' (the case and its twin in the two workers: the figure that counts), or
+  // 'reused' (the same case again: the twin is the last run's, as after a change of the tools'
+  // forces only, and the case runs alone).
+  const measure = async (twin) => {
+    if (twin === 'computed') {
+      await page.evaluate(() => {
+        window.slidelab.state.lastTwin = null;
+      });
+    }
     const r0 = Date.now();
     await page.click('#run');
     await waitForRun(page, 'done');
@@ -50,6 +58,7 @@ test('benchmark: wasm size, navigation to drawn charts, Run to results', async (
         return box.bottom > 0 && box.top < window.innerHeight && box.height > 0;
       }).length;
       return {
+        reused: window.slidelab.state.results.twinReused,
         workers: [withRun.elapsed_ms, withoutRun.elapsed_ms],
         results: at('slidelab:results') - run,
         shown: at('slidelab:shown') - run,
@@ -64,22 +73,32 @@ test('benchmark: wasm size, navigation to drawn charts, Run to results', async (
     // 'charts': scrolled to the hook-load chart, as after a look at the charts (Run stays in the page's header).
     if (where === 'charts') await page.locator('#chart-hook').evaluate((c) => c.scrollIntoView({ block: 'start' }));
     const runs = [];
-    for (let i = 0; i < 3; i++) runs.push(await measure());
-    series.push({ where, runs });
+    for (let i = 0; i < 3; i++) runs.push(await measure('computed'));
+    series.push({ where, twin: 'computed', runs });
   }
+  {
+    const runs = [];
+    for (let i = 0; i < 3; i++) runs.push(await measure('reused'));
+    series.push({ where: 'charts', twin: 'reused', runs });
+  }
+  for (const { twin, runs } of series) for (const r of runs) assert.equal(r.reused, twin === 'reused');
   const ms = (x) => x.toFixed(0);
   const lines = [
     `wasm: ${(wasmGzipBytes / 1024).toFixed(0)} KiB to download, gzip (limit 512 KiB); ${(wasmBytes / 1024).toFixed(0)} KiB uncompressed (limit 1536 KiB)`,
     `navigation to paper case drawn: ${loadMs} ms (target 2000 ms)`,
   ];
-  for (const { where, runs } of series) {
+  for (const { where, twin, runs } of series) {
     const view = where === 'top' ? 'at the top of the page' : 'scrolled to the hook-load chart';
+    const what =
+      twin === 'computed'
+        ? `paper case and its twin, ${view} (${runs[0].inView} charts in view): ${runs.map((r) => ms(r.shown)).join(', ')} ms (target 350 ms)`
+        : `paper case with its twin from the last run (as after a change of the tools' forces), ${view}: ${runs.map((r) => ms(r.shown)).join(', ')} ms`;
     lines.push(
-      `Run to what is in view shown, paper case and its twin, ${view} (${runs[0].inView} charts in view): ${runs.map((r) => ms(r.shown)).join(', ')} ms (target 350 ms)`,
+      `Run to what is in view shown, ${what}`,
       `  Run to every chart and view drawn: ${runs.map((r) => ms(r.drawn)).join(', ')} ms; click to done, wall clock: ${runs.map((r) => r.wallMs).join(', ')} ms`,
       ...runs.map(
         (r, i) =>
-          `  run ${i + 1}: workers ${r.workers.map(ms).join(' / ')} ms, both results in ${ms(r.results)} ms, ` +
+          `  run ${i + 1}: ${r.reused ? `worker ${ms(r.workers[0])} ms (the twin reused)` : `workers ${r.workers.map(ms).join(' / ')} ms`}, both results in ${ms(r.results)} ms, ` +
           `in view shown ${ms(r.shown - r.results)} ms later, everything drawn ${ms(r.drawn - r.results)} ms later`,
       ),
     );

@@ -103,6 +103,46 @@ test('editing a field and running uses the edit', async () => {
   await page.close();
 });
 
+test("a run that changes only the tools' forces reuses the twin, to the bit; other edits run it again", async () => {
+  const page = await freshPage();
+  const twinOf = () =>
+    page.evaluate(() => {
+      const r = window.slidelab.state.results;
+      return { reused: r.twinReused, digest: r.withoutRun.digest, status: document.getElementById('status').textContent };
+    });
+  const first = await twinOf();
+  assert.equal(first.reused, false, "the page's first run has no twin to reuse");
+  // An amplitude: the twin (every force zero) is the same case.
+  await page.fill('[data-path="oscillators[1].amplitude_n"]', '41.5');
+  await page.waitForTimeout(200);
+  await page.click('#run');
+  await waitForRun(page, 'done');
+  const reused = await twinOf();
+  assert.equal(reused.reused, true);
+  assert.deepEqual(reused.digest, first.digest);
+  assert.match(reused.status, /twin without oscillators is the last run/);
+  // The same case with the twin run afresh gives the same twin to the bit.
+  await page.evaluate(() => {
+    window.slidelab.state.lastTwin = null;
+  });
+  await page.click('#run');
+  await waitForRun(page, 'done');
+  const fresh = await twinOf();
+  assert.equal(fresh.reused, false);
+  assert.deepEqual(fresh.digest, reused.digest);
+  assert.doesNotMatch(fresh.status, /twin without oscillators is the last run/);
+  // The WOB changes the twin: it runs again, and its figures move.
+  await page.fill('[data-path="operation.wob.force_n"]', '30');
+  await page.waitForTimeout(200);
+  await page.click('#run');
+  await waitForRun(page, 'done');
+  const moved = await twinOf();
+  assert.equal(moved.reused, false);
+  assert.notDeepEqual(moved.digest, first.digest);
+  assert.deepEqual(page.errors, []);
+  await page.close();
+});
+
 test('an invalid value shows its message next to the field and explains the disabled Run', async () => {
   const page = await freshPage();
   await page.fill('[data-path="oscillators[2].md_m"]', '99999');
