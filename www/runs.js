@@ -62,7 +62,8 @@ function endJob(runState) {
 
 /**
  * Run a case and its twin without oscillators in the two workers, with progress (`label` goes in
- * front of it). Resolves with {withRun, withoutRun, summary}; rejects as SolverWorker.run does.
+ * front of it). Resolves with {withRun, withoutRun, twinReused, summary}; rejects as
+ * SolverWorker.run does.
  */
 async function runPair(caseObj, runState, { fault = null, label = '' } = {}) {
   // The twin has every tool's force zero, so a run that changes only the tools' forces (the
