@@ -258,3 +258,25 @@ fn the_along_string_export_has_no_infinite_row() {
     let _ = std::fs::remove_dir_all(&dir);
     let _ = std::fs::remove_file(&path);
 }
+
+/// `bench --digests`: every check case gives one digest on every vector path this CPU has and
+/// when advanced a few steps at a time, and the ten cases give ten different digests (a digest
+/// of nothing, or of one case's output for all, would not).
+#[test]
+fn bench_digests_agree_across_paths_and_chunks_and_tell_cases_apart() {
+    let out = slidelab().args(["bench", "--digests"]).output().unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(!text.contains("DIFFERS"), "{text}");
+    assert!(
+        text.trim_end()
+            .ends_with("every path and chunking gives the same bits"),
+        "{text}"
+    );
+    let digests: std::collections::BTreeSet<&str> = text
+        .lines()
+        .filter_map(|l| l.split_whitespace().last())
+        .filter(|d| d.len() == 16 && d.chars().all(|c| c.is_ascii_hexdigit()))
+        .collect();
+    assert_eq!(digests.len(), 10, "{text}");
+}

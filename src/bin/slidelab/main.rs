@@ -16,6 +16,7 @@
 //!   slidelab optimize DESIGN.json [--out DIR]
 //!                                   number and spacing of oscillators within pressure and fatigue
 //!   slidelab bench [--repeat N] [--case paper|6000] [--path avx512|avx2|baseline] [--runs-only]
+//!   slidelab bench --digests
 //!                                   time the paper case, a 6000 m well, a sweep and a limit
 //!
 //! Exit status: 0 done, 1 a run or a write failed, 2 the input has problems (on stderr),
@@ -29,6 +30,7 @@ use std::path::Path;
 use std::process::ExitCode;
 
 mod bench;
+mod digests;
 mod export;
 
 const USAGE: &str = "usage:
@@ -41,7 +43,8 @@ const USAGE: &str = "usage:
                  [--min-bit-speed-fraction F] [--criteria hook_load,sliding_to_bottom,lockup,vertical_buckling] [--out DIR]
   slidelab check-grid CASE.json|- [--out DIR]
   slidelab optimize DESIGN.json|- [--out DIR]
-  slidelab bench [--repeat N] [--case paper|6000] [--path avx512|avx2|baseline] [--runs-only]";
+  slidelab bench [--repeat N] [--case paper|6000] [--path avx512|avx2|baseline] [--runs-only]
+  slidelab bench --digests";
 
 /// A case as a file: `"$schema"` first, so that an editor checks and completes it.
 #[derive(Serialize)]
@@ -229,6 +232,10 @@ fn run(args: &[String]) -> Result<ExitCode, ExitCode> {
                 |r| r,
                 export::write_design,
             )
+        }
+        "bench" if args.iter().any(|a| a == "--digests") => {
+            digests::print();
+            ExitCode::SUCCESS
         }
         "bench" => {
             let repeat = flag_f64(args, "--repeat")?.map_or(3, |v| v.max(1.0) as usize);
