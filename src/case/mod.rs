@@ -7,7 +7,9 @@ mod presets;
 mod survey;
 mod validate;
 
-pub use presets::{example_tools, paper_case, preset, preset_names, ExampleTool};
+pub use presets::{
+    example_tools, paper_case, preset, preset_names, turning_survey_case, ExampleTool,
+};
 pub use survey::{parse_survey_csv, MAX_SURVEY_BYTES, MAX_SURVEY_ROWS};
 pub use validate::{validate_fields, FieldError, MAX_OSCILLATORS};
 

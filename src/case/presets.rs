@@ -100,6 +100,53 @@ pub fn paper_case() -> Case {
     }
 }
 
+/// A check case, not a preset: the paper case with a heavier string near the bit (HWDP and a
+/// BHA), a cased top hole of other friction and a survey that turns as it builds, run for 3 s.
+/// Its sweep has runs of every length, split where sections meet and where the well walks; the
+/// kernel's tests and `slidelab bench --digests` use it.
+pub fn turning_survey_case() -> Case {
+    let mut c = paper_case();
+    c.numerics.duration_s = 3.0;
+    let pipe = c.string[0].clone();
+    let mut hwdp = pipe.clone();
+    hwdp.name = "HWDP".into();
+    hwdp.linear_mass_kg_per_m = 74.0;
+    hwdp.inner_diameter_m = 0.0762;
+    hwdp.length_m = 301.0;
+    let mut bha = pipe.clone();
+    bha.name = "BHA".into();
+    bha.outer_diameter_m = 0.1651;
+    bha.inner_diameter_m = 0.0714;
+    bha.linear_mass_kg_per_m = 136.0;
+    bha.length_m = 97.0;
+    let mut top = pipe;
+    top.length_m = c.well.td_md_m - 301.0 - 97.0;
+    c.string = vec![top, hwdp, bha];
+    let mut casing = c.hole[0].clone();
+    casing.name = "casing".into();
+    casing.bottom_md_m = 1203.5;
+    casing.cased = true;
+    casing.mu_static = Some(0.18);
+    casing.mu_dynamic = Some(0.15);
+    c.hole.insert(0, casing);
+    let st = |md_m: f64, inclination_deg: f64, azimuth_deg: f64| SurveyStation {
+        md_m,
+        inclination_deg,
+        azimuth_deg,
+    };
+    let td = c.well.td_md_m;
+    c.well.trajectory = Trajectory::Survey {
+        stations: vec![
+            st(0.0, 0.0, 0.0),
+            st(500.0, 0.0, 0.0),
+            st(1400.0, 60.0, 15.0),
+            st(2000.0, 90.0, 40.0),
+            st(td, 90.0, 40.0),
+        ],
+    };
+    c
+}
+
 /// A generic example tool by its spec: a size class and typical figures for such a tool, stated
 /// as examples for a first case. They are round numbers of the usual order for the class, not
 /// any maker's data; a real tool's ΔP, pump-open area and frequency come from its data sheet.

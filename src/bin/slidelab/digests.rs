@@ -4,7 +4,7 @@
 //! the sweep cuts differently: presets, a deep well, the exponential law, a survey that turns
 //! (walk, sections, runs of every length), the helix, and tools at the ends and on one node.
 
-use slidelab::case::{paper_case, preset, Case, FrictionTransition, SurveyStation, Trajectory};
+use slidelab::case::{paper_case, preset, turning_survey_case, Case, FrictionTransition};
 use slidelab::dynamics::{Simulation, VectorPath};
 
 /// FNV-1a over the bytes: stable across toolchains, so digests compare between builds.
@@ -12,51 +12,6 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
         (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
     })
-}
-
-/// The paper case with a heavier string near the bit, a cased top hole of other friction and a
-/// survey that turns: runs of every length, split where the well walks.
-fn turning_survey() -> Case {
-    let mut c = paper_case();
-    c.numerics.duration_s = 3.0;
-    let pipe = c.string[0].clone();
-    let mut hwdp = pipe.clone();
-    hwdp.name = "HWDP".into();
-    hwdp.linear_mass_kg_per_m = 74.0;
-    hwdp.inner_diameter_m = 0.0762;
-    hwdp.length_m = 301.0;
-    let mut bha = pipe.clone();
-    bha.name = "BHA".into();
-    bha.outer_diameter_m = 0.1651;
-    bha.inner_diameter_m = 0.0714;
-    bha.linear_mass_kg_per_m = 136.0;
-    bha.length_m = 97.0;
-    let mut top = pipe;
-    top.length_m = c.well.td_md_m - 301.0 - 97.0;
-    c.string = vec![top, hwdp, bha];
-    let mut casing = c.hole[0].clone();
-    casing.name = "casing".into();
-    casing.bottom_md_m = 1203.5;
-    casing.cased = true;
-    casing.mu_static = Some(0.18);
-    casing.mu_dynamic = Some(0.15);
-    c.hole.insert(0, casing);
-    let st = |md_m: f64, inclination_deg: f64, azimuth_deg: f64| SurveyStation {
-        md_m,
-        inclination_deg,
-        azimuth_deg,
-    };
-    let td = c.well.td_md_m;
-    c.well.trajectory = Trajectory::Survey {
-        stations: vec![
-            st(0.0, 0.0, 0.0),
-            st(500.0, 0.0, 0.0),
-            st(1400.0, 60.0, 15.0),
-            st(2000.0, 90.0, 40.0),
-            st(td, 90.0, 40.0),
-        ],
-    };
-    c
 }
 
 fn cases() -> Vec<(&'static str, Case)> {
@@ -71,12 +26,12 @@ fn cases() -> Vec<(&'static str, Case)> {
     exponential.friction.transition = FrictionTransition::Exponential {
         critical_velocity_m_s: 0.01,
     };
-    let mut helix = turning_survey();
+    let mut helix = turning_survey_case();
     helix.friction.buckling_contact = true;
     let mut lateral_helix = preset_of("long_lateral");
     lateral_helix.friction.buckling_contact = true;
     lateral_helix.numerics.duration_s = 8.0;
-    let mut tools = turning_survey();
+    let mut tools = turning_survey_case();
     let td = tools.well.td_md_m;
     let tool = tools.oscillators[0].clone();
     for (md_m, frequency_factor) in [(1.0, 1.0), (td - 1.0, 1.0), (1430.0, 1.3), (td, 1.0)] {
@@ -92,7 +47,7 @@ fn cases() -> Vec<(&'static str, Case)> {
         ("long_lateral", preset_of("long_lateral")),
         ("6000 m, 10 s", deep),
         ("exponential law, 8 s", exponential),
-        ("turning survey, 3 s", turning_survey()),
+        ("turning survey, 3 s", turning_survey_case()),
         ("turning survey, helix", helix),
         ("long lateral, helix, 8 s", lateral_helix),
         ("tools at the ends", tools),
