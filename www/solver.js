@@ -139,7 +139,9 @@ const CHUNK_TARGET_MS = 40;
 /**
  * Run a case to its end in chunks of about 40 ms. `onChunk(stepsDone, totalSteps, done)` is
  * called after every chunk, the last one too (it may throw, which stops the run before its result
- * is taken). `digestOnly`: the result is only `{digest}` (a study's run). Blocks: run it in a worker.
+ * is taken); `totalSteps` is what the run plans now: one that goes on until it settles plans more
+ * each time it goes on, so its progress steps back instead of waiting at 100 %. `digestOnly`:
+ * the result is only `{digest}` (a study's run). Blocks: run it in a worker.
  * @param {Case} c
  * @param {(stepsDone: number, totalSteps: number, done: boolean) => void} [onChunk]
  * @param {{digestOnly?: boolean}} [options]
@@ -149,7 +151,6 @@ export function simulate(c, onChunk, { digestOnly = false } = {}) {
   let run;
   try {
     run = new wasm.Run(c);
-    const total = run.totalSteps();
     let chunk = 200;
     let done = false;
     while (!done) {
@@ -157,7 +158,7 @@ export function simulate(c, onChunk, { digestOnly = false } = {}) {
       done = run.advance(chunk);
       const dt = performance.now() - c0;
       if (dt > 0) chunk = Math.max(50, Math.min(200000, Math.round((chunk * CHUNK_TARGET_MS) / dt)));
-      onChunk?.(run.stepsDone(), total, done);
+      onChunk?.(run.stepsDone(), run.totalSteps(), done);
     }
     // The steps taken: a run that goes on until it settles takes more than it planned.
     return { result: digestOnly ? run.digestOnly() : run.result(), totalSteps: run.stepsDone() };

@@ -48,6 +48,12 @@ test('real workers: pre-emption, a stale abort, the error shape and the pool ret
     const planned = await settle(w.run(twin));
     twin.numerics.settle = { tolerance: 1e-9, max_duration_s: 0.8 };
     const extended = await settle(w.run(twin));
+    // A run planned shorter than the first chunk (200 steps) goes on at its planned end within
+    // that chunk: its progress then counts against what it plans now, below 100 %.
+    const short = structuredClone(twin);
+    short.numerics.duration_s = 0.06;
+    const progress = [];
+    const goesOn = await settle(w.run(short, { onProgress: (p) => progress.push(p) }));
     const pool = new WorkerPool(2);
     let results = 0;
     await pool.map([c, c, c], (worker, x) => worker.run(x), { onResult: () => results++ });
@@ -57,6 +63,8 @@ test('real workers: pre-emption, a stale abort, the error shape and the pool ret
       invalid,
       planned,
       extended,
+      goesOn,
+      progress: progress.map((p) => ({ fraction: p.fraction, stepsDone: p.stepsDone, totalSteps: p.totalSteps })),
       results,
       retired: pool.workers.map((x) => x.worker === null && !x.busy),
     };
@@ -68,6 +76,12 @@ test('real workers: pre-emption, a stale abort, the error shape and the pool ret
     `the newer run did not complete: ${JSON.stringify(out.secondOutcome)}`,
   );
   assert.ok(out.extended.steps > out.planned.steps, `a run that went on reports its steps: ${JSON.stringify(out)}`);
+  // 0.06 s at Δt 0.4 ms: 150 steps planned, done in the first chunk, which then goes on.
+  const first = out.progress[0];
+  assert.ok(first, JSON.stringify(out.progress));
+  assert.equal(first.stepsDone, 150, JSON.stringify(out.progress));
+  assert.ok(first.totalSteps > 150 && first.fraction < 1, `progress while going on: ${JSON.stringify(out.progress)}`);
+  assert.ok(out.goesOn.steps > 150, JSON.stringify(out.goesOn));
   assert.equal(out.invalid.name, 'SolverError');
   assert.equal(out.invalid.kind, 'invalid');
   assert.ok(
