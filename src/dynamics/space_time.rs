@@ -108,7 +108,6 @@ pub struct SpaceTimeRecorder {
     map: SpaceTime,
     /// Bin b holds nodes ⌈b·n/bins⌉ to ⌈(b + 1)·n/bins⌉ (`bin_of`).
     n_nodes: usize,
-    nodes_in_bin: Vec<f64>,
     every: u64,
     offered: u64,
     /// Offers since the start (`offered` restarts when the map halves).
@@ -165,7 +164,6 @@ impl SpaceTimeRecorder {
                 window: Frames::default(),
             },
             n_nodes: n,
-            nodes_in_bin,
             every,
             offered: 0,
             offers: 0,
@@ -263,8 +261,8 @@ impl SpaceTimeRecorder {
             }
             let (down, up) = ((moving + net_down) / 2, (moving - net_down) / 2);
             let stuck = (end - start) as i32 - moving;
+            let c = ((end - start) as f64).max(1.0);
             start = end;
-            let c = self.nodes_in_bin[b].max(1.0);
             self.states[b] = majority([up as u32, stuck as u32, down as u32]);
             self.velocity_sum[b] = v / c;
             self.force_sum[b] = f / c;

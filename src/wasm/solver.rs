@@ -124,14 +124,18 @@ impl Run {
         Ok(true)
     }
 
+    /// The output of a completed run.
+    fn finished(&self) -> Result<&RunOutput, JsValue> {
+        self.output
+            .as_ref()
+            .ok_or_else(|| throw(Error::internal("the run has not finished")))
+    }
+
     /// Only the digest of a completed run, `{digest}`: what a sweep reads of each of its runs,
     /// without copying out the series, snapshots and space-time map (megabytes a run).
     #[wasm_bindgen(js_name = digestOnly, unchecked_return_type = "{ digest: RunDigest }")]
     pub fn digest_only(&self) -> Result<JsValue, JsValue> {
-        let out = self
-            .output
-            .as_ref()
-            .ok_or_else(|| throw(Error::internal("the run has not finished")))?;
+        let out = self.finished()?;
         let o = Object::new();
         Reflect::set(&o, &JsValue::from_str("digest"), &to_js(&out.digest))?;
         Ok(o.into())
@@ -142,10 +146,7 @@ impl Run {
     /// objects. `axial_force_mean_n` is the window mean along the string (for the buckling chart).
     #[wasm_bindgen(unchecked_return_type = "RunResult")]
     pub fn result(&self) -> Result<JsValue, JsValue> {
-        let out = self
-            .output
-            .as_ref()
-            .ok_or_else(|| throw(Error::internal("the run has not finished")))?;
+        let out = self.finished()?;
         let o = Object::new();
         let set = |obj: &Object, k: &str, v: &JsValue| {
             Reflect::set(obj, &JsValue::from_str(k), v).map(|_| ())

@@ -110,14 +110,17 @@ test("a run that changes only the tools' forces reuses the twin, to the bit; oth
       const r = window.slidelab.state.results;
       return { reused: r.twinReused, digest: r.withoutRun.digest, status: document.getElementById('status').textContent };
     });
+  const runAgain = async () => {
+    await page.click('#run');
+    await waitForRun(page, 'done');
+    return twinOf();
+  };
   const first = await twinOf();
   assert.equal(first.reused, false, "the page's first run has no twin to reuse");
   // An amplitude: the twin (every force zero) is the same case.
   await page.fill('[data-path="oscillators[1].amplitude_n"]', '41.5');
   await page.waitForTimeout(200);
-  await page.click('#run');
-  await waitForRun(page, 'done');
-  const reused = await twinOf();
+  const reused = await runAgain();
   assert.equal(reused.reused, true);
   assert.deepEqual(reused.digest, first.digest);
   assert.match(reused.status, /twin without oscillators is the last run/);
@@ -125,18 +128,14 @@ test("a run that changes only the tools' forces reuses the twin, to the bit; oth
   await page.evaluate(() => {
     window.slidelab.state.lastTwin = null;
   });
-  await page.click('#run');
-  await waitForRun(page, 'done');
-  const fresh = await twinOf();
+  const fresh = await runAgain();
   assert.equal(fresh.reused, false);
   assert.deepEqual(fresh.digest, reused.digest);
   assert.doesNotMatch(fresh.status, /twin without oscillators is the last run/);
   // The WOB changes the twin: it runs again, and its figures move.
   await page.fill('[data-path="operation.wob.force_n"]', '30');
   await page.waitForTimeout(200);
-  await page.click('#run');
-  await waitForRun(page, 'done');
-  const moved = await twinOf();
+  const moved = await runAgain();
   assert.equal(moved.reused, false);
   assert.notDeepEqual(moved.digest, first.digest);
   assert.deepEqual(page.errors, []);

@@ -86,15 +86,20 @@ impl Timing {
     }
 }
 
-pub fn run(options: &Options) {
-    let repeat = options.repeat;
-    let mut cases = vec![("paper", "paper case, 3000 m", paper_case())];
+/// The paper case drilled on to 6000 m: twice the nodes, the same per-node work.
+pub fn deep_well_case() -> slidelab::case::Case {
     let mut deep = paper_case();
     deep.name = "6000 m well".into();
     deep.well.td_md_m = 6000.0;
     deep.hole[0].bottom_md_m = 6000.0;
     deep.string[0].length_m = 6000.0;
-    cases.push(("6000", "6000 m well", deep));
+    deep
+}
+
+pub fn run(options: &Options) {
+    let repeat = options.repeat;
+    let mut cases = vec![("paper", "paper case, 3000 m", paper_case())];
+    cases.push(("6000", "6000 m well", deep_well_case()));
     cases.retain(|(key, _, _)| options.case.as_deref().is_none_or(|c| c == *key));
     let widest = VectorPath::detect();
     println!(

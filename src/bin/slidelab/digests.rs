@@ -16,10 +16,7 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 
 fn cases() -> Vec<(&'static str, Case)> {
     let preset_of = |name: &str| preset(name).expect("a preset");
-    let mut deep = paper_case();
-    deep.well.td_md_m = 6000.0;
-    deep.hole[0].bottom_md_m = 6000.0;
-    deep.string[0].length_m = 6000.0;
+    let mut deep = super::bench::deep_well_case();
     deep.numerics.duration_s = 10.0;
     let mut exponential = paper_case();
     exponential.numerics.duration_s = 8.0;
