@@ -8,9 +8,9 @@
 mod lanes;
 
 use super::friction::TransitionLaw;
+use super::recorder::WindowSums;
 use super::{Simulation, CONTACT_FORCE_MARGIN};
-use crate::string::NodeArray;
-use crate::string::StringModel;
+use crate::string::{NodeArray, NodeBlocks, StringModel};
 pub(super) use lanes::Lanes;
 
 impl Simulation {
@@ -180,15 +180,18 @@ impl Simulation {
         if ACCUMULATE {
             // The hook node is outside the sweep; its window sums are kept here.
             let w = &mut self.recorder.window;
-            w.friction_sum_n[0] += f;
-            w.normal_sum_n[0] += normal;
-            w.axial_sum_n[0] += tn;
-            w.axial_min_n[0] = w.axial_min_n[0].min(tn);
-            w.axial_max_n[0] = w.axial_max_n[0].max(tn);
-            w.friction_work_j[0] += f * v0 * dt;
+            let node = &mut w.nodes;
+            let mut add = |field, x: f64| node.set(field, 0, node.get(field, 0) + x);
+            add(WindowSums::FRICTION_SUM_N, f);
+            add(WindowSums::NORMAL_SUM_N, normal);
+            add(WindowSums::AXIAL_SUM_N, tn);
+            add(WindowSums::FRICTION_WORK_J, f * v0 * dt);
+            let (lo, hi) = (WindowSums::AXIAL_MIN_N, WindowSums::AXIAL_MAX_N);
+            node.set(lo, 0, node.get(lo, 0).min(tn));
+            node.set(hi, 0, node.get(hi, 0).max(tn));
         }
         let accel = (v0_next - v0) / dt;
-        let hook_load_n = top_segment_n + self.coefficients.steady_force_n[0]
+        let hook_load_n = top_segment_n + self.coefficients.shape.get(Shape::STEADY_N, 0)
             - f
             - m.viscous_n_s_per_m[0] * v0_next
             - m.mass_kg[0] * accel;
@@ -285,17 +288,54 @@ pub(super) struct NodeCoefficients {
     /// viscous drag taken at the new velocity.
     keep: Vec<f64>,
     gain: Vec<f64>,
-    /// Weight along the hole minus the return flow's steady drag.
-    steady_force_n: NodeArray,
-    /// With buckling contact: r·ℓ/(4EI) (zero without), and the contact force up to which
-    /// the friction spring stiffens (the one the time step was chosen for, with its margin):
-    /// past it the spring keeps that stiffness, so a helix pressing harder cannot make the
-    /// explicit step unstable; only the tiny elastic travel x_s grows there.
-    helix_coefficient: NodeArray,
-    spring_normal_cap_n: NodeArray,
+    /// The well's shape at each node, in blocks for the sweep (`Shape`).
+    shape: NodeBlocks,
     /// The interior nodes (1 to the one above the bit) in order, and the bit alone.
     runs: Vec<Run>,
     bit: Run,
+}
+
+/// The fields of `NodeCoefficients::shape`: per node, what the contact force and the steady
+/// force take from the well and the string.
+struct Shape;
+
+impl Shape {
+    /// W_lat, the build and walk factors (`StringModel`).
+    const LATERAL_WEIGHT_N: usize = 0;
+    const BUILD: usize = 1;
+    const WALK: usize = 2;
+    /// Weight along the hole minus the return flow's steady drag.
+    const STEADY_N: usize = 3;
+    /// With buckling contact (zero without): the helical buckling load, r·ℓ/(4EI), and the
+    /// contact force up to which the friction spring stiffens (the one the time step was
+    /// chosen for, with its margin): past it the spring keeps that stiffness, so a helix
+    /// pressing harder cannot make the explicit step unstable; only the tiny elastic travel
+    /// x_s grows there.
+    const HELICAL_N: usize = 4;
+    const HELIX_PER_N2: usize = 5;
+    const SPRING_NORMAL_CAP_N: usize = 6;
+
+    fn blocks(m: &StringModel, initial_normal_n: &[f64]) -> NodeBlocks {
+        let n = m.n_nodes();
+        let helix = m.has_helix_contact();
+        let mut b = NodeBlocks::filled(n, &[]);
+        for (i, &normal_n) in initial_normal_n[..n].iter().enumerate() {
+            b.set(Self::LATERAL_WEIGHT_N, i, m.lateral_weight_n[i]);
+            b.set(Self::BUILD, i, m.build_factor[i]);
+            b.set(Self::WALK, i, m.walk_factor[i]);
+            b.set(Self::STEADY_N, i, m.steady_axial_force_n(i));
+            if helix {
+                b.set(Self::HELICAL_N, i, m.helical_n[i]);
+                b.set(Self::HELIX_PER_N2, i, m.helix_contact_per_n2[i]);
+            }
+            b.set(
+                Self::SPRING_NORMAL_CAP_N,
+                i,
+                CONTACT_FORCE_MARGIN * normal_n,
+            );
+        }
+        b
+    }
 }
 
 /// What the space-time map reads on its sample steps (buffers allocated once): the velocities
@@ -344,7 +384,7 @@ struct Run {
 /// The nodes of a block: the widest vector (AVX-512's, a 64-byte line). Blocks start at node 1
 /// (the first the sweep takes, which `NodeArray` puts at the start of a line), so every vector
 /// of every path lies within one line, and runs begin and end at blocks.
-const BLOCK: usize = 8;
+const BLOCK: usize = NodeBlocks::BLOCK;
 
 impl NodeCoefficients {
     pub(super) fn new(
@@ -354,7 +394,6 @@ impl NodeCoefficients {
         initial_normal_n: &[f64],
     ) -> NodeCoefficients {
         let n = m.n_nodes();
-        let helix = m.has_helix_contact();
         let damped = |i: usize| m.mass_kg[i] + m.viscous_n_s_per_m[i] * dt;
         let mut c = NodeCoefficients {
             dt_s: dt,
@@ -362,15 +401,7 @@ impl NodeCoefficients {
             mu_span: (0..n).map(|i| m.mu_static[i] - m.mu_dynamic[i]).collect(),
             keep: (0..n).map(|i| m.mass_kg[i] / damped(i)).collect(),
             gain: (0..n).map(|i| dt / damped(i)).collect(),
-            steady_force_n: NodeArray::from_fn(n, |i| m.steady_axial_force_n(i)),
-            helix_coefficient: if helix {
-                NodeArray::from_slice(&m.helix_contact_per_n2)
-            } else {
-                NodeArray::filled(n, 0.0)
-            },
-            spring_normal_cap_n: NodeArray::from_fn(initial_normal_n.len(), |i| {
-                CONTACT_FORCE_MARGIN * initial_normal_n[i]
-            }),
+            shape: Shape::blocks(m, initial_normal_n),
             runs: Vec::new(),
             bit: Run {
                 start: 0,
@@ -454,27 +485,17 @@ impl NodeCoefficients {
     }
 }
 
-/// The arrays a sweep reads and writes, as pointers to node 0 (each holds every node): the
-/// state (updated in place), the well's shape, the window sums (all placed for the vectors),
-/// and the constants that runs without `uniform` read per node.
+/// What a sweep reads and writes: the state (updated in place, as pointers to node 0 of
+/// arrays that hold every node), the well's shape and the window sums (`NodeBlocks`, as
+/// pointers to their block 0), and the constants that runs without `uniform` read per node.
+#[derive(Clone, Copy)]
 struct Nodes<'a> {
     n: usize,
     u: *mut f64,
     v: *mut f64,
     friction: *mut f64,
-    lateral_weight: *const f64,
-    build: *const f64,
-    walk: *const f64,
-    steady: *const f64,
-    helical: *const f64,
-    helix_coefficient: *const f64,
-    spring_normal_cap: *const f64,
-    friction_sum: *mut f64,
-    normal_sum: *mut f64,
-    axial_sum: *mut f64,
-    axial_min: *mut f64,
-    axial_max: *mut f64,
-    friction_work: *mut f64,
+    shape: *const f64,
+    window: *mut f64,
     stiffness: *const f64,
     keep: *const f64,
     gain: *const f64,
@@ -507,20 +528,17 @@ impl<'a> Nodes<'a> {
             u: all_mut(u),
             v: all_mut(v),
             friction: all_mut(friction),
-            lateral_weight: all(&m.lateral_weight_n),
-            build: all(&m.build_factor),
-            walk: all(&m.walk_factor),
-            steady: all(&c.steady_force_n),
-            // Read only with a helix, which has them for every node.
-            helical: m.helical_n.as_ptr(),
-            helix_coefficient: all(&c.helix_coefficient),
-            spring_normal_cap: all(&c.spring_normal_cap_n),
-            friction_sum: all_mut(&mut w.friction_sum_n),
-            normal_sum: all_mut(&mut w.normal_sum_n),
-            axial_sum: all_mut(&mut w.axial_sum_n),
-            axial_min: all_mut(&mut w.axial_min_n),
-            axial_max: all_mut(&mut w.axial_max_n),
-            friction_work: all_mut(&mut w.friction_work_j),
+            shape: {
+                assert!(c.shape.len() >= n, "the shape is shorter than the string");
+                c.shape.as_ptr()
+            },
+            window: {
+                assert!(
+                    w.nodes.len() >= n,
+                    "the window sums are shorter than the string"
+                );
+                w.nodes.as_mut_ptr()
+            },
             // No segment below the bit: the interior's n − 1 segments.
             stiffness: {
                 let k = &m.segment_stiffness_n_per_m;
@@ -748,7 +766,8 @@ unsafe fn sweep<V: Lanes, L: TransitionLaw, const ACCUMULATE: bool, const HELIX:
     }
     let k = Constants::<f64>::of(&c.bit, c.dt_s);
     let u_here = f64::load(p.u.add(bit));
-    update::<f64, L, ACCUMULATE, true, HELIX>(law, p, &k, bit, u_here, above, -wob);
+    let q = NodeBlocks::offset(bit);
+    update::<f64, L, ACCUMULATE, true, HELIX>(law, p, &k, bit, q, u_here, above, -wob);
 }
 
 /// One run's nodes; `above` is the force of the segment above its first node. Returns that of
@@ -771,17 +790,49 @@ unsafe fn sweep_run<
     dt: f64,
     above: f64,
 ) -> f64 {
+    // The pointers in registers: read through `p` they are read again after every store (in
+    // WebAssembly `p` lies in the memory the stores write).
+    let local = *p;
+    let p = &local;
+    // `i` the node, `q` its place in the blocks (`NodeBlocks::offset`).
     let mut i = run.start;
+    let mut q = NodeBlocks::offset(i);
     let shared = Constants::<V>::of(run, dt);
     let mut below = V::splat(above);
+    // The vector at nodes i + lane…, written out where it is used: no closure, which a
+    // `target_feature` function might call instead of inlining (its vectors then as calls).
+    macro_rules! vector {
+        ($lane:expr) => {{
+            let k = if UNIFORM {
+                shared
+            } else {
+                Constants::<V>::at(p, i + $lane, dt)
+            };
+            below =
+                interior::<V, L, ACCUMULATE, ROOT, HELIX>(law, p, &k, i + $lane, q + $lane, below);
+        }};
+    }
+    // A run starts at a block. Its whole blocks go block by block, each the same few vectors
+    // at fixed offsets from one place (written out: a loop over them is not always unrolled,
+    // and its counter takes a register); the nodes left (above the bit, in one block) vector
+    // by vector, then one at a time.
+    const { assert!(BLOCK == 8 && BLOCK.is_multiple_of(V::N)) };
+    while i + BLOCK <= run.end {
+        macro_rules! vectors_of_a_block {
+            ($($k:literal)*) => {
+                $(if $k * V::N < BLOCK {
+                    vector!($k * V::N);
+                })*
+            };
+        }
+        vectors_of_a_block!(0 1 2 3 4 5 6 7);
+        i += BLOCK;
+        q += BLOCK * NodeBlocks::FIELDS;
+    }
     while i + V::N <= run.end {
-        let k = if UNIFORM {
-            shared
-        } else {
-            Constants::<V>::at(p, i, dt)
-        };
-        below = interior::<V, L, ACCUMULATE, ROOT, HELIX>(law, p, &k, i, below);
+        vector!(0);
         i += V::N;
+        q += V::N;
     }
     let mut below = below.last();
     let shared = Constants::<f64>::of(run, dt);
@@ -791,8 +842,9 @@ unsafe fn sweep_run<
         } else {
             Constants::<f64>::at(p, i, dt)
         };
-        below = interior::<f64, L, ACCUMULATE, ROOT, HELIX>(law, p, &k, i, below);
+        below = interior::<f64, L, ACCUMULATE, ROOT, HELIX>(law, p, &k, i, q, below);
         i += 1;
+        q += 1;
     }
     below
 }
@@ -815,14 +867,15 @@ unsafe fn interior<
     p: &Nodes,
     k: &Constants<V>,
     i: usize,
+    q: usize,
     below_before: V,
 ) -> V {
     let u_here = V::load(p.u.add(i));
     // The one load across two lines: building it from the next vector's first lane was no
     // faster with AVX-512 and slower with AVX2 and SSE2.
-    let below = k.stiffness.mul(V::load(p.u.add(i + 1)).sub(u_here));
+    let below = k.stiffness.mul(V::load(p.u.add(i).add(1)).sub(u_here));
     let above = below.shift_in(below_before);
-    update::<V, L, ACCUMULATE, ROOT, HELIX>(law, p, k, i, u_here, above, below);
+    update::<V, L, ACCUMULATE, ROOT, HELIX>(law, p, k, i, q, u_here, above, below);
     below
 }
 
@@ -839,6 +892,7 @@ unsafe fn interior<
 ///
 /// # Safety
 /// As `sweep`, with `i + N` at most the bit + 1.
+#[allow(clippy::too_many_arguments)] // node i, its place q in the blocks
 #[inline(always)]
 unsafe fn update<
     V: Lanes,
@@ -851,27 +905,27 @@ unsafe fn update<
     p: &Nodes,
     k: &Constants<V>,
     i: usize,
+    q: usize,
     u_here: V,
     above: V,
     below: V,
 ) {
+    // Node i's field of the shape or the window sums. A pointer moved twice, not by a sum
+    // (which could wrap), so that the field's distance is a constant offset of the access.
+    let shape = |field: usize| V::load(p.shape.add(q).add(BLOCK * field));
+    let window = |field: usize| p.window.add(q).add(BLOCK * field);
     let tn = V::splat(0.5).mul(above.add(below));
     let normal = contact_force::<V, ROOT, HELIX>(
         tn,
-        V::load(p.lateral_weight.add(i)),
-        V::load(p.build.add(i)),
-        || V::load(p.walk.add(i)),
-        || {
-            (
-                V::load(p.helix_coefficient.add(i)),
-                V::load(p.helical.add(i)),
-            )
-        },
+        shape(Shape::LATERAL_WEIGHT_N),
+        shape(Shape::BUILD),
+        || shape(Shape::WALK),
+        || (shape(Shape::HELIX_PER_N2), shape(Shape::HELICAL_N)),
     );
     let v = V::load(p.v.add(i));
     let fs = law.mu_lanes(k.mu_dynamic, k.mu_span, v.abs()).mul(normal);
     let spring_normal = if HELIX {
-        V::load(p.spring_normal_cap.add(i)).min(normal)
+        shape(Shape::SPRING_NORMAL_CAP_N).min(normal)
     } else {
         normal
     };
@@ -879,7 +933,7 @@ unsafe fn update<
         .add(k.spring_per_normal.mul(spring_normal).mul(v))
         .clip(fs);
     f.store(p.friction.add(i));
-    let force = below.sub(above).add(V::load(p.steady.add(i))).sub(f);
+    let force = below.sub(above).add(shape(Shape::STEADY_N)).sub(f);
     let v_new = k.keep.mul(v).add(k.gain.mul(force));
     v_new.store(p.v.add(i));
     u_here.add(k.dt.mul(v_new)).store(p.u.add(i));
@@ -887,12 +941,15 @@ unsafe fn update<
         // The window sums: friction, contact and axial force, the axial force's extremes,
         // and the friction's work over the step at the new velocity.
         let add = |a: *mut f64, x: V| V::load(a).add(x).store(a);
-        add(p.friction_sum.add(i), f);
-        add(p.normal_sum.add(i), normal);
-        add(p.axial_sum.add(i), tn);
+        add(window(WindowSums::FRICTION_SUM_N), f);
+        add(window(WindowSums::NORMAL_SUM_N), normal);
+        add(window(WindowSums::AXIAL_SUM_N), tn);
         // The extremes change less and less often as the window goes on: they are stored only
         // when a lane's does (the window's steps are bound by their stores).
-        let (lo, hi) = (p.axial_min.add(i), p.axial_max.add(i));
+        let (lo, hi) = (
+            window(WindowSums::AXIAL_MIN_N),
+            window(WindowSums::AXIAL_MAX_N),
+        );
         let (lo_before, hi_before) = (V::load(lo), V::load(hi));
         if V::any_gt(lo_before, tn) {
             tn.min(lo_before).store(lo);
@@ -900,7 +957,7 @@ unsafe fn update<
         if V::any_gt(tn, hi_before) {
             tn.max(hi_before).store(hi);
         }
-        add(p.friction_work.add(i), f.mul(v_new).mul(k.dt));
+        add(window(WindowSums::FRICTION_WORK_J), f.mul(v_new).mul(k.dt));
     }
 }
 
@@ -1183,18 +1240,23 @@ mod tests {
         assert!(m.walks);
         assert!(!Simulation::new(&paper_case()).model.walks);
         assert!((n - 2) % BLOCK != 0, "{n} nodes");
-        // Node 1 of every array the sweep streams starts a line.
+        // Node 1 of every array the sweep streams starts a line, and of the blocks.
         let node_1 = |a: &[f64]| a.as_ptr().wrapping_add(1) as usize % 64;
-        for a in [
-            &sim.displacement_m[..],
-            &sim.velocity_m_s,
-            &sim.friction_n,
-            &m.lateral_weight_n,
-            &m.build_factor,
-            &k.steady_force_n,
-            &sim.recorder.window.axial_max_n,
-        ] {
+        for a in [&sim.displacement_m[..], &sim.velocity_m_s, &sim.friction_n] {
             assert_eq!(node_1(a), 0);
+        }
+        let block_1 = |b: &NodeBlocks| b.as_ptr().wrapping_add(NodeBlocks::offset(1)) as usize % 64;
+        assert_eq!(block_1(&k.shape), 0);
+        assert_eq!(block_1(&sim.recorder.window.nodes), 0);
+        // The shape in its blocks is the model's.
+        for i in 0..n {
+            assert_eq!(
+                k.shape.get(Shape::LATERAL_WEIGHT_N, i),
+                m.lateral_weight_n[i]
+            );
+            assert_eq!(k.shape.get(Shape::BUILD, i), m.build_factor[i]);
+            assert_eq!(k.shape.get(Shape::WALK, i), m.walk_factor[i]);
+            assert_eq!(k.shape.get(Shape::STEADY_N, i), m.steady_axial_force_n(i));
         }
     }
 

@@ -2,7 +2,7 @@
 //! MD at chosen times, and per-node sums over the analysis window. Never every node every step.
 
 use crate::statics::StaticState;
-use crate::string::NodeArray;
+use crate::string::NodeBlocks;
 use crate::string::StringModel;
 use serde::Serialize;
 
@@ -34,13 +34,10 @@ pub struct WindowSums {
     pub hook_load_sum_n: f64,
     pub hook_load_min_n: f64,
     pub hook_load_max_n: f64,
-    /// Per node, placed for the sweep's vectors.
-    pub friction_sum_n: NodeArray,
-    pub normal_sum_n: NodeArray,
-    pub axial_sum_n: NodeArray,
-    pub axial_min_n: NodeArray,
-    pub axial_max_n: NodeArray,
-    pub friction_work_j: NodeArray,
+    /// Per node, in blocks for the sweep (the fields below): the sums of the friction force,
+    /// the contact force and the axial force, the axial force's extremes, and the friction's
+    /// work.
+    pub nodes: NodeBlocks,
     pub oscillator_work_j: f64,
     pub speed_fit: SpeedFit,
     /// The mean cycle at the tools' frequency: the segment forces (bin-major: one whole copy of
@@ -277,18 +274,26 @@ impl Cycle {
 }
 
 impl WindowSums {
+    /// The fields of `nodes`.
+    pub const FRICTION_SUM_N: usize = 0;
+    pub const NORMAL_SUM_N: usize = 1;
+    pub const AXIAL_SUM_N: usize = 2;
+    pub const AXIAL_MIN_N: usize = 3;
+    pub const AXIAL_MAX_N: usize = 4;
+    pub const FRICTION_WORK_J: usize = 5;
+
     fn new(n_nodes: usize) -> WindowSums {
         WindowSums {
             steps: 0,
             hook_load_sum_n: 0.0,
             hook_load_min_n: f64::INFINITY,
             hook_load_max_n: f64::NEG_INFINITY,
-            friction_sum_n: NodeArray::filled(n_nodes, 0.0),
-            normal_sum_n: NodeArray::filled(n_nodes, 0.0),
-            axial_sum_n: NodeArray::filled(n_nodes, 0.0),
-            axial_min_n: NodeArray::filled(n_nodes, f64::INFINITY),
-            axial_max_n: NodeArray::filled(n_nodes, f64::NEG_INFINITY),
-            friction_work_j: NodeArray::filled(n_nodes, 0.0),
+            nodes: NodeBlocks::filled(n_nodes, &{
+                let mut start = [0.0; 6];
+                start[Self::AXIAL_MIN_N] = f64::INFINITY;
+                start[Self::AXIAL_MAX_N] = f64::NEG_INFINITY;
+                start
+            }),
             oscillator_work_j: 0.0,
             speed_fit: SpeedFit::default(),
             cycle_segment_sum_n: Vec::new(),
@@ -299,7 +304,7 @@ impl WindowSums {
     }
 
     fn with_cycle(mut self, bins: usize) -> WindowSums {
-        let segments = self.friction_sum_n.len().saturating_sub(1);
+        let segments = self.nodes.len().saturating_sub(1);
         self.cycle_segment_sum_n = vec![0.0; segments * bins];
         self.cycle_wob_sum_n = vec![0.0; bins];
         self.cycle_hook_sum_n = vec![0.0; bins];
@@ -357,16 +362,18 @@ impl WindowSums {
         self.hook_load_min_n = self.hook_load_min_n.min(other.hook_load_min_n);
         self.hook_load_max_n = self.hook_load_max_n.max(other.hook_load_max_n);
         let add = |a: &mut [f64], b: &[f64]| a.iter_mut().zip(b).for_each(|(x, y)| *x += y);
-        add(&mut self.friction_sum_n, &other.friction_sum_n);
-        add(&mut self.normal_sum_n, &other.normal_sum_n);
-        add(&mut self.axial_sum_n, &other.axial_sum_n);
-        add(&mut self.friction_work_j, &other.friction_work_j);
-        for (a, b) in self.axial_min_n.iter_mut().zip(other.axial_min_n.iter()) {
-            *a = a.min(*b);
+        for sum in [
+            Self::FRICTION_SUM_N,
+            Self::NORMAL_SUM_N,
+            Self::AXIAL_SUM_N,
+            Self::FRICTION_WORK_J,
+        ] {
+            self.nodes.combine(&other.nodes, sum, |a, b| a + b);
         }
-        for (a, b) in self.axial_max_n.iter_mut().zip(other.axial_max_n.iter()) {
-            *a = a.max(*b);
-        }
+        self.nodes
+            .combine(&other.nodes, Self::AXIAL_MIN_N, f64::min);
+        self.nodes
+            .combine(&other.nodes, Self::AXIAL_MAX_N, f64::max);
         self.oscillator_work_j += other.oscillator_work_j;
         self.speed_fit = self.speed_fit.merged(&other.speed_fit);
         add(&mut self.cycle_segment_sum_n, &other.cycle_segment_sum_n);
@@ -383,7 +390,7 @@ impl WindowSums {
     }
 
     fn mean_string_friction_n(&self) -> f64 {
-        self.friction_sum_n.iter().sum::<f64>() / self.steps.max(1) as f64
+        self.nodes.field(Self::FRICTION_SUM_N).sum::<f64>() / self.steps.max(1) as f64
     }
 }
 
@@ -646,8 +653,8 @@ impl Recorder {
         let mut avg_mu = Vec::with_capacity(n);
         let (mut string_friction, mut string_contact) = (0.0, 0.0);
         for i in 0..n {
-            let f = w.friction_sum_n[i] / steps;
-            let c = w.normal_sum_n[i] / steps;
+            let f = w.nodes.get(WindowSums::FRICTION_SUM_N, i) / steps;
+            let c = w.nodes.get(WindowSums::NORMAL_SUM_N, i) / steps;
             string_friction += f;
             string_contact += c;
             mean_friction.push(f / model.tributary_m[i]);
@@ -658,7 +665,9 @@ impl Recorder {
         let mut peak_alternating_md_m = 0.0;
         let mut peak_alternating_stress_pa: f64 = 0.0;
         for i in 0..n {
-            let amp = 0.5 * (w.axial_max_n[i] - w.axial_min_n[i]);
+            let amp = 0.5
+                * (w.nodes.get(WindowSums::AXIAL_MAX_N, i)
+                    - w.nodes.get(WindowSums::AXIAL_MIN_N, i));
             if amp.is_finite() && amp > peak_alternating_force_n {
                 peak_alternating_force_n = amp;
                 peak_alternating_md_m = model.md_m[i];
@@ -705,7 +714,7 @@ impl Recorder {
             string_friction_n: string_friction,
             string_contact_n: string_contact,
             string_avg_friction_coefficient: ratio(string_friction, string_contact),
-            friction_work_j: w.friction_work_j.iter().sum(),
+            friction_work_j: w.nodes.field(WindowSums::FRICTION_WORK_J).sum(),
             oscillator_work_j: w.oscillator_work_j,
             bit_advance_m: self.bit_end_m
                 - self
@@ -743,9 +752,13 @@ impl Recorder {
             mean_friction_n_per_m: mean_friction,
             mean_contact_n_per_m: mean_contact,
             avg_friction_coefficient: avg_mu,
-            axial_force_mean_n: w.axial_sum_n.iter().map(|a| a / steps).collect(),
-            axial_force_min_n: w.axial_min_n.to_vec(),
-            axial_force_max_n: w.axial_max_n.to_vec(),
+            axial_force_mean_n: w
+                .nodes
+                .field(WindowSums::AXIAL_SUM_N)
+                .map(|a| a / steps)
+                .collect(),
+            axial_force_min_n: w.nodes.field(WindowSums::AXIAL_MIN_N).collect(),
+            axial_force_max_n: w.nodes.field(WindowSums::AXIAL_MAX_N).collect(),
             axial_force_cycle_amplitude_n: cycle_force,
             static_axial_force_n: initial.node_force_n.clone(),
             static_contact_n_per_m: initial

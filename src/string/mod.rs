@@ -8,7 +8,7 @@
 pub mod buckling;
 mod node_array;
 
-pub use node_array::NodeArray;
+pub use node_array::{NodeArray, NodeBlocks};
 
 use crate::case::{Case, NormalForceModel};
 use crate::well::WellPath;
