@@ -210,6 +210,27 @@ fn runs_are_bit_for_bit_repeatable() {
     assert_eq!(a.digest, b.digest);
 }
 
+/// A run without its space-time map (a study's) gives the same digest and series to the bit,
+/// and no map: the map only looks on. On the paper case (tools, window, settling off) and a
+/// case that goes on until it settles.
+#[test]
+fn a_run_without_its_map_has_the_same_digest_and_series() {
+    let mut settling = paper_case().settling();
+    settling.numerics.duration_s = 6.0;
+    for case in [paper_case(), settling] {
+        let full = Simulation::new(&case).run().unwrap();
+        let bare = Simulation::new(&case).without_map().run().unwrap();
+        assert!(!full.space_time.state.is_empty());
+        assert!(bare.space_time.state.is_empty() && bare.space_time.time_s.is_empty());
+        assert_eq!(
+            serde_json::to_string(&bare.digest).unwrap(),
+            serde_json::to_string(&full.digest).unwrap()
+        );
+        assert_eq!(bare.hook_load_n, full.hook_load_n);
+        assert_eq!(bare.axial_force_max_n, full.axial_force_max_n);
+    }
+}
+
 /// Every vector path the CPU has (scalar-width baseline, AVX2, AVX-512) gives the same bits, on
 /// a case with a helix, a survey with walk and window sums, where every branch of the sweep runs.
 #[test]

@@ -150,7 +150,8 @@ const CHUNK_TARGET_MS = 40;
 export function simulate(c, onChunk, { digestOnly = false } = {}) {
   let run;
   try {
-    run = new wasm.Run(c);
+    // A study's run skips the space-time map and the animation's frames (the same digest).
+    run = digestOnly ? wasm.Run.forDigest(c) : new wasm.Run(c);
     let chunk = 200;
     let done = false;
     while (!done) {

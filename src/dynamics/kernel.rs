@@ -67,8 +67,9 @@ impl Simulation {
             a.velocity_before.clear();
             a.velocity_before.extend_from_slice(&self.velocity_m_s);
         }
-        let space_time_step = recording && self.recorder.is_series_step(self.step);
-        if space_time_step && self.space_time.wants_next() {
+        let space_time_step =
+            recording && self.space_time.is_some() && self.recorder.is_series_step(self.step);
+        if space_time_step && self.space_time.as_ref().is_some_and(|m| m.wants_next()) {
             let kept = &mut self.map_inputs;
             kept.velocity_before_m_s.clear();
             kept.velocity_before_m_s
@@ -128,8 +129,11 @@ impl Simulation {
     /// Offer the step to the space-time map: each node stuck or sliding by its friction
     /// element against the limit μ(v)·N this step used (v before the step, N from u^j).
     fn offer_space_time<L: TransitionLaw>(&mut self, law: L, t: f64, wob: f64) {
+        let Some(map) = self.space_time.as_mut() else {
+            return;
+        };
         let c = &mut self.map_inputs;
-        if self.space_time.wants_next() {
+        if map.wants_next() {
             friction_limits(
                 self.simd,
                 law,
@@ -146,13 +150,12 @@ impl Simulation {
         let (f, v_before) = (&self.friction_n[..n], &c.velocity_before_m_s[..n]);
         let (limits, axial) = (&c.friction_limit_n[..n], &c.axial_force_n[..n]);
         // u^j and the velocities before the step: the instant the probe series record.
-        self.space_time
-            .offer(t, v_before, &c.displacement_before_m, |i| {
-                (
-                    super::space_time::node_state(f[i], limits[i], v_before[i]),
-                    axial[i],
-                )
-            });
+        map.offer(t, v_before, &c.displacement_before_m, |i| {
+            (
+                super::space_time::node_state(f[i], limits[i], v_before[i]),
+                axial[i],
+            )
+        });
     }
 
     /// The hook node (Eq. 12) at time `t`: node 0 follows the hook, its friction element is

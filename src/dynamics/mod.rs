@@ -87,7 +87,8 @@ pub struct Simulation {
     /// The widest vectors of the CPU: the sweep is compiled for each (same results).
     simd: VectorPath,
     recorder: Recorder,
-    space_time: space_time::SpaceTimeRecorder,
+    /// None for a run read only for its digest (`without_map`).
+    space_time: Option<space_time::SpaceTimeRecorder>,
     /// What the space-time map reads, kept on its sample steps (its states judge each
     /// friction element with the velocity the step used).
     map_inputs: kernel::MapInputs,
@@ -215,14 +216,13 @@ impl Simulation {
             helix,
             simd: VectorPath::detect(),
             recorder,
-            space_time: space_time::SpaceTimeRecorder::new(
-                &model.md_m,
-                choice.n_steps / record_every + 1,
-            )
-            .with_window(
-                choice.n_steps / record_every + 1,
-                record_every as f64 * dt,
-                space_time::window_frequency_hz(&case.oscillators),
+            space_time: Some(
+                space_time::SpaceTimeRecorder::new(&model.md_m, choice.n_steps / record_every + 1)
+                    .with_window(
+                        choice.n_steps / record_every + 1,
+                        record_every as f64 * dt,
+                        space_time::window_frequency_hz(&case.oscillators),
+                    ),
             ),
             map_inputs: kernel::MapInputs::new(n),
             audit: None,
@@ -230,6 +230,14 @@ impl Simulation {
             initial,
             model,
         }
+    }
+
+    /// The run without its space-time map and the animation's frames, for a run read only
+    /// for its digest (a study's): a tenth less work a step and megabytes less memory, the
+    /// same digest (the map only looks on). Its output's `space_time` is empty.
+    pub fn without_map(mut self) -> Simulation {
+        self.space_time = None;
+        self
     }
 
     pub fn model(&self) -> &StringModel {
@@ -315,7 +323,10 @@ impl Simulation {
             return Err(e);
         }
         let (settled, hook_advance_m) = self.settled();
-        let space_time = self.space_time.finish();
+        let space_time = self
+            .space_time
+            .map(space_time::SpaceTimeRecorder::finish)
+            .unwrap_or_default();
         let mut out = self.recorder.finish(
             &self.model,
             &self.initial,

@@ -501,7 +501,9 @@ pub fn plan(study: &Study) -> Result<SweepPlan, Vec<FieldError>> {
 pub fn run(study: &Study) -> Result<StudyResult, super::StudyError> {
     let plan = plan(study).map_err(super::StudyError::Invalid)?;
     let all: Vec<&Case> = plan.runs.iter().collect();
-    let digests = parallel::map(&all, |c| Simulation::new(c).run().map(|o| o.digest));
+    let digests = parallel::map(&all, |c| {
+        Simulation::new(c).without_map().run().map(|o| o.digest)
+    });
     let mut points = Vec::with_capacity(plan.points.len());
     for p in plan.points {
         let with = digests[p.run].clone().map_err(super::StudyError::Run)?;

@@ -74,6 +74,8 @@ pub fn twin_case(
 pub struct Run {
     sim: Option<Simulation>,
     output: Option<RunOutput>,
+    /// Set up by `forDigest`: `result` is refused.
+    digest_only: bool,
     /// The steps the run took, once it is complete.
     steps_taken: u64,
 }
@@ -89,6 +91,23 @@ impl Run {
         Ok(Run {
             sim: Some(Simulation::new(&c)),
             output: None,
+            digest_only: false,
+            steps_taken: 0,
+        })
+    }
+
+    /// A run read only for its digest (a study's): without the space-time map and the
+    /// animation's frames, which take a tenth of a run's time and megabytes of memory. The
+    /// same digest as `new Run`'s; `result()` is refused, `digestOnly()` gives it.
+    #[wasm_bindgen(js_name = forDigest)]
+    pub fn for_digest(
+        #[wasm_bindgen(unchecked_param_type = "Case")] value: JsValue,
+    ) -> Result<Run, JsValue> {
+        let c = runnable_case_from_js(value)?;
+        Ok(Run {
+            sim: Some(Simulation::new(&c).without_map()),
+            output: None,
+            digest_only: true,
             steps_taken: 0,
         })
     }
@@ -146,6 +165,11 @@ impl Run {
     /// objects. `axial_force_mean_n` is the window mean along the string (for the buckling chart).
     #[wasm_bindgen(unchecked_return_type = "RunResult")]
     pub fn result(&self) -> Result<JsValue, JsValue> {
+        if self.digest_only {
+            return Err(throw(Error::internal(
+                "the run was set up for its digest only (Run.forDigest): take digestOnly()",
+            )));
+        }
         let out = self.finished()?;
         let o = Object::new();
         let set = |obj: &Object, k: &str, v: &JsValue| {

@@ -30,8 +30,15 @@ const summary = summarise(paper, withTools.digest, twin.digest);
 let thrown;
 try { new Run({ ...paper, fluid: { ...paper.fluid, density_kg_m3: 'heavy' } }); } catch (e) { thrown = e; }
 const bad = validateCase({ ...paper, string: [{ ...paper.string[0], inner_diameter_m: 1 }] });
+// A study's run: its digest alone, without the space-time map.
+const bare = Run.forDigest(twinCase(paper));
+while (!bare.advance(100_000));
+const bareDigest = bare.digestOnly().digest;
+let refused;
+try { bare.result(); } catch (e) { refused = e; }
 process.stdout.write(JSON.stringify({ summary, ms, series: withTools.hook_load_n.length,
-  seriesIsFloat64: withTools.hook_load_n instanceof Float64Array, thrown, bad }));
+  seriesIsFloat64: withTools.hook_load_n instanceof Float64Array, thrown, bad,
+  bareDigestSame: JSON.stringify(bareDigest) === JSON.stringify(twin.digest), refused }));
 `;
 
 // A TypeScript user of the package: strict type checking against the package's declarations,
@@ -175,6 +182,8 @@ test('the package installs, declares its types, runs the paper case and its twin
     );
     assert.ok(all.filter(([at]) => SETUP.test(at)).length >= 7, 'the setup figures are missing');
     assert.ok(out.seriesIsFloat64 && out.series > 100, `hook-load series of ${out.series} samples`);
+    assert.ok(out.bareDigestSame, 'Run.forDigest gives the digest of new Run');
+    assert.match(out.refused?.message ?? '', /digest only/);
     assert.equal(out.thrown?.kind, 'invalid');
     assert.match(out.thrown.message, /fluid\.density_kg_m3/);
     assert.ok(Array.isArray(out.thrown.fields));
