@@ -947,17 +947,20 @@ unsafe fn update<
         add(window(WindowSums::FRICTION_SUM_N), f);
         add(window(WindowSums::NORMAL_SUM_N), normal);
         add(window(WindowSums::AXIAL_SUM_N), tn);
-        // The extremes change less and less often as the window goes on: they are stored only
-        // when a lane's does (the window's steps are bound by their stores).
+        // The extremes change less and less often as the window goes on: natively they are
+        // stored only when a lane's does (the window's steps are bound by their stores). In
+        // WebAssembly the test of the lanes costs more than the store; where nothing changed,
+        // the store writes back the same bits.
         let (lo, hi) = (
             window(WindowSums::AXIAL_MIN_N),
             window(WindowSums::AXIAL_MAX_N),
         );
         let (lo_before, hi_before) = (V::load(lo), V::load(hi));
-        if V::any_gt(lo_before, tn) {
+        let always = cfg!(target_arch = "wasm32");
+        if always || V::any_gt(lo_before, tn) {
             tn.min(lo_before).store(lo);
         }
-        if V::any_gt(tn, hi_before) {
+        if always || V::any_gt(tn, hi_before) {
             tn.max(hi_before).store(hi);
         }
         add(window(WindowSums::FRICTION_WORK_J), f.mul(v_new).mul(k.dt));
