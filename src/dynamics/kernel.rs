@@ -509,6 +509,29 @@ struct Nodes<'a> {
 }
 
 impl<'a> Nodes<'a> {
+    /// The pointers moved to node `i`, whose place in the blocks is `q`.
+    ///
+    /// # Safety
+    /// `i` at most the bit, `q` its `NodeBlocks::offset`.
+    #[inline(always)]
+    unsafe fn at(&self, i: usize, q: usize) -> Nodes<'a> {
+        Nodes {
+            n: self.n,
+            u: self.u.add(i),
+            v: self.v.add(i),
+            friction: self.friction.add(i),
+            shape: self.shape.add(q),
+            window: self.window.add(q),
+            stiffness: self.stiffness.add(i),
+            keep: self.keep.add(i),
+            gain: self.gain.add(i),
+            spring_per_normal: self.spring_per_normal.add(i),
+            mu_dynamic: self.mu_dynamic.add(i),
+            mu_span: self.mu_span.add(i),
+            _borrows: std::marker::PhantomData,
+        }
+    }
+
     fn new(
         m: &'a StringModel,
         c: &'a NodeCoefficients,
@@ -804,15 +827,17 @@ unsafe fn sweep_run<
     let mut below = V::splat(above);
     // The vector at nodes i + lane…, written out where it is used: no closure, which a
     // `target_feature` function might call instead of inlining (its vectors then as calls).
+    // `here` is `p` moved to node i (and its place q): the vector's accesses are then
+    // `here` + a constant, which the instruction carries (a sum i + lane computed first could
+    // wrap, so it would not be folded).
     macro_rules! vector {
-        ($lane:expr) => {{
+        ($here:expr, $lane:expr) => {{
             let k = if UNIFORM {
                 shared
             } else {
-                Constants::<V>::at(p, i + $lane, dt)
+                Constants::<V>::at($here, $lane, dt)
             };
-            below =
-                interior::<V, L, ACCUMULATE, ROOT, HELIX>(law, p, &k, i + $lane, q + $lane, below);
+            below = interior::<V, L, ACCUMULATE, ROOT, HELIX>(law, $here, &k, $lane, $lane, below);
         }};
     }
     // A run starts at a block. Its whole blocks go block by block, each the same few vectors
@@ -821,10 +846,11 @@ unsafe fn sweep_run<
     // by vector, then one at a time.
     const { assert!(BLOCK == 8 && BLOCK.is_multiple_of(V::N)) };
     while i + BLOCK <= run.end {
+        let here = p.at(i, q);
         macro_rules! vectors_of_a_block {
             ($($k:literal)*) => {
                 $(if $k * V::N < BLOCK {
-                    vector!($k * V::N);
+                    vector!(&here, $k * V::N);
                 })*
             };
         }
@@ -833,7 +859,7 @@ unsafe fn sweep_run<
         q += BLOCK * NodeBlocks::FIELDS;
     }
     while i + V::N <= run.end {
-        vector!(0);
+        vector!(&p.at(i, q), 0);
         i += V::N;
         q += V::N;
     }
