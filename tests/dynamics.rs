@@ -210,25 +210,49 @@ fn runs_are_bit_for_bit_repeatable() {
     assert_eq!(a.digest, b.digest);
 }
 
-/// A run without its space-time map (a study's) gives the same digest and series to the bit,
-/// and no map: the map only looks on. On the paper case (tools, window, settling off) and a
-/// case that goes on until it settles.
+/// A run for its digest alone (a study's) gives the same digest to the bit, without the map,
+/// the series, probes and snapshots: they only look on. On the paper case (tools: the mean
+/// cycle reads the segment forces in the window), its twin, and runs that go on until they
+/// settle.
 #[test]
-fn a_run_without_its_map_has_the_same_digest_and_series() {
+fn a_run_for_its_digest_alone_has_the_same_digest() {
     let mut settling = paper_case().settling();
     settling.numerics.duration_s = 6.0;
-    for case in [paper_case(), settling] {
+    let cases = [
+        paper_case(),
+        paper_case().without_oscillators(),
+        settling.clone(),
+        settling.without_oscillators(),
+    ];
+    for case in cases {
         let full = Simulation::new(&case).run().unwrap();
-        let bare = Simulation::new(&case).without_map().run().unwrap();
-        assert!(!full.space_time.state.is_empty());
+        let bare = Simulation::new(&case).digest_only().run().unwrap();
+        assert!(!full.space_time.state.is_empty() && !full.hook_load_n.is_empty());
         assert!(bare.space_time.state.is_empty() && bare.space_time.time_s.is_empty());
+        assert!(bare.hook_load_n.is_empty() && bare.probes.is_empty() && bare.snapshots.is_empty());
         assert_eq!(
             serde_json::to_string(&bare.digest).unwrap(),
-            serde_json::to_string(&full.digest).unwrap()
+            serde_json::to_string(&full.digest).unwrap(),
+            "{}",
+            case.name
         );
-        assert_eq!(bare.hook_load_n, full.hook_load_n);
         assert_eq!(bare.axial_force_max_n, full.axial_force_max_n);
+        assert_eq!(
+            bare.axial_force_cycle_amplitude_n,
+            full.axial_force_cycle_amplitude_n
+        );
     }
+}
+
+/// A run that diverges stops at the same step for its digest alone as in full.
+#[test]
+fn a_run_for_its_digest_alone_diverges_where_a_full_one_does() {
+    let mut c = paper_case();
+    c.numerics.duration_s = 2.0;
+    c.numerics.dt = slidelab::case::TimeStep::Seconds(4e-3);
+    let full = Simulation::new(&c).run().unwrap_err();
+    let bare = Simulation::new(&c).digest_only().run().unwrap_err();
+    assert_eq!(full, bare);
 }
 
 /// Every vector path the CPU has (scalar-width baseline, AVX2, AVX-512) gives the same bits, on

@@ -150,7 +150,7 @@ const CHUNK_TARGET_MS = 40;
 export function simulate(c, onChunk, { digestOnly = false } = {}) {
   let run;
   try {
-    // A study's run skips the space-time map and the animation's frames (the same digest).
+    // A study's run skips the space-time map, the frames, series and snapshots (the same digest).
     run = digestOnly ? wasm.Run.forDigest(c) : new wasm.Run(c);
     let chunk = 200;
     let done = false;

@@ -33,7 +33,7 @@ impl Simulation {
         // wants them all, on the steps it samples.
         let recording = self.recorder.wants(self.step);
         let k = &self.model.segment_stiffness_n_per_m[..n - 1];
-        if recording {
+        if recording && self.recorder.wants_segment_forces(self.step) {
             segment_forces(
                 self.simd,
                 k,

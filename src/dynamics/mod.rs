@@ -87,7 +87,7 @@ pub struct Simulation {
     /// The widest vectors of the CPU: the sweep is compiled for each (same results).
     simd: VectorPath,
     recorder: Recorder,
-    /// None for a run read only for its digest (`without_map`).
+    /// None for a run read only for its digest (`digest_only`).
     space_time: Option<space_time::SpaceTimeRecorder>,
     /// What the space-time map reads, kept on its sample steps (its states judge each
     /// friction element with the velocity the step used).
@@ -232,11 +232,12 @@ impl Simulation {
         }
     }
 
-    /// The run without its space-time map and the animation's frames, for a run read only
-    /// for its digest (a study's): a tenth less work a step and megabytes less memory, the
-    /// same digest (the map only looks on). Its output's `space_time` is empty.
-    pub fn without_map(mut self) -> Simulation {
+    /// The run for its digest alone (a study's): without the space-time map, the animation's
+    /// frames, the series, probes and snapshots, which only look on: a tenth to a third less
+    /// work and megabytes less memory, the same digest. Its output has empty series.
+    pub fn digest_only(mut self) -> Simulation {
         self.space_time = None;
+        self.recorder.keep_digest_only();
         self
     }
 

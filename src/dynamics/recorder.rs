@@ -220,6 +220,9 @@ pub struct RunOutput {
 pub struct Recorder {
     n_nodes: usize,
     dt_s: f64,
+    /// Whether the series, probes and snapshots are kept (not for a run read only for its
+    /// digest: `keep_digest_only`).
+    series: bool,
     record_every: u64,
     window_s: (f64, f64),
     probe_nodes: Vec<usize>,
@@ -426,6 +429,7 @@ impl Recorder {
         Recorder {
             n_nodes,
             dt_s,
+            series: true,
             record_every,
             window_s,
             probes: probe_nodes
@@ -462,9 +466,40 @@ impl Recorder {
         step.is_multiple_of(self.record_every)
     }
 
+    /// Keep only what the digest needs: the window sums, the speed fits and the mean cycle,
+    /// not the series, probes and snapshots (a study's run). The digest is the same.
+    pub fn keep_digest_only(&mut self) {
+        self.series = false;
+        for v in [&mut self.time_s, &mut self.hook_load_n, &mut self.wob_n] {
+            *v = Vec::new();
+        }
+        self.probes.clear();
+        self.probe_nodes.clear();
+    }
+
+    /// Whether step `step` is one the recorder looks at (`record` then): a series step or a
+    /// snapshot's. The run checks its hook load on these, whatever the recorder keeps.
     pub fn wants(&self, step: u64) -> bool {
         step.is_multiple_of(self.record_every)
             || self.snapshot_steps.get(self.next_snapshot) == Some(&step)
+    }
+
+    /// Whether `record` at step `step` reads the segment forces: always when the series are
+    /// kept, else only for the mean cycle, in the window.
+    pub fn wants_segment_forces(&self, step: u64) -> bool {
+        if self.series {
+            return self.wants(step);
+        }
+        self.cycle_takes(step)
+    }
+
+    /// Whether step `step` adds to the mean cycle: a series step in the window, with tools.
+    fn cycle_takes(&self, step: u64) -> bool {
+        let t_s = step as f64 * self.dt_s;
+        self.cycle.is_some()
+            && t_s >= self.window_s.0
+            && t_s < self.window_s.1
+            && step.is_multiple_of(self.record_every)
     }
 
     /// Record the friction coefficient F_f/N of step `step`, after the sweep has updated the
@@ -477,6 +512,9 @@ impl Recorder {
         segment_force: &[f64],
         wob_n: f64,
     ) {
+        if !self.series {
+            return;
+        }
         if step.is_multiple_of(self.record_every) {
             for (p, &node) in self.probes.iter_mut().zip(&self.probe_nodes) {
                 let normal = model.normal_force_n(node, node_force(segment_force, node, wob_n));
@@ -513,8 +551,7 @@ impl Recorder {
         }
         let t_s = step as f64 * self.dt_s;
         if let Some(cycle) = self.cycle {
-            let in_window = t_s >= self.window_s.0 && t_s < self.window_s.1;
-            if in_window && step.is_multiple_of(self.record_every) {
+            if self.cycle_takes(step) {
                 let b = cycle.bin(t_s);
                 let w = &mut self.window;
                 w.cycle_count[b] += 1;
@@ -526,6 +563,14 @@ impl Recorder {
                     *sum += f;
                 }
             }
+        }
+        if !self.series {
+            // Its snapshot steps still pass, so that the run checks its hook load on the
+            // steps a full run does.
+            if self.snapshot_steps.get(self.next_snapshot) == Some(&step) {
+                self.next_snapshot += 1;
+            }
+            return;
         }
         if step.is_multiple_of(self.record_every) {
             self.time_s.push(step as f64 * self.dt_s);

@@ -268,7 +268,7 @@ pub fn check_with_limits(
         return Err(CheckError::Invalid { td_m, errors });
     }
     let out = Simulation::new(case)
-        .without_map()
+        .digest_only()
         .run()
         .map_err(|e| CheckError::Diverged {
             td_m,

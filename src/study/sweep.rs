@@ -502,7 +502,7 @@ pub fn run(study: &Study) -> Result<StudyResult, super::StudyError> {
     let plan = plan(study).map_err(super::StudyError::Invalid)?;
     let all: Vec<&Case> = plan.runs.iter().collect();
     let digests = parallel::map(&all, |c| {
-        Simulation::new(c).without_map().run().map(|o| o.digest)
+        Simulation::new(c).digest_only().run().map(|o| o.digest)
     });
     let mut points = Vec::with_capacity(plan.points.len());
     for p in plan.points {

@@ -96,16 +96,17 @@ impl Run {
         })
     }
 
-    /// A run read only for its digest (a study's): without the space-time map and the
-    /// animation's frames, which take a tenth of a run's time and megabytes of memory. The
-    /// same digest as `new Run`'s; `result()` is refused, `digestOnly()` gives it.
+    /// A run read only for its digest (a study's): without the space-time map, the
+    /// animation's frames, the series and the snapshots, which take a tenth to a third of a
+    /// run's time and megabytes of memory. The same digest as `new Run`'s; `result()` is
+    /// refused, `digestOnly()` gives it.
     #[wasm_bindgen(js_name = forDigest)]
     pub fn for_digest(
         #[wasm_bindgen(unchecked_param_type = "Case")] value: JsValue,
     ) -> Result<Run, JsValue> {
         let c = runnable_case_from_js(value)?;
         Ok(Run {
-            sim: Some(Simulation::new(&c).without_map()),
+            sim: Some(Simulation::new(&c).digest_only()),
             output: None,
             digest_only: true,
             steps_taken: 0,
