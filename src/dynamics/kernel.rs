@@ -825,11 +825,10 @@ unsafe fn sweep_run<
     let mut q = NodeBlocks::offset(i);
     let shared = Constants::<V>::of(run, dt);
     let mut below = V::splat(above);
-    // The vector at nodes i + lane…, written out where it is used: no closure, which a
-    // `target_feature` function might call instead of inlining (its vectors then as calls).
-    // `here` is `p` moved to node i (and its place q): the vector's accesses are then
-    // `here` + a constant, which the instruction carries (a sum i + lane computed first could
-    // wrap, so it would not be folded).
+    // The vector at `here` + lane, `here` being `p` moved to node i (and its place q): each
+    // access is then a pointer and a constant the instruction carries (a sum i + lane computed
+    // first could wrap, and would not be folded). A macro, not a closure: a `target_feature`
+    // function may call a closure instead of inlining it, and its vectors then become calls.
     macro_rules! vector {
         ($here:expr, $lane:expr) => {{
             let k = if UNIFORM {
