@@ -33,7 +33,7 @@ impl Simulation {
         // wants them all, on the steps it samples.
         let recording = self.recorder.wants(self.step);
         let k = &self.model.segment_stiffness_n_per_m[..n - 1];
-        if recording && self.recorder.wants_segment_forces(self.step) {
+        if recording && self.recorder.reads_segment_forces(self.step) {
             segment_forces(
                 self.simd,
                 k,
@@ -610,10 +610,10 @@ impl<V: Lanes> Constants<V> {
         }
     }
 
-    /// Nodes `i..i + N`'s own constants.
+    /// The own constants of nodes `i..i + N` on from `p`'s node.
     ///
     /// # Safety
-    /// `i + N` at most the bit.
+    /// Those nodes above the bit.
     #[inline(always)]
     unsafe fn at(p: &Nodes, i: usize, dt: f64) -> Constants<V> {
         Constants {
@@ -791,9 +791,9 @@ unsafe fn sweep<V: Lanes, L: TransitionLaw, const ACCUMULATE: bool, const HELIX:
         return;
     }
     let k = Constants::<f64>::of(&c.bit, c.dt_s);
-    let u_here = f64::load(p.u.add(bit));
-    let q = NodeBlocks::offset(bit);
-    update::<f64, L, ACCUMULATE, true, HELIX>(law, p, &k, bit, q, u_here, above, -wob);
+    let at_bit = p.at(bit, NodeBlocks::offset(bit));
+    let u_here = f64::load(at_bit.u);
+    update::<f64, L, ACCUMULATE, true, HELIX>(law, &at_bit, &k, 0, u_here, above, -wob);
 }
 
 /// One run's nodes; `above` is the force of the segment above its first node. Returns that of
@@ -825,10 +825,11 @@ unsafe fn sweep_run<
     let mut q = NodeBlocks::offset(i);
     let shared = Constants::<V>::of(run, dt);
     let mut below = V::splat(above);
-    // The vector at `here` + lane, `here` being `p` moved to node i (and its place q): each
-    // access is then a pointer and a constant the instruction carries (a sum i + lane computed
-    // first could wrap, and would not be folded). A macro, not a closure: a `target_feature`
-    // function may call a closure instead of inlining it, and its vectors then become calls.
+    // The vector at `here` + lane, `here` being `p` moved to node i (and its place q, from
+    // which the lane is as far in the blocks as in the arrays): each access is then a pointer
+    // and a constant the instruction carries (a sum i + lane computed first could wrap, and
+    // would not be folded). A macro, not a closure: a `target_feature` function may call a
+    // closure instead of inlining it, and its vectors then become calls.
     macro_rules! vector {
         ($here:expr, $lane:expr) => {{
             let k = if UNIFORM {
@@ -836,7 +837,7 @@ unsafe fn sweep_run<
             } else {
                 Constants::<V>::at($here, $lane, dt)
             };
-            below = interior::<V, L, ACCUMULATE, ROOT, HELIX>(law, $here, &k, $lane, $lane, below);
+            below = interior::<V, L, ACCUMULATE, ROOT, HELIX>(law, $here, &k, $lane, below);
         }};
     }
     // A run starts at a block. Its whole blocks go block by block, each the same few vectors
@@ -865,24 +866,26 @@ unsafe fn sweep_run<
     let mut below = below.last();
     let shared = Constants::<f64>::of(run, dt);
     while i < run.end {
+        let here = p.at(i, q);
         let k = if UNIFORM {
             shared
         } else {
-            Constants::<f64>::at(p, i, dt)
+            Constants::<f64>::at(&here, 0, dt)
         };
-        below = interior::<f64, L, ACCUMULATE, ROOT, HELIX>(law, p, &k, i, q, below);
+        below = interior::<f64, L, ACCUMULATE, ROOT, HELIX>(law, &here, &k, 0, below);
         i += 1;
         q += 1;
     }
     below
 }
 
-/// The interior nodes `i..i + N`: the segment forces from u^j (tension positive) below each,
-/// and above each from the vector before (`below_before`, whose last lane is the segment above
-/// node i), then the update. Returns the forces below.
+/// The interior nodes `lane..lane + N` on from `p` (moved to a node by `Nodes::at`): the
+/// segment forces from u^j (tension positive) below each, and above each from the vector
+/// before (`below_before`, whose last lane is the segment above the first), then the update.
+/// Returns the forces below.
 ///
 /// # Safety
-/// As `sweep`, with `i + N` at most the bit.
+/// As `sweep`, with the N nodes in the block of `p`'s node and above the bit.
 #[inline(always)]
 unsafe fn interior<
     V: Lanes,
@@ -894,20 +897,20 @@ unsafe fn interior<
     law: L,
     p: &Nodes,
     k: &Constants<V>,
-    i: usize,
-    q: usize,
+    lane: usize,
     below_before: V,
 ) -> V {
-    let u_here = V::load(p.u.add(i));
+    let u_here = V::load(p.u.add(lane));
     // The one load across two lines: building it from the next vector's first lane was no
     // faster with AVX-512 and slower with AVX2 and SSE2.
-    let below = k.stiffness.mul(V::load(p.u.add(i).add(1)).sub(u_here));
+    let below = k.stiffness.mul(V::load(p.u.add(lane).add(1)).sub(u_here));
     let above = below.shift_in(below_before);
-    update::<V, L, ACCUMULATE, ROOT, HELIX>(law, p, k, i, q, u_here, above, below);
+    update::<V, L, ACCUMULATE, ROOT, HELIX>(law, p, k, lane, u_here, above, below);
     below
 }
 
-/// Nodes `i..i + N` with the forces of the segments above and below them: contact force from
+/// Nodes `lane..lane + N` on from `p` (moved to a node by `Nodes::at`) with the forces of the
+/// segments above and below them: contact force from
 /// the axial force, μ(v), the Iwan element clipped to ±μN, the leapfrog update, and (on window
 /// steps) the window sums. No floating-point contraction, so every instruction set gives the
 /// same bits; no branch but the one that skips storing window extremes that did not change.
@@ -919,8 +922,7 @@ unsafe fn interior<
 /// of the cost, and chosen per node so that it cannot depend on how nodes are grouped.
 ///
 /// # Safety
-/// As `sweep`, with `i + N` at most the bit + 1.
-#[allow(clippy::too_many_arguments)] // node i, its place q in the blocks
+/// As `sweep`, with the N nodes in the block of `p`'s node and at most the bit.
 #[inline(always)]
 unsafe fn update<
     V: Lanes,
@@ -932,16 +934,15 @@ unsafe fn update<
     law: L,
     p: &Nodes,
     k: &Constants<V>,
-    i: usize,
-    q: usize,
+    lane: usize,
     u_here: V,
     above: V,
     below: V,
 ) {
-    // Node i's field of the shape or the window sums. A pointer moved twice, not by a sum
+    // The nodes' field of the shape or the window sums. A pointer moved twice, not by a sum
     // (which could wrap), so that the field's distance is a constant offset of the access.
-    let shape = |field: usize| V::load(p.shape.add(q).add(BLOCK * field));
-    let window = |field: usize| p.window.add(q).add(BLOCK * field);
+    let shape = |field: usize| V::load(p.shape.add(lane).add(BLOCK * field));
+    let window = |field: usize| p.window.add(lane).add(BLOCK * field);
     let tn = V::splat(0.5).mul(above.add(below));
     let normal = contact_force::<V, ROOT, HELIX>(
         tn,
@@ -950,21 +951,21 @@ unsafe fn update<
         || shape(Shape::WALK),
         || (shape(Shape::HELIX_PER_N2), shape(Shape::HELICAL_N)),
     );
-    let v = V::load(p.v.add(i));
+    let v = V::load(p.v.add(lane));
     let fs = law.mu_lanes(k.mu_dynamic, k.mu_span, v.abs()).mul(normal);
     let spring_normal = if HELIX {
         shape(Shape::SPRING_NORMAL_CAP_N).min(normal)
     } else {
         normal
     };
-    let f = V::load(p.friction.add(i))
+    let f = V::load(p.friction.add(lane))
         .add(k.spring_per_normal.mul(spring_normal).mul(v))
         .clip(fs);
-    f.store(p.friction.add(i));
+    f.store(p.friction.add(lane));
     let force = below.sub(above).add(shape(Shape::STEADY_N)).sub(f);
     let v_new = k.keep.mul(v).add(k.gain.mul(force));
-    v_new.store(p.v.add(i));
-    u_here.add(k.dt.mul(v_new)).store(p.u.add(i));
+    v_new.store(p.v.add(lane));
+    u_here.add(k.dt.mul(v_new)).store(p.u.add(lane));
     if ACCUMULATE {
         // The window sums: friction, contact and axial force, the axial force's extremes,
         // and the friction's work over the step at the new velocity.

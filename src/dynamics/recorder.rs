@@ -484,13 +484,10 @@ impl Recorder {
             || self.snapshot_steps.get(self.next_snapshot) == Some(&step)
     }
 
-    /// Whether `record` at step `step` reads the segment forces: always when the series are
-    /// kept, else only for the mean cycle, in the window.
-    pub fn wants_segment_forces(&self, step: u64) -> bool {
-        if self.series {
-            return self.wants(step);
-        }
-        self.cycle_takes(step)
+    /// Whether `record` at step `step`, one it `wants`, reads the segment forces: always
+    /// when the series are kept, else only for the mean cycle, in the window.
+    pub fn reads_segment_forces(&self, step: u64) -> bool {
+        self.series || self.cycle_takes(step)
     }
 
     /// Whether step `step` adds to the mean cycle: a series step in the window, with tools.
@@ -546,9 +543,6 @@ impl Recorder {
         v: &[f64],
         segment_force: &[f64],
     ) {
-        if self.initial_displacement_m.is_empty() {
-            self.initial_displacement_m = u.to_vec();
-        }
         let t_s = step as f64 * self.dt_s;
         if let Some(cycle) = self.cycle {
             if self.cycle_takes(step) {
@@ -571,6 +565,9 @@ impl Recorder {
                 self.next_snapshot += 1;
             }
             return;
+        }
+        if self.initial_displacement_m.is_empty() {
+            self.initial_displacement_m = u.to_vec();
         }
         if step.is_multiple_of(self.record_every) {
             self.time_s.push(step as f64 * self.dt_s);

@@ -88,12 +88,7 @@ impl Run {
         #[wasm_bindgen(unchecked_param_type = "Case")] value: JsValue,
     ) -> Result<Run, JsValue> {
         let c = runnable_case_from_js(value)?;
-        Ok(Run {
-            sim: Some(Simulation::new(&c)),
-            output: None,
-            digest_only: false,
-            steps_taken: 0,
-        })
+        Ok(Run::of(Simulation::new(&c), false))
     }
 
     /// A run read only for its digest (a study's): without the space-time map, the
@@ -105,12 +100,16 @@ impl Run {
         #[wasm_bindgen(unchecked_param_type = "Case")] value: JsValue,
     ) -> Result<Run, JsValue> {
         let c = runnable_case_from_js(value)?;
-        Ok(Run {
-            sim: Some(Simulation::new(&c).digest_only()),
+        Ok(Run::of(Simulation::new(&c).digest_only(), true))
+    }
+
+    fn of(sim: Simulation, digest_only: bool) -> Run {
+        Run {
+            sim: Some(sim),
             output: None,
-            digest_only: true,
+            digest_only,
             steps_taken: 0,
-        })
+        }
     }
 
     /// Total number of time steps of the run.
