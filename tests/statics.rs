@@ -9,16 +9,57 @@ use slidelab::statics::{solve, Motion};
 use slidelab::string::{StringModel, GRAVITY_M_S2};
 use std::f64::consts::PI;
 
+/// The field's buoyed weight: nominal weight in air times the buoyancy factor 1 − ρ_mud/ρ_steel
+/// (API RP 7G; Bourgoyne et al., *Applied Drilling Engineering*, Eq. 7.9), which holds for any
+/// shape of steel, tool joints included, with one fluid inside and out.
+fn buoyancy_factor_weight_n_per_m(s: &slidelab::case::StringSection, mud_kg_m3: f64) -> f64 {
+    s.linear_mass_kg_per_m * GRAVITY_M_S2 * (1.0 - mud_kg_m3 / s.density_kg_m3)
+}
+
+/// 5½ in 21.90 lb/ft drill pipe: adjusted 36.76 kg/m with its tool joints, 29.5 kg/m plain end
+/// (19.81 lb/ft), OD 139.7 mm, ID 121.4 mm (API RP 7G, Table 1). Its diameters describe only
+/// the body's steel, a quarter less than the mass says; the hook load must still be the
+/// buoyancy factor's, and the body's area must set the stretch.
+#[test]
+fn pipe_whose_nominal_mass_includes_tool_joints_is_buoyed_by_its_whole_steel() {
+    let mut case = simple_case(3000.0, vec![(0.0, 0.0)], 0.0, 5.0);
+    let pipe = &mut case.string[0];
+    pipe.outer_diameter_m = 0.1397;
+    pipe.inner_diameter_m = 0.1214;
+    pipe.linear_mass_kg_per_m = 36.76;
+    pipe.plain_end_mass_kg_per_m = Some(29.5);
+    pipe.density_kg_m3 = 7850.0;
+    case.fluid.density_kg_m3 = 1030.0; // seawater
+    assert_eq!(slidelab::validate(&case), vec![]);
+    let model = StringModel::new(&case);
+    let expected = buoyancy_factor_weight_n_per_m(&case.string[0], 1030.0) * 3000.0;
+    let st = solve(&model, 0.0, &model.mu_static, Motion::None);
+    assert!(
+        rel(st.hook_load_n, expected) < 1e-9,
+        "{} vs the buoyancy factor's {expected}",
+        st.hook_load_n
+    );
+    // Buoying only the steel the diameters describe leaves it 3.0 % heavier, far past round-off.
+    let geometric_n = (36.76 - 1030.0 * PI / 4.0 * (0.1397f64.powi(2) - 0.1214f64.powi(2)))
+        * GRAVITY_M_S2
+        * 3000.0;
+    assert!(rel(geometric_n, expected) > 0.025);
+    // Stretch under its own weight, hanging from the hook: ∫ T/(EA) with T = q·(L − s) gives
+    // q·L²/(2·E·A_body), the body's plain-end area 29.5/7850 m².
+    let ea_body = case.string[0].youngs_modulus_pa * 29.5 / 7850.0;
+    let stretch_m = expected / 3000.0 * 3000.0 * 3000.0 / (2.0 * ea_body);
+    let bit = *st.displacement_m.last().unwrap();
+    // The grid's trapezoid sum of a linear tension is exact but for the half node at each end.
+    assert!(rel(bit, stretch_m) < 2e-3, "{bit} vs {stretch_m}");
+}
+
 #[test]
 fn vertical_frictionless_hook_load_is_buoyed_weight_minus_wob() {
     let mut case = simple_case(2000.0, vec![(0.0, 0.0)], 0.0, 4.0);
     case.operation.wob = slidelab::case::WobSchedule::Constant { force_n: 50e3 };
     let model = StringModel::new(&case);
     let s = &case.string[0];
-    let area_in = PI / 4.0 * s.inner_diameter_m.powi(2);
-    let area_out = PI / 4.0 * s.outer_diameter_m.powi(2);
-    let q_e =
-        (s.linear_mass_kg_per_m + case.fluid.density_kg_m3 * (area_in - area_out)) * GRAVITY_M_S2;
+    let q_e = buoyancy_factor_weight_n_per_m(s, case.fluid.density_kg_m3);
     let buoyed_weight = q_e * 2000.0;
     let st = solve(&model, 50e3, &model.mu_static, Motion::Down);
     assert!(
@@ -122,9 +163,7 @@ fn sections_add_their_own_buoyed_weights_and_join_continuously() {
     assert_eq!(slidelab::validate(&case), vec![]);
     let model = StringModel::new(&case);
     let q = |s: &slidelab::case::StringSection| {
-        let a_in = PI / 4.0 * s.inner_diameter_m.powi(2);
-        let a_out = PI / 4.0 * s.outer_diameter_m.powi(2);
-        (s.linear_mass_kg_per_m + case.fluid.density_kg_m3 * (a_in - a_out)) * GRAVITY_M_S2
+        buoyancy_factor_weight_n_per_m(s, case.fluid.density_kg_m3)
     };
     let expected = q(&bha) * 200.0 + q(&hwdp) * 300.0 + q(&pipe) * 1500.0;
     let st = solve(&model, 0.0, &model.mu_static, Motion::None);

@@ -147,8 +147,16 @@ pub struct StringSection {
     pub outer_diameter_m: f64,
     /// Inner diameter, m.
     pub inner_diameter_m: f64,
-    /// Mass per metre in air, kg/m; with the steel density it gives the steel cross-section.
+    /// Nominal (adjusted) mass per metre in air, kg/m, tool joints included as the field gives
+    /// it: the string's mass and weight, and with the steel density the volume of steel the
+    /// mud buoys.
     pub linear_mass_kg_per_m: f64,
+    /// Plain-end mass per metre of the pipe body, kg/m (without tool joints or upsets): with the
+    /// steel density the body's cross-section, which carries the axial stiffness and the
+    /// stress. Absent: the nominal mass is all pipe body (plain pipe, collars, the paper's
+    /// string).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plain_end_mass_kg_per_m: Option<f64>,
     /// Young's modulus of the steel, Pa.
     pub youngs_modulus_pa: f64,
     /// Density of the steel, kg/m³.

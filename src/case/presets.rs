@@ -56,6 +56,7 @@ pub fn paper_case() -> Case {
             youngs_modulus_pa: STEEL_E_PA,
             density_kg_m3: STEEL_DENSITY_KG_M3,
             length_m: 3000.0,
+            plain_end_mass_kg_per_m: None,
         }],
         fluid: Fluid {
             density_kg_m3: 1200.0,

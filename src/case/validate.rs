@@ -393,6 +393,20 @@ pub fn validate_fields(case: &Case) -> Vec<FieldError> {
             s.linear_mass_kg_per_m,
             "kg/m",
         );
+        if let Some(body) = s.plain_end_mass_kg_per_m {
+            let field = format!("{f}.plain_end_mass_kg_per_m");
+            c.positive(&field, body, "kg/m");
+            if body > s.linear_mass_kg_per_m {
+                c.err(
+                    field,
+                    format!(
+                        "the pipe body's {body} kg/m cannot exceed the nominal {} kg/m, which \
+                         adds the tool joints to it",
+                        s.linear_mass_kg_per_m
+                    ),
+                );
+            }
+        }
         c.range(
             &format!("{f}.youngs_modulus_pa"),
             s.youngs_modulus_pa,
@@ -415,7 +429,10 @@ pub fn validate_fields(case: &Case) -> Vec<FieldError> {
             // still a mistake worth saying.
             c.non_negative(&format!("{f}.length_m"), s.length_m, "m");
         }
-        let steel_area = s.linear_mass_kg_per_m / s.density_kg_m3;
+        // The body's steel must fit inside the OD (joints are wider, so the nominal mass may
+        // describe more steel than the body's cross-section holds).
+        let steel_area =
+            s.plain_end_mass_kg_per_m.unwrap_or(s.linear_mass_kg_per_m) / s.density_kg_m3;
         let od_area = std::f64::consts::PI / 4.0 * s.outer_diameter_m.powi(2);
         if steel_area.is_finite() && steel_area >= od_area && od_area > 0.0 {
             c.err(

@@ -113,16 +113,17 @@ impl StringModel {
             .string
             .iter()
             .map(|s| {
-                let steel_area_m2 = s.linear_mass_kg_per_m / s.density_kg_m3;
-                let a_in = PI / 4.0 * s.inner_diameter_m.powi(2);
-                let a_out = PI / 4.0 * s.outer_diameter_m.powi(2);
-                // Eq. 3 with the same mud inside and outside.
-                let q_e =
-                    (s.linear_mass_kg_per_m + fluid.density_kg_m3 * (a_in - a_out)) * GRAVITY_M_S2;
+                // The body's steel carries the load; all the steel (joints too) is buoyed.
+                let body_mass_kg_m = s.plain_end_mass_kg_per_m.unwrap_or(s.linear_mass_kg_per_m);
+                let steel_area_m2 = body_mass_kg_m / s.density_kg_m3;
+                let q_e = buoyed_weight_n_per_m(s, fluid.density_kg_m3, fluid.density_kg_m3);
                 SectionProps {
                     ea_n: s.youngs_modulus_pa * steel_area_m2,
                     linear_mass_kg_m: s.linear_mass_kg_per_m,
-                    wave_speed_m_s: (s.youngs_modulus_pa / s.density_kg_m3).sqrt(),
+                    // √(EA/m): the body's stiffness over the whole mass (√(E/ρ) for plain pipe).
+                    wave_speed_m_s: (s.youngs_modulus_pa / s.density_kg_m3
+                        * (body_mass_kg_m / s.linear_mass_kg_per_m))
+                        .sqrt(),
                     buoyed_weight_n_m: q_e,
                     air_weight_n_m: s.linear_mass_kg_per_m * GRAVITY_M_S2,
                     od_m: s.outer_diameter_m,
@@ -324,6 +325,25 @@ impl StringModel {
     }
 }
 
+/// Buoyed weight per metre of a string section (Eq. 3) with `inside_kg_m3` of fluid in the bore
+/// and `outside_kg_m3` in the annulus: its weight in air, less the outside fluid's weight over
+/// the steel's own volume (the nominal mass over the steel density, so tool joints and upsets
+/// are buoyed as the mass that describes them), less the weight of the outside fluid the bore
+/// holds in place of the inside fluid. With one fluid it is the buoyancy factor's
+/// m·g·(1 − ρ_f/ρ_s), whatever the diameters say.
+pub fn buoyed_weight_n_per_m(
+    section: &crate::case::StringSection,
+    inside_kg_m3: f64,
+    outside_kg_m3: f64,
+) -> f64 {
+    let steel_volume_m3_per_m = section.linear_mass_kg_per_m / section.density_kg_m3;
+    let bore_m2 = PI / 4.0 * section.inner_diameter_m * section.inner_diameter_m;
+    (section.linear_mass_kg_per_m
+        - outside_kg_m3 * steel_volume_m3_per_m
+        - (outside_kg_m3 - inside_kg_m3) * bore_m2)
+        * GRAVITY_M_S2
+}
+
 /// N = √((T·walk)² + (W_lat − T·build)²): tension in a build lifts the pipe off the low side,
 /// compression presses it down.
 #[inline(always)]
@@ -333,7 +353,8 @@ pub fn normal_force(lateral_weight_n: f64, build: f64, walk: f64, tension_n: f64
     (a * a + b * b).sqrt()
 }
 
-fn hole_section_at(case: &Case, md_m: f64) -> &crate::case::HoleSection {
+/// The hole section at a measured depth (the last one below its bottom).
+pub fn hole_section_at(case: &Case, md_m: f64) -> &crate::case::HoleSection {
     let k = case.hole.partition_point(|h| h.bottom_md_m < md_m);
     &case.hole[k.min(case.hole.len() - 1)]
 }
