@@ -288,3 +288,89 @@ pub fn grid_check_csv(r: &GridCheck) -> String {
     }
     s
 }
+
+/// The broomstick: one row per bit depth, a column per curve (`pick_up_cased_0.2_open_0.3_n`),
+/// then sliding with the tools and the friction it mobilised.
+pub fn broomstick_csv(b: &crate::study::broomstick::Broomstick) -> String {
+    let mut header = vec!["bit_md_m".to_string()];
+    let mut cols: Vec<Vec<f64>> = vec![b.bit_md_m.clone()];
+    let unwrap = |v: &[Option<f64>]| v.iter().map(|x| x.unwrap_or(f64::NAN)).collect::<Vec<_>>();
+    for c in &b.curves {
+        header.push(match c.factors {
+            Some(f) => format!("{}_cased_{}_open_{}_n", c.operation.key(), f.cased, f.open),
+            None => format!("{}_n", c.operation.key()),
+        });
+        cols.push(unwrap(&c.hook_load_n));
+    }
+    if let Some(t) = &b.with_tools {
+        header.push("sliding_with_tools_n".into());
+        cols.push(unwrap(&t.hook_load_n));
+        header.push("mobilised_friction".into());
+        cols.push(t.mobilised_friction.clone());
+    }
+    let refs: Vec<&[f64]> = cols.iter().map(|c| c.as_slice()).collect();
+    columns(&header, &refs)
+}
+
+/// A calibration's residuals, one row per measured point, then its fits.
+pub fn calibration_csv(c: &crate::study::calibrate::Calibration) -> String {
+    let opt = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
+    let mut s = String::from("line,bit_md_m,operation,measured_n,model_n,residual_n,outlier\n");
+    for r in &c.residuals {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{}",
+            r.line,
+            r.bit_md_m,
+            r.operation.key(),
+            r.measured_n,
+            opt(r.model_n),
+            opt(r.residual_n),
+            r.outlier
+        );
+    }
+    s.push_str("\nfit,fitted,cased,cased_half_width,open,open_half_width,points,rms_n,hides_disagreement\n");
+    for f in c.per_operation.iter().chain(c.joint.iter()) {
+        let ops: Vec<&str> = f.operations.iter().map(|o| o.key()).collect();
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{}",
+            ops.join("+"),
+            erased::Name::name(&f.fitted),
+            f.factors.cased,
+            opt(f.cased_half_width),
+            f.factors.open,
+            opt(f.open_half_width),
+            f.points,
+            f.rms_n,
+            f.hides_disagreement
+        );
+    }
+    s
+}
+
+/// The limit's odds: P10/P50/P90 with and without the tools and of the extension.
+pub fn odds_csv(o: &crate::study::odds::Odds) -> String {
+    let opt = |x: Option<f64>| x.map_or(String::new(), |v| v.to_string());
+    let mut s = String::from(
+        "quantity,p10_m,p50_m,p90_m,p10_sampling_m,p50_sampling_m,p90_sampling_m,search_uncertainty_m\n",
+    );
+    for (name, q) in [
+        ("limit_with_tools", &o.with_tools),
+        ("limit_without_tools", &o.without_tools),
+        ("extension", &o.extension),
+    ] {
+        let _ = writeln!(
+            s,
+            "{name},{},{},{},{},{},{},{}",
+            opt(q.p10_m),
+            opt(q.p50_m),
+            opt(q.p90_m),
+            q.sampling_m[0],
+            q.sampling_m[1],
+            q.sampling_m[2],
+            opt(q.search_m)
+        );
+    }
+    s
+}

@@ -693,7 +693,7 @@ impl Searcher<'_> {
 /// analysis window to the default, the window from a quarter of the duration. The search's runs
 /// start sliding (`Start::Sliding`), which leaves a transient of a few seconds where breaking
 /// out from rest leaves tens; the settling test still moves a window that starts too early.
-fn search_case(case: &Case) -> Case {
+pub(crate) fn search_case(case: &Case) -> Case {
     let mut c = case.settling();
     if c.numerics.analysis_start_s.is_none() && c.numerics.analysis_end_s.is_none() {
         c.numerics.analysis_start_s = Some(SEARCH_WINDOW_START * c.numerics.duration_s);

@@ -1,14 +1,19 @@
 //! What users ask of a case: the run with oscillators beside its zero-amplitude twin, and the
 //! summary numbers defined in docs/paper-case.md.
 
+pub mod broomstick;
+pub mod calibrate;
 pub mod design;
 pub mod figures;
 pub mod grid_check;
 pub mod limit;
 pub mod limit_fit;
 pub mod limit_settings_check;
+pub mod measured;
+pub mod odds;
 pub mod parallel;
 pub mod sweep;
+pub mod trip;
 
 use crate::case::{Case, FieldError};
 use crate::dynamics::{RunDigest, RunError, RunOutput, Simulation};

@@ -19,6 +19,12 @@
 //!                                   the case again with Δs and Δt halved: how far each figure moves
 //!   slidelab optimize DESIGN.json|- [--out DIR]
 //!                                   number and spacing of oscillators within pressure and fatigue
+//!   slidelab broomstick CASE.json|- [--settings S.json] [--measured M.csv] [--out DIR]
+//!                                   hook load against bit depth for a fan of friction factors
+//!   slidelab calibrate CASE.json|- MEASURED.csv [--units si|oilfield] [--case-out C.json]
+//!                                   friction factors fitted to measured hook loads
+//!   slidelab odds CASE.json|- --open-hole P10,P50,P90 [--cased-hole P10,P50,P90]
+//!                                   the sliding limit as P10/P50/P90
 //!   slidelab bench [--repeat N] [--case paper|6000] [--path avx512|avx2|baseline] [--runs-only]
 //!   slidelab bench --digests
 //!                                   time the paper case, a 6000 m well, a sweep and a limit
@@ -52,6 +58,7 @@ use std::process::ExitCode;
 mod bench;
 mod digests;
 mod export;
+mod rig;
 
 /// The exit statuses of the table in the module's documentation.
 mod status {
@@ -176,6 +183,85 @@ JSON; with --out DIR, also writes DIR/designs.csv."
         /// The design file, or - for standard input
         #[arg(value_name = "DESIGN.json|-")]
         input: PathBuf,
+        #[command(flatten)]
+        out: OutDir,
+    },
+    /// Hook load against bit depth for a fan of friction factors (the broomstick chart)
+    #[command(
+        long_about = "Hook load against bit depth, from a start depth to TD with the string \
+following the bit, for pick-up, slack-off, rotating off bottom and sliding on bottom at the \
+case's WOB, each for a fan of friction factors (default 0.10 to 0.40 by 0.05, cased and open \
+hole apart), from the soft-string statics; and sliding with the case's oscillators from the \
+dynamics at a few depths, the friction they mobilised between them. --settings takes a JSON \
+file of `BroomstickSettings`; --measured adds a file of measured hook loads to the output. With \
+--out DIR, also writes DIR/broomstick.csv."
+    )]
+    Broomstick {
+        #[command(flatten)]
+        input: CaseInput,
+        /// Chart settings (JSON: start_md_m, step_m, open_hole_factors, cased_hole_factors,
+        /// block_weight_n, operations, dynamics_depths)
+        #[arg(long, value_name = "SETTINGS.json")]
+        settings: Option<PathBuf>,
+        /// Measured hook loads to put on the chart (CSV: bit MD, hook load, operation)
+        #[arg(long, value_name = "MEASURED.csv")]
+        measured: Option<PathBuf>,
+        #[command(flatten)]
+        measured_input: rig::MeasuredInput,
+        #[command(flatten)]
+        out: OutDir,
+    },
+    /// Fit the friction factors to measured hook loads (pick-up, slack-off, sliding)
+    #[command(
+        long_about = "Fit the cased- and open-hole friction factors to measured hook loads by \
+least squares on the soft-string statics, per operation and jointly, each with its 95 % \
+interval; list the residuals, flag outliers and say when pick-up and slack-off disagree. The \
+measured file is CSV (comma, semicolon or tab): bit MD, hook load, operation, and optionally \
+time, block weight and WOB, in any order under a header that may give units (`Bit depth (ft)`, \
+`Hook load [klbf]`); without a header, bit MD, hook load, operation in --units. Each bad line is \
+named on stderr and skipped. --case-out writes the case with the fitted factors put in. With \
+--out DIR, also writes DIR/calibration.csv."
+    )]
+    Calibrate {
+        #[command(flatten)]
+        input: CaseInput,
+        /// The measured hook loads, or - for standard input
+        #[arg(value_name = "MEASURED.csv|-")]
+        measured: PathBuf,
+        #[command(flatten)]
+        measured_input: rig::MeasuredInput,
+        /// Write the case with the fitted factors put in
+        #[arg(long, value_name = "CASE.json")]
+        case_out: Option<PathBuf>,
+        /// Which fit --case-out puts in
+        #[arg(long, value_enum, default_value_t = rig::Which::Joint)]
+        fit: rig::Which,
+        #[command(flatten)]
+        out: OutDir,
+    },
+    /// The sliding limit as P10/P50/P90 from a friction range
+    #[command(
+        long_about = "The sliding limit with and without the oscillators, and the extension \
+they buy, as P10/P50/P90 (percentiles: the P10 limit is deeper nine times in ten) from the \
+open- and cased-hole friction factors given as P10,P50,P90. One input varying maps exactly (the \
+limit at the P90 friction is the P10 limit); both varying are searched on their 3 × 3 grid, \
+interpolated and sampled, with the sampling error stated. With --out DIR, also writes \
+DIR/odds.csv."
+    )]
+    Odds {
+        #[command(flatten)]
+        input: CaseInput,
+        /// Open-hole friction factor as P10,P50,P90
+        #[arg(long, value_name = "P10,P50,P90", value_parser = rig::quantiles_parser)]
+        open_hole: Option<slidelab::study::odds::Quantiles>,
+        /// Cased-hole friction factor as P10,P50,P90
+        #[arg(long, value_name = "P10,P50,P90", value_parser = rig::quantiles_parser)]
+        cased_hole: Option<slidelab::study::odds::Quantiles>,
+        /// Samples where both vary
+        #[arg(long, value_name = "N", default_value_t = 20_000)]
+        samples: usize,
+        #[command(flatten)]
+        settings: LimitFlags,
         #[command(flatten)]
         out: OutDir,
     },
@@ -521,6 +607,43 @@ fn run(command: Command) -> Result<(), Failure> {
             let result = study::design::optimise(&d);
             finish(&name, &out, result, |r| r, export::write_design)
         }
+        Command::Broomstick {
+            input,
+            settings,
+            measured,
+            measured_input,
+            out,
+        } => rig::broomstick_command(&input.input, settings, measured, &measured_input, &out),
+        Command::Calibrate {
+            input,
+            measured,
+            measured_input,
+            case_out,
+            fit,
+            out,
+        } => rig::calibrate_command(
+            &input.input,
+            &measured,
+            &measured_input,
+            case_out,
+            fit,
+            &out,
+        ),
+        Command::Odds {
+            input,
+            open_hole,
+            cased_hole,
+            samples,
+            settings,
+            out,
+        } => rig::odds_command(
+            &input.input,
+            open_hole,
+            cased_hole,
+            samples,
+            &settings,
+            &out,
+        ),
         Command::Bench { digests: true, .. } => {
             digests::print();
             Ok(())
