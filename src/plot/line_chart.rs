@@ -22,6 +22,8 @@ pub struct Series {
     pub y: Vec<f64>,
     pub color: RGBColor,
     pub dashed: bool,
+    /// Drawn as dots, not joined (measured readings).
+    pub points: bool,
 }
 
 #[derive(Clone, Debug)]
@@ -123,6 +125,19 @@ impl LineChart {
             y,
             color,
             dashed,
+            points: false,
+        });
+    }
+
+    /// A series of dots (measured readings), not joined by lines.
+    pub fn add_points(&mut self, name: &str, x: Vec<f64>, y: Vec<f64>, color: RGBColor) {
+        self.series.push(Series {
+            name: name.into(),
+            x,
+            y,
+            color,
+            dashed: false,
+            points: true,
         });
     }
 
@@ -544,6 +559,16 @@ impl LineChart {
         }
         let (wide, narrow) = (px(2.0 * s).max(1) as u32, thin);
         for (series, (x, y)) in self.series.iter().zip(&visible) {
+            if series.points {
+                let radius = px(3.0 * s).max(2);
+                let dots = x
+                    .iter()
+                    .zip(y.iter())
+                    .filter(|(a, b)| a.is_finite() && b.is_finite())
+                    .map(|(&a, &b)| Circle::new((a, b), radius, series.color.filled()));
+                chart.draw_series(dots).map_err(err)?;
+                continue;
+            }
             let (dx, dy) = decimate(x, y, columns);
             let pts: Vec<(f64, f64)> = dx
                 .into_iter()
@@ -591,7 +616,13 @@ impl LineChart {
         let entry =
             |x: f64, yc: f64, series: &Series| -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
                 let style = ShapeStyle::from(series.color).stroke_width(px(2.0 * s).max(1) as u32);
-                if series.dashed {
+                if series.points {
+                    root.draw(&Circle::new(
+                        (px(x + 0.5 * swatch), px(yc)),
+                        px(3.0 * s).max(2),
+                        series.color.filled(),
+                    ))?;
+                } else if series.dashed {
                     for (a, b) in [(0.0, 0.4), (0.6, 1.0)] {
                         root.draw(&PathElement::new(
                             vec![(px(x + a * swatch), px(yc)), (px(x + b * swatch), px(yc))],

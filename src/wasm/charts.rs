@@ -262,6 +262,14 @@ impl LineChartJs {
             .add_series(name, x.to_vec(), y.to_vec(), c, dashed);
     }
 
+    /// A series of dots (measured readings); `color` as for `addSeries`.
+    #[wasm_bindgen(js_name = addPoints)]
+    pub fn add_points(&mut self, name: &str, x: &[f64], y: &[f64], color: &str) {
+        let c = plot::parse_color(color)
+            .unwrap_or(plot::PALETTE[self.chart.series.len() % plot::PALETTE.len()]);
+        self.chart.add_points(name, x.to_vec(), y.to_vec(), c);
+    }
+
     /// A labelled vertical line at x.
     #[wasm_bindgen(js_name = addMarker)]
     pub fn add_marker(&mut self, x: f64, label: &str) {

@@ -8,6 +8,7 @@
 
 mod charts;
 mod live;
+mod rig;
 mod solver;
 mod study;
 
