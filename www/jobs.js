@@ -4,7 +4,7 @@
 // one. So does any error, since a worker whose wasm trapped cannot be trusted. A job sent to a
 // busy worker pre-empts the one running there, which rejects with an AbortError.
 import { ERROR_KINDS, SolverError } from './errors.js';
-import { limitMessage, MSG, runMessage } from './protocol.js';
+import { broomstickPointMessage, limitMessage, MSG, runMessage } from './protocol.js';
 
 /** @typedef {import('./protocol.js').ProgressMessage} ProgressMessage */
 
@@ -65,6 +65,17 @@ export class SolverWorker {
    */
   limit(caseObj, settings, { signal } = {}) {
     return this.request((id) => limitMessage(id, caseObj, settings), { signal });
+  }
+
+  /**
+   * Sliding with the tools at one bit depth of the broomstick (a settled run); abort terminates.
+   * @param {object} caseObj
+   * @param {number} bitMdM
+   * @param {number} blockWeightN
+   * @param {{signal?: AbortSignal}} [options]
+   */
+  broomstickPoint(caseObj, bitMdM, blockWeightN, { signal } = {}) {
+    return this.request((id) => broomstickPointMessage(id, caseObj, bitMdM, blockWeightN), { signal });
   }
 
   /**

@@ -504,6 +504,13 @@ async function main() {
       getSystem: () => state.system,
       getResults: () => state.results,
       runBlockReason,
+      // A study's edit of the case (fitted friction): kept one Undo away, like any edit.
+      applyEdit: (next, words) => {
+        const before = structuredClone(state.case);
+        state.case = next;
+        onEdit(true, '');
+        offerUndo(words, before);
+      },
     });
     paper = new PaperView({
       getResults: () => state.results,

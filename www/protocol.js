@@ -7,6 +7,9 @@
 //                                                     for tests; digestOnly: the result is only
 //                                                     {digest} (a sweep's run)
 //                 limit   {type, id, case, settings}  one sliding-limit search (blocks until done)
+//                 broomstick_point {type, id, case, bitMdM, blockWeightN}
+//                                                     sliding with the tools at one bit depth (a
+//                                                     settled run, blocks until done)
 // Worker → page:  progress {type, id, fraction, stepsDone, totalSteps, elapsedMs}
 //                 result   {type, id, result}         result.total_steps, result.elapsed_ms added
 //                 error    {type, id, kind, message, fields, td_m?}   (ErrorInfo of errors.js)
@@ -17,6 +20,7 @@
 export const MSG = Object.freeze({
   RUN: 'run',
   LIMIT: 'limit',
+  BROOMSTICK_POINT: 'broomstick_point',
   PROGRESS: 'progress',
   RESULT: 'result',
   ERROR: 'error',
@@ -28,10 +32,11 @@ export const FAULTS = Object.freeze({ THROW: 'throw', PANIC: 'panic' });
 /**
  * @typedef {{type: 'run', id: number, case: object, fault?: string | null, digestOnly?: boolean}} RunMessage
  * @typedef {{type: 'limit', id: number, case: object, settings: object}} LimitMessage
+ * @typedef {{type: 'broomstick_point', id: number, case: object, bitMdM: number, blockWeightN: number}} BroomstickPointMessage
  * @typedef {{type: 'progress', id: number, fraction: number, stepsDone: number, totalSteps: number, elapsedMs: number}} ProgressMessage
  * @typedef {{type: 'result', id: number, result: any}} ResultMessage
  * @typedef {{type: 'error', id: number} & ErrorInfo} ErrorMessage
- * @typedef {RunMessage | LimitMessage} Request
+ * @typedef {RunMessage | LimitMessage | BroomstickPointMessage} Request
  * @typedef {ProgressMessage | ResultMessage | ErrorMessage} Reply
  */
 
@@ -41,6 +46,15 @@ export const runMessage = (id, caseObj, fault = null, digestOnly = false) =>
 
 /** @returns {LimitMessage} */
 export const limitMessage = (id, caseObj, settings) => ({ type: MSG.LIMIT, id, case: caseObj, settings });
+
+/** @returns {BroomstickPointMessage} */
+export const broomstickPointMessage = (id, caseObj, bitMdM, blockWeightN) => ({
+  type: MSG.BROOMSTICK_POINT,
+  id,
+  case: caseObj,
+  bitMdM,
+  blockWeightN,
+});
 
 /** @returns {ProgressMessage} */
 export const progressMessage = (id, { fraction, stepsDone, totalSteps, elapsedMs }) => ({

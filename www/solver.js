@@ -143,6 +143,21 @@ export const combineSlidingLimit = (withSearch, withoutSearch, settings) =>
 /** The combined sliding limit's table as CSV text. */
 export const limitCsv = (combined) => call(() => wasm.limitCsv(combined));
 
+// ------------------------------------------------------------------ rig data
+
+export const planBroomstick = (c, settings) => call(() => wasm.planBroomstick(c, settings));
+export const broomstickPoint = (c, bitMdM, blockWeightN) => call(() => wasm.broomstickPoint(c, bitMdM, blockWeightN));
+export const assembleBroomstick = (c, settings, bitMdM, curves, points) =>
+  call(() => wasm.assembleBroomstick(c, settings, Float64Array.from(bitMdM), curves, points));
+export const broomstickCsv = (b) => call(() => wasm.broomstickCsv(b));
+export const parseMeasured = (text, oilfield) => call(() => wasm.parseMeasured(text, oilfield));
+export const calibrateFriction = (c, points, settings) => call(() => wasm.calibrateFriction(c, points, settings));
+export const applyCalibration = (c, factors, fitted) => call(() => wasm.applyCalibration(c, factors, fitted));
+export const calibrationCsv = (cal) => call(() => wasm.calibrationCsv(cal));
+export const planOdds = (c, settings) => call(() => wasm.planOdds(c, settings));
+export const combineOdds = (plan, results, settings) => call(() => wasm.combineOdds(plan, results, settings));
+export const oddsCsv = (odds) => call(() => wasm.oddsCsv(odds));
+
 // ------------------------------------------------------------------ exports
 
 /** The time series of a run and its twin (their Run.result() objects) as CSV text, as the command line writes it. */
@@ -202,7 +217,7 @@ export class Plot {
     this.title = title;
     this.xName = xName;
     this.yName = yName;
-    /** @type {{name: string, x: ArrayLike<number>, y: ArrayLike<number>, color: string, dashed: boolean}[]} */
+    /** @type {{name: string, x: ArrayLike<number>, y: ArrayLike<number>, color: string, dashed: boolean, points?: boolean}[]} */
     this.series = [];
     /** @type {{x: number, label: string}[]} */
     this.markers = [];
@@ -216,6 +231,11 @@ export class Plot {
 
   addSeries(name, x, y, color, dashed = false) {
     this.series.push({ name, x, y, color, dashed });
+  }
+
+  /** Dots, not a line (measured readings). */
+  addPoints(name, x, y, color) {
+    this.series.push({ name, x, y, color, dashed: false, points: true });
   }
 
   addMarker(x, label) {
@@ -248,7 +268,10 @@ function withLineChart(plot, use, scale = 1) {
   const chart = new wasm.LineChart(plot.title, plot.xName, plot.yName);
   try {
     if (scale !== 1) chart.setScale(scale);
-    for (const s of plot.series) chart.addSeries(s.name, f64(s.x), f64(s.y), s.color, s.dashed);
+    for (const s of plot.series) {
+      if (s.points) chart.addPoints(s.name, f64(s.x), f64(s.y), s.color);
+      else chart.addSeries(s.name, f64(s.x), f64(s.y), s.color, s.dashed);
+    }
     for (const m of plot.markers) chart.addMarker(m.x, m.label);
     if (plot.yReversed) chart.setYReversed(true);
     if (plot.equalAspect) chart.setEqualAspect(true);

@@ -1,6 +1,7 @@
-// The Studies tab's wiring: one worker pool, progress bar, Cancel and status for its three studies.
-// The studies are the parameter sweep, the sliding drilling limit with its buckling check, and the
-// oscillator design search (studies/sweep.js, studies/limit.js, studies/design.js). Every study starts from the case in the editor (a copy taken when its
+// The Studies tab's wiring: one worker pool, progress bar, Cancel and status for its studies.
+// The studies are the parameter sweep, the sliding drilling limit with its buckling check, the
+// rig data (broomstick, friction calibration, the limit's odds) and the oscillator design search
+// (studies/sweep.js, studies/limit.js, studies/rig.js, studies/design.js). Every study starts from the case in the editor (a copy taken when its
 // button is pressed) and spreads its runs over one pool of solver workers (as many as the machine
 // has cores, 2 to 8) with one progress bar and one Cancel. Charts are drawn on the main thread
 // (plotters measures text through window()). Text from the case is only ever set with textContent.
@@ -10,6 +11,7 @@ import { problemsText } from './solver.js';
 import { DesignStudy } from './studies/design.js';
 import { StudyInputs } from './studies/inputs.js';
 import { LimitStudy } from './studies/limit.js';
+import { RigStudy } from './studies/rig.js';
 import { SweepStudy } from './studies/sweep.js';
 
 // The digests of the sweeps' runs, by case (its JSON), the most recent DIGESTS_KEPT: a run is
@@ -19,7 +21,7 @@ const DIGESTS_KEPT = 500;
 
 export class Studies {
   /**
-   * @param app {getCase(), getSystem(), getResults(), runBlockReason()}
+   * @param app {getCase(), getSystem(), getResults(), runBlockReason(), applyEdit(case, words)}
    */
   constructor(app) {
     this.app = app;
@@ -32,6 +34,7 @@ export class Studies {
     this.sweepStudy = new SweepStudy(this);
     this.limitStudy = new LimitStudy(this);
     this.designStudy = new DesignStudy(this);
+    this.rigStudy = new RigStudy(this);
     this.$('study-cancel').addEventListener('click', () => this.cancel());
     const save = (obj, what) =>
       download(new Blob([`${JSON.stringify(obj, null, 2)}\n`], { type: 'application/json' }), `${fileStem(obj.case.name)}-${what}.json`);
@@ -78,11 +81,13 @@ export class Studies {
     this.sweepStudy.renderSetup();
     this.limitStudy.renderSetup();
     this.designStudy.renderSetup();
+    this.rigStudy.renderSetup();
     this.updateButtons();
     this.sweepStudy.render();
     this.limitStudy.render();
     this.drawBuckling();
     this.designStudy.render();
+    this.rigStudy.render();
   }
 
   /** The buckling check of the current results (after a run on the Calculator tab). */
@@ -104,7 +109,7 @@ export class Studies {
 
   updateButtons() {
     const reason = this.blockReason();
-    for (const id of ['sweep-run', 'limit-run', 'design-run']) this.$(id).disabled = !!reason;
+    for (const id of ['sweep-run', 'limit-run', 'design-run', 'rig-run', 'rig-calibrate', 'odds-run']) this.$(id).disabled = !!reason;
     this.$('study-reason').textContent = this.job ? '' : reason;
   }
 
@@ -215,5 +220,6 @@ export class Studies {
     this.sweepStudy.render();
     this.drawBuckling();
     this.designStudy.render();
+    this.rigStudy.shown();
   }
 }

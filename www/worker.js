@@ -4,7 +4,7 @@
 
 import { toSolverError } from './errors.js';
 import { errorMessage, FAULTS, MSG, progressMessage, resultMessage } from './protocol.js';
-import { debugPanic, ERROR_KINDS, ready, SolverError, searchSlidingLimit, simulate } from './solver.js';
+import { broomstickPoint, debugPanic, ERROR_KINDS, ready, SolverError, searchSlidingLimit, simulate } from './solver.js';
 
 const loaded = ready();
 
@@ -63,8 +63,20 @@ async function searchLimit(msg) {
   }
 }
 
+async function broomstickRun(msg) {
+  const t0 = performance.now();
+  try {
+    await loaded;
+    const result = broomstickPoint(msg.case, msg.bitMdM, msg.blockWeightN);
+    self.postMessage(resultMessage(msg.id, result, { elapsedMs: performance.now() - t0 }));
+  } catch (err) {
+    self.postMessage(errorMessage(msg.id, toSolverError(err)));
+  }
+}
+
 self.onmessage = (event) => {
   const msg = event.data;
   if (msg?.type === MSG.RUN) runCase(msg);
   else if (msg?.type === MSG.LIMIT) searchLimit(msg);
+  else if (msg?.type === MSG.BROOMSTICK_POINT) broomstickRun(msg);
 };

@@ -112,6 +112,10 @@ const FD_STEP: f64 = 1e-4;
 /// Friction factors are searched within this range.
 const MAX_FACTOR: f64 = 1.5;
 
+/// A reading this far past TD is taken at TD: depths written in feet to the foot, or tallied
+/// to the tenth, land a little past the well's own TD.
+const TD_SLACK_M: f64 = 1.0;
+
 /// Problems with the points, by field.
 pub fn check_points(case: &Case, points: &[MeasuredPoint]) -> Vec<FieldError> {
     let mut errors = Vec::new();
@@ -120,11 +124,11 @@ pub fn check_points(case: &Case, points: &[MeasuredPoint]) -> Vec<FieldError> {
     }
     let td = case.well.td_md_m;
     for p in points {
-        if !(p.bit_md_m > 0.0 && p.bit_md_m <= td * (1.0 + 1e-9)) {
+        if !(p.bit_md_m > 0.0 && p.bit_md_m <= td + TD_SLACK_M) {
             errors.push(FieldError::new(
                 format!("measured.line {}", p.line),
                 format!(
-                    "bit MD {:.1} m lies outside the well (0 to TD {td:.1} m); lengthen the well or drop the line",
+                    "bit MD {:.1} m lies outside the well (0 to TD {td:.1} m, a metre past it allowed); lengthen the well or drop the line",
                     p.bit_md_m
                 ),
             ));
@@ -180,7 +184,7 @@ pub fn calibrate(
     let mut unique: Vec<f64> = Vec::new();
     for p in points {
         strings.entry(p.bit_md_m.to_bits()).or_insert_with(|| {
-            unique.push(p.bit_md_m);
+            unique.push(p.bit_md_m.min(case.well.td_md_m));
             unique.len() - 1
         });
     }
