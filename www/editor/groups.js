@@ -115,7 +115,19 @@ export const GROUPS = [
           { key: 'name', label: 'Name', type: 'text', tip: 'A name for the section.' },
           { key: 'outer_diameter_m', label: 'OD', kind: 'diameter', tip: 'Outer diameter of the pipe body.' },
           { key: 'inner_diameter_m', label: 'ID', kind: 'diameter', tip: 'Inner diameter of the pipe body.' },
-          { key: 'linear_mass_kg_per_m', label: 'Weight', kind: 'linear_mass', tip: 'Mass per length in air (nominal weight).' },
+          {
+            key: 'linear_mass_kg_per_m',
+            label: 'Weight',
+            kind: 'linear_mass',
+            tip: 'Nominal (adjusted) mass per length in air, tool joints included: the string’s weight, and the steel the mud buoys.',
+          },
+          {
+            key: 'plain_end_mass_kg_per_m',
+            label: 'Plain-end weight',
+            kind: 'linear_mass',
+            optional: true,
+            tip: 'Mass per length of the pipe body alone (no tool joints): its steel area gives the stiffness and the stress. Empty: the weight is all pipe body.',
+          },
           { key: 'youngs_modulus_pa', label: 'E', kind: 'modulus', tip: "Young's modulus of the pipe material (steel: 206 GPa)." },
           {
             key: 'density_kg_m3',
@@ -154,7 +166,12 @@ export const GROUPS = [
             tip: 'Measured depth of the bottom of the section (the last section ends at TD).',
           },
           { key: 'diameter_m', label: 'Diameter', kind: 'diameter', tip: 'Hole or casing inner diameter.' },
-          { key: 'cased', label: 'Cased', type: 'check', tip: 'Cased hole (for your records; friction is set per section below).' },
+          {
+            key: 'cased',
+            label: 'Cased',
+            type: 'check',
+            tip: 'Cased hole: the broomstick and the friction fit (Studies tab) give cased and open hole their own factors.',
+          },
           {
             key: 'mu_static',
             label: 'μs',
