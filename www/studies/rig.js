@@ -415,11 +415,25 @@ export class RigStudy {
     }
     const sys = this.system;
     const depth = seriesToDisplay('depth', sys, B.bit_md_m);
+    // A hook load far below zero is a string the hook would have to push in with a force no rig
+    // has (compression growing towards lock-up): drawn down to a quarter of the heaviest
+    // rotating weight below zero, and said so.
+    const rotating = B.curves.find((c) => c.operation === 'rotating');
+    const heaviest = Math.max(...B.curves.flatMap((c) => c.hook_load_n).filter((x) => x !== null), 0);
+    const floor = -0.25 * Math.max(...(rotating?.hook_load_n ?? []).filter((x) => x !== null), heaviest / 2, 1);
+    let clipped = false;
     const load = (/** @type {(number|null)[]} */ v) =>
       seriesToDisplay(
         'force',
         sys,
-        Float64Array.from(v, (x) => (x === null ? Number.NaN : x)),
+        Float64Array.from(v, (x) => {
+          if (x === null) return Number.NaN;
+          if (x < floor) {
+            clipped = true;
+            return Number.NaN;
+          }
+          return x;
+        }),
       );
     const plot = new Plot(
       'Broomstick: hook load against bit depth',
@@ -481,7 +495,10 @@ export class RigStudy {
       console.error('broomstick chart failed:', e);
     }
     const shoe = B.shoe_md_m === null || B.shoe_md_m === undefined ? '' : ` Casing to ${withUnit('depth', sys, B.shoe_md_m, 5)} MD.`;
-    note.textContent = `${B.notes.join(' ')}${shoe}`;
+    const cut = clipped
+      ? ` Hook loads below ${withUnit('force', sys, floor, 3)} are not drawn: there the hook would have to push the string in, and it locks up as the compression grows.`
+      : '';
+    note.textContent = `${B.notes.join(' ')}${shoe}${cut}`;
   }
 
   renderCalibration() {
