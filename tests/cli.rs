@@ -405,7 +405,8 @@ fn usage_errors_exit_64_with_a_suggestion() {
         (&[][..], "Usage: slidelab <COMMAND>"),
         (
             &["valdate", "-"],
-            "tip: a similar subcommand exists: 'validate'",
+            // "calibrate" is as near to clap's eye: it lists both.
+            "similar subcommands exist: 'calibrate', 'validate'",
         ),
         (
             &["limit", "-", "--tolerence-m", "50"],
