@@ -150,7 +150,11 @@ pub fn turning_survey_case() -> Case {
 /// A generic example tool by its spec: a size class and typical figures for such a tool, stated
 /// as examples for a first case. They are round numbers of the usual order for the class, not
 /// any maker's data; a real tool's ΔP, pump-open area and frequency come from its data sheet.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
 pub struct ExampleTool {
     /// A short key: `generic_4_75_in`, …

@@ -6,7 +6,11 @@ use serde::Serialize;
 /// A problem with one input: `field` is a dotted path such as `oscillators[2].md_m`. A numeric
 /// check also gives the value it saw, the limit it broke and their SI unit, so that a page can
 /// restate the problem in its own units instead of rewriting the message's text.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
 pub struct FieldError {
     pub field: String,

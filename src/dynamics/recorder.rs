@@ -62,7 +62,11 @@ pub struct WindowSums {
 
 /// The scalar results of a run: what a summary and its warnings need, small enough to pass
 /// between workers.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Default, Serialize, serde::Deserialize, PartialEq)]
 pub struct RunDigest {
     pub dt_s: f64,
@@ -189,7 +193,11 @@ impl SpeedFit {
 }
 
 /// Helical load minus compression (N; negative when buckled) at the node where it is least.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Copy, Debug, Serialize, serde::Deserialize, PartialEq)]
 pub struct BucklingMargin {
     pub margin_n: f64,

@@ -10,16 +10,27 @@ use super::{parallel, sweep};
 use crate::case::{Case, FieldError, Oscillator};
 use crate::dynamics::{RunDigest, Simulation};
 use crate::validate;
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
-#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
+#[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
+/// An oscillator design search: a base case (`case` or `preset`), the pressure budget and the
+/// fatigue limits, and the counts and spacings to try (`slidelab optimize`).
 pub struct Design {
+    /// The design file's format version: 1.
     pub schema_version: u32,
+    /// The base case, as a case file holds it; its first tool is the one every design copies.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[cfg_attr(target_arch = "wasm32", tsify(type = "Case"))]
+    #[schemars(with = "Option<Case>")]
     pub case: Option<serde_json::Value>,
+    /// Or the name of a preset as the base case.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub preset: Option<String>,
     /// Pressure the pumps can spare for the tools (Pa).
@@ -33,6 +44,7 @@ pub struct Design {
     pub endurance_limit_pa: f64,
     /// Ultimate tensile strength for the Goodman correction (Pa).
     pub ultimate_strength_pa: f64,
+    /// Stress concentration factor on the alternating and mean stress.
     #[serde(default = "one")]
     pub stress_concentration_factor: f64,
     /// Tool counts to try (default 1 to 8).
@@ -41,8 +53,21 @@ pub struct Design {
     /// Spacings to try (m).
     #[serde(default = "default_spacings")]
     pub spacings_m: Vec<f64>,
+    /// Height of the lowest tool above the bit (m).
     #[serde(default = "default_lowest")]
     pub lowest_tool_above_bit_m: f64,
+}
+
+/// The design schema's `$id`, named like the case schema's (`case::schema_id`).
+pub const SCHEMA_ID: &str = "urn:slidelab:design-schema:1";
+
+/// The JSON Schema (draft 2020-12) of a design file, made from the type above; the base case
+/// is the case file's schema, inlined under `$defs`.
+pub fn json_schema() -> serde_json::Value {
+    let mut schema = schemars::schema_for!(Design);
+    schema.insert("$id".into(), SCHEMA_ID.into());
+    schema.insert("title".into(), "SlideLab oscillator design".into());
+    schema.to_value()
 }
 
 fn one() -> f64 {
@@ -58,7 +83,11 @@ fn default_lowest() -> f64 {
     300.0
 }
 
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Candidate {
     pub count: usize,
@@ -81,7 +110,11 @@ impl Candidate {
     }
 }
 
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize)]
 pub struct DesignResult {
     /// The best feasible design, if any is.
@@ -269,7 +302,11 @@ pub fn fatigue_utilisation(env: Envelope, d: &Design) -> (f64, f64) {
 }
 
 /// One design to run: its tool count, spacing and the case with the tools placed.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize)]
 pub struct DesignCase {
     pub count: usize,
@@ -390,7 +427,11 @@ pub fn select(d: &Design, candidates: Vec<Candidate>) -> DesignResult {
 
 /// The runs a design search needs, planned once for every caller: the base case's twin
 /// without oscillators (the reference every design is judged against) and each design.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize)]
 pub struct DesignPlan {
     pub base: Case,
@@ -401,7 +442,11 @@ pub struct DesignPlan {
 }
 
 /// One design to run: `{count, spacing_m, case, run}`, `run` its index in `DesignPlan::runs`.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize)]
 pub struct PlannedDesign {
     #[serde(flatten)]

@@ -6,7 +6,11 @@
 use serde::Serialize;
 
 /// How a figure settles as the run goes on and the grid is refined.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Copy, Debug, Serialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum Convergence {
@@ -27,7 +31,11 @@ pub enum Convergence {
 }
 
 /// One reported figure.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Copy, Debug, Serialize, PartialEq)]
 pub struct Figure {
     pub key: &'static str,

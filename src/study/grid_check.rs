@@ -38,7 +38,11 @@ const EXTREMES: [&str; 5] = [
     "peak_alternating_md_m",
 ];
 
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct GridRow {
     /// The summary field, as a dotted path (`margins.lockup.margin`).
@@ -52,7 +56,11 @@ pub struct GridRow {
     pub extreme: bool,
 }
 
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct GridCheck {
     pub ds_m: f64,

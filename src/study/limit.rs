@@ -29,7 +29,11 @@ use crate::validate;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct LimitSettings {
@@ -50,7 +54,11 @@ pub struct LimitSettings {
 }
 
 /// Which forces the criteria are applied to.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Basis {
@@ -77,7 +85,11 @@ impl Default for LimitSettings {
 }
 
 /// What stops the string sliding.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq, PartialOrd, Ord, Hash)]
 #[serde(rename_all = "snake_case")]
 pub enum Criterion {
@@ -116,7 +128,11 @@ impl Criterion {
 
 /// A criterion's margin at one depth: positive while it holds. Hook load and buckling in N,
 /// sliding to bottom as the bit's share of the hook's advance minus the required share.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Copy, Debug, Serialize, PartialEq, Deserialize)]
 pub struct Margin {
     pub margin: f64,
@@ -140,7 +156,11 @@ impl Margin {
 }
 
 /// How one depth fares.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize, PartialEq, Deserialize)]
 pub struct Evaluation {
     pub td_m: f64,
@@ -368,7 +388,11 @@ fn locked_up(case: &Case, td_m: f64, settings: &LimitSettings) -> Evaluation {
 }
 
 /// One criterion's result in one search.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Copy, Debug, Serialize, PartialEq, Deserialize)]
 pub struct CriterionSearch {
     /// Deepest TD found to hold (None: it fails even at the shallowest depth searched, or it
@@ -397,7 +421,11 @@ pub struct CriterionSearch {
 }
 
 /// Which end of the search a criterion reached without being bracketed.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Copy, Debug, Serialize, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Bound {
@@ -416,7 +444,11 @@ pub enum Bound {
 }
 
 /// One search (with or without the oscillators).
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize, PartialEq, Deserialize)]
 pub struct Search {
     /// Deepest TD at which every selected criterion holds; None if one fails at the
@@ -1204,7 +1236,11 @@ fn run_equivalents(tried: &[Evaluation], coarse_runs: usize) -> f64 {
 }
 
 /// One criterion with and without the oscillators.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
 pub struct CriterionLimit {
     pub limit_md_m: Option<f64>,
@@ -1229,7 +1265,11 @@ pub struct CriterionLimit {
     pub selected: bool,
 }
 
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct LimitResult {
     /// Deepest TD at which every selected criterion holds, or None if even the shallowest

@@ -15,7 +15,11 @@ use serde::{Deserialize, Serialize};
 pub const PRIOR_DEGREES: f64 = 2.0;
 
 /// A straight-line fit of margin against TD and its zero.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
 pub struct CrossingFit {
     /// TD where the fitted margin is zero, m.

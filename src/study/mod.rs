@@ -16,7 +16,11 @@ use crate::validate;
 use serde::Serialize;
 
 /// The numbers the page and the command line report for a case and its twin.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
 pub struct Summary {
     pub friction_reduction: f64,
@@ -92,7 +96,11 @@ pub struct Summary {
 
 /// A warning as words with `{0}`, `{1}`, … where its quantities go, and the quantities in SI.
 /// `message` is the warning with the quantities written in SI, as `Summary::warnings` has it.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
 pub struct Warning {
     pub template: String,
@@ -101,7 +109,11 @@ pub struct Warning {
 }
 
 /// A number in a warning: its SI value and unit, and how the SI message writes it.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
 pub struct Quantity {
     pub value: f64,
@@ -172,7 +184,11 @@ impl Warning {
 }
 
 /// The margins of `limit::margins` by name (None where a criterion does not apply).
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize, serde::Deserialize, PartialEq)]
 pub struct CriteriaMargins {
     pub hook_load: Option<limit::Margin>,

@@ -8,51 +8,81 @@
 use super::{parallel, summarise, Summary};
 use crate::case::{self, Case, FieldError, Oscillator, Waveform};
 use crate::dynamics::{RunDigest, Simulation};
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
-#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
+#[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
+/// A sweep study: a base case (`case` or `preset`, one of them) and one or two parameters
+/// (`slidelab sweep`).
 pub struct Study {
+    /// The study file's format version: 1.
     pub schema_version: u32,
-    /// The base case, or the name of a preset.
+    /// The base case, as a case file holds it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[cfg_attr(target_arch = "wasm32", tsify(type = "Case"))]
+    #[schemars(with = "Option<Case>")]
     pub case: Option<Value>,
+    /// Or the name of a preset as the base case (`slidelab preset --help` lists them).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub preset: Option<String>,
     /// One or two parameters; two make a grid (a heat map).
     pub parameters: Vec<Parameter>,
 }
 
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
-#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
+#[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+/// One parameter of a sweep and its values.
 pub enum Parameter {
+    /// Any numeric field of the case by its path (`friction.mu_static`,
+    /// `oscillators[*].amplitude_n`: `[*]` sets every element), in the case's SI units.
     Field {
+        /// The field's path in the case file.
         path: String,
+        /// The values it takes, SI.
         values: Vec<f64>,
     },
     /// `values` oscillators, copies of the base case's first one, evenly spread from
     /// `from_md_m` to `to_md_m` (one tool sits midway).
     OscillatorCount {
+        /// The numbers of tools.
         values: Vec<usize>,
+        /// The shallowest tool's MD, m.
         from_md_m: f64,
+        /// The deepest tool's MD, m.
         to_md_m: f64,
     },
     /// Each form replaces every oscillator's waveform and frequency, with the amplitude set so
     /// that the pushing impulse per cycle equals the base case's first oscillator's.
     EqualImpulse {
+        /// The waveforms and frequencies.
         forms: Vec<Form>,
     },
 }
 
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
-#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
+#[derive(Serialize, Deserialize, JsonSchema, Clone, Debug, PartialEq)]
 #[serde(deny_unknown_fields)]
+/// A waveform at a frequency, for an `equal_impulse` sweep.
 pub struct Form {
+    /// The tools' force waveform.
     pub waveform: Waveform,
+    /// The tools' frequency, Hz.
     pub frequency_hz: f64,
 }
 
@@ -84,7 +114,11 @@ impl Parameter {
 }
 
 /// One point of a sweep: its coordinates and the case to run there.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize)]
 pub struct StudyCase {
     pub coordinates: Vec<f64>,
@@ -93,7 +127,11 @@ pub struct StudyCase {
 }
 
 /// The outputs of one point (Figs. 16–21).
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct StudyPoint {
     pub coordinates: Vec<f64>,
@@ -146,7 +184,11 @@ impl StudyPoint {
     }
 }
 
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize)]
 pub struct StudyResult {
     pub parameters: Vec<String>,
@@ -154,6 +196,19 @@ pub struct StudyResult {
 }
 
 const MAX_POINTS: usize = 400;
+
+/// The study schema's `$id`, named like the case schema's (`case::schema_id`).
+pub const SCHEMA_ID: &str = "urn:slidelab:study-schema:1";
+
+/// The JSON Schema (draft 2020-12) of a study file, made from the types above; the base case
+/// is the case file's schema, inlined under `$defs`. Ranges and the checks between fields are
+/// `expand`'s.
+pub fn json_schema() -> Value {
+    let mut schema = schemars::schema_for!(Study);
+    schema.insert("$id".into(), SCHEMA_ID.into());
+    schema.insert("title".into(), "SlideLab sweep study".into());
+    schema.to_value()
+}
 
 /// Decode a study file, with field paths on failure.
 pub fn from_json(text: &str) -> Result<Study, Vec<FieldError>> {
@@ -460,7 +515,11 @@ fn set_steps(v: &mut Value, steps: &[Step], x: &Value) -> usize {
 /// cores, the page spreads them over workers): each point's case and its zero-amplitude twin,
 /// every distinct case once (an amplitude sweep runs its twin once; a point of zero amplitude
 /// is its own twin).
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize)]
 pub struct SweepPlan {
     /// The parameters' labels, the coordinates' column names.
@@ -471,7 +530,11 @@ pub struct SweepPlan {
 }
 
 /// One point of a sweep: its case and the indices of its run and its twin's in `runs`.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize)]
 pub struct PlannedPoint {
     pub coordinates: Vec<f64>,
