@@ -27,6 +27,6 @@ rustup)
     ;;
 esac
 
-echo "lint: biome ci www scripts tests"
-npx --no-install biome ci www scripts tests
+echo "lint: biome ci www scripts tests src/wasm/js"
+npx --no-install biome ci www scripts tests src/wasm/js
 echo "lint: clean"

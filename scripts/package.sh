@@ -53,6 +53,31 @@ esac
 # The name section only serves debuggers; without it the download is about a tenth smaller.
 node scripts/strip-wasm.mjs pkg/slidelab_bg.wasm
 
+# The package's entries over the glue (src/wasm/js/: the Node entry loads the WebAssembly on
+# import; both wrap errors, hide the test hook and add the one-call studies), and the glue's
+# declarations split: the types without the DOM (both entries), the charts (browser only), and
+# neither its raw init nor debugPanic, which stay with the page (www/ imports slidelab.js).
+cp src/wasm/js/*.js src/wasm/js/*.d.ts pkg/
+node - <<'JS'
+const fs = require('node:fs');
+const dts = fs.readFileSync('pkg/slidelab.d.ts', 'utf8');
+const body = dts.slice(0, dts.indexOf('export type InitInput'));
+// Declarations are separated by blank lines, each with its doc comment.
+const blocks = body.split(/\n\s*\n/);
+const isChart = (b) => /^export class (ChartView|HeatMap|LineChart) /m.test(b);
+const isHidden = (b) => /^export function (debugPanic|start)\(/m.test(b);
+const names = (re) => [...body.matchAll(re)].map((m) => m[1]);
+const typeNames = names(/^export (?:interface|type) (\w+)/gm);
+// Classes declare `[Symbol.dispose]()` (explicit resource management, `using`): ES2022's lib
+// has no Symbol.dispose, so it is declared here as lib.esnext.disposable and @types/node do.
+const disposable = 'declare global {\n    interface SymbolConstructor {\n        readonly dispose: unique symbol;\n    }\n}\n';
+fs.writeFileSync('pkg/types.d.ts', `${disposable}\n${blocks.filter((b) => !isChart(b) && !isHidden(b)).join('\n\n')}\n`);
+const charts = blocks.filter(isChart).join('\n\n');
+const used = typeNames.filter((n) => new RegExp(`\\b${n}\\b`).test(charts));
+const imports = used.length ? `import type { ${used.join(', ')} } from './types.js';\n\n` : '';
+fs.writeFileSync('pkg/charts.d.ts', `${imports}${charts}\n`);
+JS
+
 # The package's own README (not the repository's), and the fields a user of it needs.
 cp docs/package/README.md pkg/README.md
 cp LICENSE pkg/LICENSE
@@ -60,11 +85,35 @@ node - <<'JS'
 const fs = require('node:fs');
 const p = JSON.parse(fs.readFileSync('pkg/package.json', 'utf8'));
 p.keywords = ['drilling', 'drillstring', 'friction', 'webassembly', 'simulation'];
-p.files = ['slidelab_bg.wasm', 'slidelab.js', 'slidelab.d.ts', 'README.md', 'LICENSE'];
+p.files = [
+  'slidelab_bg.wasm',
+  'slidelab.js',
+  'slidelab.d.ts',
+  'api.js',
+  'core.js',
+  'api.d.ts',
+  'index.js',
+  'index.d.ts',
+  'node.js',
+  'node.d.ts',
+  'search-worker.js',
+  'search-worker-web.js',
+  'types.d.ts',
+  'charts.d.ts',
+  'README.md',
+  'LICENSE',
+];
 // The Node the repository itself asks for (package.json), which runs the glue and its SIMD.
 p.engines = { node: '>=18' };
+// Node gets the entry that loads itself; browsers and bundlers the one with `await init()`.
+// The glue (slidelab.js) is not exported: its raw init and test hook are the page's alone.
+p.main = 'node.js';
+p.types = 'index.d.ts';
 p.exports = {
-  '.': { types: './slidelab.d.ts', default: './slidelab.js' },
+  '.': {
+    node: { types: './node.d.ts', default: './node.js' },
+    default: { types: './index.d.ts', default: './index.js' },
+  },
   './slidelab_bg.wasm': './slidelab_bg.wasm',
   './package.json': './package.json',
 };
