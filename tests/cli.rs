@@ -644,3 +644,201 @@ fn the_schema_has_its_id() {
         "https://json-schema.org/draft/2020-12/schema"
     );
 }
+
+/// A case of `slidelab preset` cut to `duration_s` of run, as one JSON line.
+fn case_line(duration_s: f64, edit: impl Fn(&mut serde_json::Value)) -> String {
+    let mut case: serde_json::Value =
+        serde_json::from_slice(&slidelab().args(["preset"]).output().unwrap().stdout).unwrap();
+    case["numerics"]["duration_s"] = serde_json::json!(duration_s);
+    edit(&mut case);
+    case.to_string()
+}
+
+/// A temporary folder of this test process's own.
+fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("slidelab-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A campaign split over shards and merged back is, byte for byte, the unsharded output; each
+/// case's summary is `slidelab run`'s; a bad line gets its error line and the others still run.
+#[test]
+fn batch_shards_merge_into_the_unsharded_output() {
+    let dir = scratch("batch");
+    let first = case_line(1.0, |_| {});
+    let mut lines = vec![first.clone()];
+    for wob_n in [20e3, 60e3] {
+        lines.push(case_line(1.0, |c| {
+            c["operation"]["wob"]["force_n"] = serde_json::json!(wob_n)
+        }));
+    }
+    // Sweep points, as `slidelab sweep --plan` prints them.
+    let study = serde_json::json!({"schema_version": 1,
+        "case": serde_json::from_str::<serde_json::Value>(&first).unwrap(),
+        "parameters": [{"kind": "field", "path": "oscillators[*].amplitude_n", "values": [5e3, 15e3]}]});
+    let plan = run_with_stdin(&["sweep", "-", "--plan"], study.to_string());
+    assert!(
+        plan.status.success(),
+        "{}",
+        String::from_utf8_lossy(&plan.stderr)
+    );
+    let points = String::from_utf8(plan.stdout).unwrap();
+    assert_eq!(points.lines().count(), 2, "{points}");
+    lines.extend(points.lines().map(str::to_string));
+    lines.insert(2, String::new()); // a blank line: skipped, not numbered
+    lines.push(case_line(1.0, |c| {
+        c["well"]["td_md_m"] = serde_json::json!(-5.0)
+    }));
+    let jobs = dir.join("jobs.jsonl");
+    std::fs::write(&jobs, lines.join("\n") + "\n").unwrap();
+    let jobs = jobs.to_str().unwrap();
+
+    let whole = slidelab().args(["batch", jobs]).output().unwrap();
+    // The invalid last line makes the status 2; every other line has run.
+    assert_eq!(whole.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&whole.stderr);
+    assert!(stderr.contains("job 5: well.td_md_m"), "{stderr}");
+    let whole_text = String::from_utf8(whole.stdout).unwrap();
+    let outputs: Vec<serde_json::Value> = whole_text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(outputs.len(), 6);
+    for (k, o) in outputs.iter().enumerate() {
+        assert_eq!(o["index"], k, "{o}");
+    }
+    for o in &outputs[..3] {
+        assert!(o["summary"].is_object(), "{o}");
+    }
+    for o in &outputs[3..5] {
+        assert!(o["point"].is_object(), "{o}");
+    }
+    assert_eq!(outputs[3]["point"]["coordinates"], serde_json::json!([5e3]));
+    assert_eq!(outputs[5]["error"]["kind"], "invalid");
+    assert_eq!(outputs[5]["error"]["fields"][0]["field"], "well.td_md_m");
+    // The summary is the one `slidelab run` prints for the same case.
+    let run = run_with_stdin(&["run", "-"], &first);
+    let run: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!(outputs[0]["summary"], run);
+    assert_ne!(outputs[0]["summary"], outputs[1]["summary"]);
+
+    // Three shards, merged in a shuffled order.
+    let mut shard_files = Vec::new();
+    for i in [3, 1, 2] {
+        let file = dir.join(format!("shard-{i}.jsonl"));
+        let shard = format!("{i}/3");
+        let out = slidelab()
+            .args(["batch", jobs, "--shard", &shard, "--out"])
+            .arg(&file)
+            .output()
+            .unwrap();
+        // Shard 3 holds job 5, the invalid line.
+        assert_eq!(
+            out.status.code(),
+            Some(if i == 3 { 2 } else { 0 }),
+            "shard {i}"
+        );
+        assert!(out.stdout.is_empty());
+        let text = std::fs::read_to_string(&file).unwrap();
+        assert_eq!(text.lines().count(), 2, "shard {i}: {text}");
+        shard_files.push(file);
+    }
+    let merged = slidelab()
+        .arg("batch-merge")
+        .args(&shard_files)
+        .output()
+        .unwrap();
+    assert!(
+        merged.status.success(),
+        "{}",
+        String::from_utf8_lossy(&merged.stderr)
+    );
+    assert_eq!(
+        String::from_utf8(merged.stdout).unwrap(),
+        whole_text,
+        "merged shards differ from the unsharded run"
+    );
+    // The README's merge without slidelab: sort numerically on the index.
+    let sorted = Command::new("sh")
+        .arg("-c")
+        .arg("cat shard-*.jsonl | sort -t: -k2,2n")
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(String::from_utf8(sorted.stdout).unwrap(), whole_text);
+
+    // A shard missing, or given twice, is refused by name.
+    let missing = slidelab()
+        .arg("batch-merge")
+        .args(&shard_files[..2])
+        .output()
+        .unwrap();
+    assert_eq!(missing.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("missing"));
+    let twice = slidelab()
+        .arg("batch-merge")
+        .args([
+            &shard_files[0],
+            &shard_files[0],
+            &shard_files[1],
+            &shard_files[2],
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(twice.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&twice.stderr).contains("appears twice"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn batch_refuses_a_bad_shard_as_a_usage_error() {
+    for shard in ["0/3", "4/3", "1/0", "two/3", "3"] {
+        let out = run_with_stdin(&["batch", "-", "--shard", shard], "");
+        assert_eq!(out.status.code(), Some(64), "--shard {shard}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.contains("--shard"), "{shard}: {stderr}");
+    }
+}
+
+#[test]
+fn batch_names_the_job_and_the_problem_of_a_line_that_is_not_json() {
+    let out = run_with_stdin(&["batch", "-"], "{\"schema_version\": 1,\n[1, 2]\n");
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("<stdin>: job 0: EOF while parsing"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("<stdin>: job 1: must be a JSON object"),
+        "{stderr}"
+    );
+    let lines: Vec<serde_json::Value> = out
+        .stdout
+        .split(|&b| b == b'\n')
+        .filter(|l| !l.is_empty())
+        .map(|l| serde_json::from_slice(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 2);
+    assert!(lines.iter().all(|l| l["error"]["kind"] == "invalid"));
+}
+
+/// The study and design files have schemas too, each with its `$id`, and the case's inside.
+#[test]
+fn study_and_design_schemas_have_their_ids() {
+    for (file, id) in [
+        ("study", "urn:slidelab:study-schema:1"),
+        ("design", "urn:slidelab:design-schema:1"),
+    ] {
+        let out = slidelab().args(["schema", file]).output().unwrap();
+        assert!(out.status.success());
+        let schema: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(schema["$id"], id);
+        assert!(schema["properties"]["case"].is_object(), "{file}");
+        assert!(schema["required"]
+            .as_array()
+            .unwrap()
+            .contains(&serde_json::json!("schema_version")));
+    }
+}

@@ -9,9 +9,15 @@
 //!                                   run the case and its zero-amplitude twin; summary JSON on
 //!                                   stdout, every series as CSV in DIR
 //!   slidelab validate CASE.json|-   list the case's problems
-//!   slidelab schema                 print the JSON Schema of a case file
-//!   slidelab sweep STUDY.json|- [--out DIR]
-//!                                   a one- or two-parameter sweep (JSON on stdout, CSV in DIR)
+//!   slidelab schema [case|study|design]
+//!                                   print the JSON Schema of a case, study or design file
+//!   slidelab sweep STUDY.json|- [--out DIR] [--plan]
+//!                                   a one- or two-parameter sweep (JSON on stdout, CSV in DIR);
+//!                                   --plan prints its points as JSON Lines for `batch` instead
+//!   slidelab batch JOBS.jsonl|- [--shard I/N] [--out FILE]
+//!                                   cases or sweep points, one a line, on every core; JSON Lines
+//!   slidelab batch-merge SHARD.jsonl...  [--out FILE]
+//!                                   the shards' outputs as one, as an unsharded batch gives it
 //!   slidelab limit CASE.json|- [--min-hook-load-n N] [--tolerance-m M] [--max-md-m M]
 //!                  [--envelope] [--min-bit-speed-fraction F] [--criteria LIST] [--out DIR]
 //!                                   the sliding drilling limit with and without oscillators
@@ -49,6 +55,7 @@ use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+mod batch;
 mod bench;
 mod digests;
 mod export;
@@ -122,13 +129,19 @@ with_osc or no_osc; SI units."
         #[command(flatten)]
         input: CaseInput,
     },
-    /// Print the JSON Schema (draft 2020-12) of a case file
-    Schema,
+    /// Print the JSON Schema (draft 2020-12) of a case, study or design file
+    Schema {
+        /// Which file's schema
+        #[arg(default_value = "case", value_parser = ["case", "study", "design"])]
+        file: String,
+    },
     /// Run a one- or two-parameter sweep of a study file
     #[command(
         long_about = "Run a one- or two-parameter sweep: a study file names a case (or a preset) \
 and one or two parameters with their values. Each point runs with its twin without \
-oscillators. Prints the table as JSON; with --out DIR, also writes DIR/sweep.csv."
+oscillators. Prints the table as JSON; with --out DIR, also writes DIR/sweep.csv.\n\nWith \
+--plan, runs nothing and prints the study's points as JSON Lines, {coordinates, label, case} \
+one a line: the input of `slidelab batch`, to spread a large sweep over machines."
     )]
     Sweep {
         /// The study file, or - for standard input
@@ -136,6 +149,46 @@ oscillators. Prints the table as JSON; with --out DIR, also writes DIR/sweep.csv
         input: PathBuf,
         #[command(flatten)]
         out: OutDir,
+        /// Print the points as JSON Lines (the input of `slidelab batch`) instead of running them
+        #[arg(long, conflicts_with = "out")]
+        plan: bool,
+    },
+    /// Run a file of cases or sweep points, one a line (JSON Lines), on every core
+    #[command(
+        long_about = "Run a file of jobs, one JSON object a line (JSON Lines), on every core: a \
+case (as `slidelab preset` prints it, on one line) gives {\"index\", \"summary\"}, the summary \
+of `slidelab run`; a sweep point {coordinates, label, case} (`slidelab sweep --plan`) gives \
+{\"index\", \"point\"}, the sweep's row. Jobs are numbered from 0 in file order, blank lines \
+skipped. A line that is not a valid job, or whose run fails, gives {\"index\", \"error\"} and \
+the others run all the same; the exit status is then 2 (invalid) or 1 (run failed).\n\n\
+--shard I/N runs only the jobs whose index is I-1 modulo N, so that N processes (a Slurm job \
+array, Kubernetes indexed Jobs, GNU parallel) share a campaign; `slidelab batch-merge` of \
+their outputs is, byte for byte, the output of one unsharded run."
+    )]
+    Batch {
+        /// The jobs file, or - for standard input
+        #[arg(value_name = "JOBS.jsonl|-")]
+        input: PathBuf,
+        /// Run only shard I of N (1 <= I <= N): the jobs whose index is I-1 modulo N
+        #[arg(long, value_name = "I/N", value_parser = batch::parse_shard)]
+        shard: Option<batch::Shard>,
+        /// Write the output lines into this file rather than on standard output
+        #[arg(long, value_name = "FILE")]
+        out: Option<PathBuf>,
+    },
+    /// Merge the outputs of `batch --shard` into the output of one unsharded run
+    #[command(
+        long_about = "Merge the outputs of `slidelab batch --shard I/N`, in any order, into \
+one file in job order: byte for byte what one unsharded `slidelab batch` prints. Refuses a job \
+that appears twice or jobs that are missing (a shard's file not given), naming the file."
+    )]
+    BatchMerge {
+        /// The shards' output files
+        #[arg(value_name = "SHARD.jsonl", required = true)]
+        inputs: Vec<PathBuf>,
+        /// Write the merged lines into this file rather than on standard output
+        #[arg(long, value_name = "FILE")]
+        out: Option<PathBuf>,
     },
     /// Search the deepest TD that still slides, with and without the oscillators
     #[command(
@@ -295,6 +348,9 @@ enum Failure {
     RunFailed(String),
     /// The results folder could not be made or written.
     CannotWrite(PathBuf, std::io::Error),
+    /// A batch wrote every line's output, but some lines were invalid or their runs failed
+    /// (each already reported on stderr): the exit status to give.
+    SomeJobsFailed(u8),
 }
 
 impl Failure {
@@ -333,6 +389,7 @@ impl Failure {
                 eprintln!("slidelab: cannot write results to {}: {e}", dir.display());
                 ExitCode::from(status::CANNOT_WRITE)
             }
+            Failure::SomeJobsFailed(code) => ExitCode::from(*code),
         }
     }
 }
@@ -468,8 +525,13 @@ fn run(command: Command) -> Result<(), Failure> {
             });
             Ok(())
         }
-        Command::Schema => {
-            print_json(&case::json_schema());
+        Command::Schema { file } => {
+            let schema = match file.as_str() {
+                "study" => study::sweep::json_schema(),
+                "design" => study::design::json_schema(),
+                _ => case::json_schema(),
+            };
+            print_json(&schema);
             Ok(())
         }
         Command::Validate { input } => {
@@ -498,7 +560,28 @@ fn run(command: Command) -> Result<(), Failure> {
             let result = study::grid_check::check_grid(&c);
             finish(&name, &out, result, |r| r, export::write_grid_check)
         }
-        Command::Sweep { input, out } => {
+        Command::Sweep {
+            input, plan: true, ..
+        } => {
+            let (name, s) = read_input(&input, study::sweep::from_json)?;
+            let plan = study::sweep::plan(&s).map_err(|errors| Failure::Invalid(name, errors))?;
+            let mut text = String::new();
+            for p in plan.points {
+                let point = study::sweep::StudyCase {
+                    coordinates: p.coordinates,
+                    label: p.label,
+                    case: p.case,
+                };
+                text.push_str(&serde_json::to_string(&point).expect("points serialise"));
+                text.push('\n');
+            }
+            let mut stdout = std::io::stdout().lock();
+            let _ = stdout
+                .write_all(text.as_bytes())
+                .and_then(|()| stdout.flush());
+            Ok(())
+        }
+        Command::Sweep { input, out, .. } => {
             let (name, s) = read_input(&input, study::sweep::from_json)?;
             prepare_out(&out)?;
             let result = study::sweep::run(&s);
@@ -540,6 +623,10 @@ fn run(command: Command) -> Result<(), Failure> {
             });
             Ok(())
         }
+        Command::Batch { input, shard, out } => {
+            batch::run(&input, shard.unwrap_or(batch::Shard::WHOLE), out.as_deref())
+        }
+        Command::BatchMerge { inputs, out } => batch::merge(&inputs, out.as_deref()),
         Command::Completions { shell } => {
             // Into memory first: clap_complete panics on a write error (a closed pipe).
             let mut script = Vec::new();
