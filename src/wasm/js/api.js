@@ -74,11 +74,13 @@ function throwIfAborted(signal) {
  * (the result or the digest) before the run's memory goes. `report(stepsDone)` after each slice.
  */
 async function drive(run, take, signal, report) {
+  // Read before the run ends: a finished run reports no planned steps.
+  const totalSteps = run.totalSteps();
   try {
     for (;;) {
       throwIfAborted(signal);
       const done = run.advance(SLICE_STEPS);
-      report(run.stepsDone(), run.totalSteps(), done);
+      report(run.stepsDone(), totalSteps, done);
       if (done) return take(run);
       await yieldToEventLoop();
     }
@@ -87,19 +89,16 @@ async function drive(run, take, signal, report) {
   }
 }
 
-/** Progress over several runs: the fraction of their planned steps done. */
+/** Progress over several runs, each counting alike (a run's planned steps are only known once
+ * it is set up): the mean of their fractions done, which only grows. */
 function progressOver(runCount, onProgress) {
-  const done = new Array(runCount).fill(0);
-  const total = new Array(runCount).fill(0);
+  const fractions = new Array(runCount).fill(0);
   return (k) => (stepsDone, totalSteps, finished) => {
-    total[k] = totalSteps;
-    // A run that goes on until it settles takes more than planned: count it as its plan.
-    done[k] = finished ? totalSteps : Math.min(stepsDone, totalSteps);
+    // A run that goes on until it settles takes more than planned: it is done when it is done.
+    fractions[k] = finished ? 1 : totalSteps > 0 ? Math.min(stepsDone / totalSteps, 1) : 0;
     if (!onProgress) return;
-    const sumTotal = total.reduce((a, b) => a + b, 0);
-    const sumDone = done.reduce((a, b) => a + b, 0);
-    const runsDone = done.filter((d, i) => total[i] > 0 && d === total[i]).length;
-    onProgress({ fraction: sumTotal > 0 ? Math.min(1, sumDone / sumTotal) : 0, runsDone, runs: runCount });
+    const fraction = fractions.reduce((a, b) => a + b, 0) / runCount;
+    onProgress({ fraction, runsDone: fractions.filter((f) => f === 1).length, runs: runCount });
   };
 }
 
