@@ -788,6 +788,18 @@ fn batch_shards_merge_into_the_unsharded_output() {
         .unwrap();
     assert_eq!(twice.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&twice.stderr).contains("appears twice"));
+    // The last job missing leaves no gap in the indices: the lines' job count shows it.
+    assert!(outputs.iter().all(|o| o["jobs"] == 6), "{whole_text}");
+    let cut = dir.join("without-the-last.jsonl");
+    let kept: Vec<&str> = whole_text.lines().take(5).collect();
+    std::fs::write(&cut, kept.join("\n") + "\n").unwrap();
+    let short = slidelab().arg("batch-merge").arg(&cut).output().unwrap();
+    assert_eq!(short.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&short.stderr);
+    assert!(
+        stderr.contains("job 5, the last of 6, is missing"),
+        "{stderr}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

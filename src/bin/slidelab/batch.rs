@@ -11,7 +11,9 @@
 //!
 //! A line that is not a valid job gives `{"index": K, "error": {"kind": "invalid", "message",
 //! "fields"}}` and a run that fails `{"index": K, "error": {"kind": "run_failed", "message"}}`;
-//! the other lines run all the same. Output lines are in index order, so that the unsharded
+//! the other lines run all the same. Every output line also carries `"jobs"`, the file's number
+//! of jobs, so that a merge sees a missing shard even when it held only the last jobs. Output
+//! lines are in index order, so that the unsharded
 //! output and the merge of the shards' outputs are the same bytes.
 //!
 //! Shard I of N (1 ≤ I ≤ N) takes the jobs whose index is I − 1 modulo N: round robin, so that
@@ -74,6 +76,9 @@ enum Job {
 #[derive(Serialize)]
 struct Output {
     index: usize,
+    /// The number of jobs in the whole file (every shard's): the merge checks that none is missing
+    /// at the end, where a gap in the indices cannot show.
+    jobs: usize,
     #[serde(skip_serializing_if = "Option::is_none")]
     summary: Option<slidelab::study::Summary>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -163,6 +168,7 @@ fn invalid(index: usize, fields: Vec<FieldError>) -> Output {
         .join("; ");
     Output {
         index,
+        jobs: 0,
         summary: None,
         point: None,
         error: Some(JobError {
@@ -177,8 +183,13 @@ fn invalid(index: usize, fields: Vec<FieldError>) -> Output {
 fn run_jobs(text: &str, shard: Shard) -> Vec<Output> {
     // Decode and validate first, so that the runs below are only of cases that will run.
     let mut decoded: Vec<(usize, Result<Job, Vec<FieldError>>)> = Vec::new();
-    let lines = text.lines().filter(|l| !l.trim().is_empty());
-    for (index, line) in lines.enumerate().filter(|(k, _)| shard.takes(*k)) {
+    let lines: Vec<&str> = text.lines().filter(|l| !l.trim().is_empty()).collect();
+    let jobs = lines.len();
+    for (index, line) in lines
+        .into_iter()
+        .enumerate()
+        .filter(|(k, _)| shard.takes(*k))
+    {
         let job = decode(line).and_then(|job| {
             let c = match &job {
                 Job::Case(c) => c.as_ref(),
@@ -224,6 +235,7 @@ fn run_jobs(text: &str, shard: Shard) -> Vec<Output> {
                 (Err(e), _) | (_, Err(e)) => {
                     return Output {
                         index,
+                        jobs: 0,
                         summary: None,
                         point: None,
                         error: Some(JobError {
@@ -237,6 +249,7 @@ fn run_jobs(text: &str, shard: Shard) -> Vec<Output> {
             match job {
                 Job::Case(c) => Output {
                     index,
+                    jobs: 0,
                     summary: Some(summarise(&c, &with, &without)),
                     point: None,
                     error: None,
@@ -245,6 +258,7 @@ fn run_jobs(text: &str, shard: Shard) -> Vec<Output> {
                     let summary = summarise(&p.case, &with, &without);
                     Output {
                         index,
+                        jobs: 0,
                         summary: None,
                         point: Some(StudyPoint::new(&p, &summary, &with)),
                         error: None,
@@ -252,6 +266,7 @@ fn run_jobs(text: &str, shard: Shard) -> Vec<Output> {
                 }
             }
         })
+        .map(|o| Output { jobs, ..o })
         .collect()
 }
 
@@ -306,22 +321,33 @@ pub fn run(input: &Path, shard: Shard, out: Option<&Path>) -> Result<(), Failure
 /// gap (a shard missing), naming the files.
 pub fn merge(inputs: &[PathBuf], out: Option<&Path>) -> Result<(), Failure> {
     let mut lines: Vec<(usize, String, String)> = Vec::new();
+    // The campaign's number of jobs, which every line carries.
+    let mut total: Option<u64> = None;
     for path in inputs {
         let (name, text) = read_text(path)?;
         for (k, line) in text.lines().enumerate() {
             if line.trim().is_empty() {
                 continue;
             }
-            let index = serde_json::from_str::<Value>(line)
-                .ok()
-                .and_then(|v| v.get("index").and_then(Value::as_u64));
-            let Some(index) = index else {
+            let value = serde_json::from_str::<Value>(line).ok();
+            let field = |key: &str| value.as_ref().and_then(|v| v.get(key)?.as_u64());
+            let (Some(index), Some(jobs)) = (field("index"), field("jobs")) else {
                 let problem = FieldError::new(
                     format!("line {}", k + 1),
-                    "not an output line of slidelab batch (a JSON object with an \"index\")",
+                    "not an output line of slidelab batch (a JSON object with \"index\" and \"jobs\")",
                 );
                 return Err(Failure::Invalid(name, vec![problem]));
             };
+            if *total.get_or_insert(jobs) != jobs {
+                let problem = FieldError::new(
+                    format!("line {}", k + 1),
+                    format!(
+                        "from a batch of {jobs} jobs, the others' of {}: not one campaign",
+                        total.unwrap_or(0)
+                    ),
+                );
+                return Err(Failure::Invalid(name, vec![problem]));
+            }
             lines.push((index as usize, name.clone(), line.to_string()));
         }
     }
@@ -331,17 +357,32 @@ pub fn merge(inputs: &[PathBuf], out: Option<&Path>) -> Result<(), Failure> {
     for (index, name, _) in &lines {
         let problem = if *index < expected {
             format!("job {index} appears twice (the same shard given twice?)")
+        } else if *index == expected + 1 {
+            format!("job {expected} is missing (a shard's output not given?)")
         } else if *index > expected {
-            format!(
-                "jobs {expected} to {} are missing (a shard's output not given?)",
-                index - 1
-            )
+            let last = index - 1;
+            format!("jobs {expected} to {last} are missing (a shard's output not given?)")
         } else {
             expected += 1;
             continue;
         };
         return Err(Failure::Invalid(
             name.clone(),
+            vec![FieldError::new("index", problem)],
+        ));
+    }
+    let total = total.unwrap_or(0) as usize;
+    if expected < total {
+        let problem = if expected + 1 == total {
+            format!("job {expected}, the last of {total}, is missing (a shard's output not given?)")
+        } else {
+            format!("jobs {expected} to {}, the last of {total}, are missing (a shard's output not given?)", total - 1)
+        };
+        let name = inputs
+            .last()
+            .map_or(String::new(), |p| p.display().to_string());
+        return Err(Failure::Invalid(
+            name,
             vec![FieldError::new("index", problem)],
         ));
     }

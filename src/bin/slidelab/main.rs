@@ -156,7 +156,7 @@ one a line: the input of `slidelab batch`, to spread a large sweep over machines
     /// Run a file of cases or sweep points, one a line (JSON Lines), on every core
     #[command(
         long_about = "Run a file of jobs, one JSON object a line (JSON Lines), on every core: a \
-case (as `slidelab preset` prints it, on one line) gives {\"index\", \"summary\"}, the summary \
+case (as `slidelab preset` prints it, on one line) gives {\"index\", \"jobs\", \"summary\"}, the summary \
 of `slidelab run`; a sweep point {coordinates, label, case} (`slidelab sweep --plan`) gives \
 {\"index\", \"point\"}, the sweep's row. Jobs are numbered from 0 in file order, blank lines \
 skipped. A line that is not a valid job, or whose run fails, gives {\"index\", \"error\"} and \
