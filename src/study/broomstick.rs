@@ -15,7 +15,11 @@ use crate::validate;
 use serde::{Deserialize, Serialize};
 
 /// What to draw.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(default, deny_unknown_fields)]
 pub struct BroomstickSettings {
@@ -134,7 +138,11 @@ pub fn check_settings(case: &Case, s: &BroomstickSettings) -> Vec<FieldError> {
 }
 
 /// One curve: an operation at one pair of friction factors (None for rotating).
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct BroomstickCurve {
     pub operation: TripOperation,
@@ -144,7 +152,11 @@ pub struct BroomstickCurve {
 }
 
 /// Sliding with the tools, run in the dynamics at one bit depth.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct DynamicPoint {
     pub bit_md_m: f64,
@@ -157,7 +169,11 @@ pub struct DynamicPoint {
 }
 
 /// Sliding on bottom with the tools.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct ToolCurve {
     pub runs: Vec<DynamicPoint>,
@@ -167,7 +183,11 @@ pub struct ToolCurve {
     pub mobilised_friction: Vec<f64>,
 }
 
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Broomstick {
     pub bit_md_m: Vec<f64>,

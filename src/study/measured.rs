@@ -19,7 +19,11 @@ const FOOT_M: f64 = 0.3048;
 const POUND_FORCE_N: f64 = 4.448_221_615_260_5;
 
 /// One hook load read at the rig.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct MeasuredPoint {
@@ -43,7 +47,11 @@ pub struct MeasuredPoint {
 }
 
 /// A line that could not be read, and why.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct LineProblem {
     pub line: usize,
@@ -51,7 +59,11 @@ pub struct LineProblem {
 }
 
 /// Which unit system a file without units in its header is in.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum UnitSystem {
@@ -62,7 +74,11 @@ pub enum UnitSystem {
     Oilfield,
 }
 
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct MeasuredFile {
     pub points: Vec<MeasuredPoint>,

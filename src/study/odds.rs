@@ -23,7 +23,11 @@ use serde::{Deserialize, Serialize};
 pub const Z90: f64 = 1.281_551_565_544_600_5;
 
 /// A friction factor's P10, P50 and P90.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Quantiles {
@@ -44,7 +48,11 @@ impl Quantiles {
     }
 }
 
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct OddsSettings {
@@ -124,7 +132,11 @@ pub fn check_settings(case: &Case, s: &OddsSettings) -> Vec<FieldError> {
 }
 
 /// How the quantiles are found.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
 pub enum OddsMethod {
@@ -135,7 +147,11 @@ pub enum OddsMethod {
 }
 
 /// One friction of the plan: the normal scores of each input (0 where fixed) and the factors.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
 pub struct OddsNode {
     pub z_cased: f64,
@@ -144,7 +160,11 @@ pub struct OddsNode {
 }
 
 /// The limit searches to run: one per node, on the case with that friction.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct OddsPlan {
     pub method: OddsMethod,
@@ -203,7 +223,11 @@ pub fn plan(case: &Case, s: &OddsSettings) -> Result<OddsPlan, Vec<FieldError>> 
 }
 
 /// A depth's P10/P50/P90 (P10: deeper nine times in ten), with the errors beside them.
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
 pub struct LimitQuantiles {
     /// None where the limit is not found at some friction (it fails at the shallowest depth
@@ -217,7 +241,11 @@ pub struct LimitQuantiles {
     pub search_m: Option<f64>,
 }
 
-#[cfg_attr(target_arch = "wasm32", derive(tsify_next::Tsify))]
+#[cfg_attr(
+    target_arch = "wasm32",
+    derive(tsify::Tsify),
+    tsify(missing_as_null, hashmap_as_object)
+)]
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Odds {
     pub method: OddsMethod,
