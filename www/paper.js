@@ -5,19 +5,37 @@
 // computed from the results each time it is shown, in the chosen units.
 import { buildChart, fitCanvas, PALETTE } from './charts.js';
 import { el } from './dom.js';
-import { FIGURES, RUNS, toolForce } from './paper/figures.js';
+import { show, withUnits } from './numbers.js';
+import { FIGURES, keyOf, labelOf, RUNS, toolForce } from './paper/figures.js';
 import * as solver from './solver.js';
 import { drawPlot, Plot, problemsText } from './solver.js';
-import { seriesToDisplay, unitLabel } from './units.js';
+import { seriesToDisplay } from './units.js';
 
 const VERDICT_WORDS = { agrees: 'SlideLab agrees', partly: 'SlideLab partly agrees', disagrees: 'SlideLab disagrees' };
 const SWEEP_OUTPUTS = {
   mean_hook_load_n: ['mean hook load', 'force'],
   hook_load_cycle_swing_n: ['hook-load swing (mean cycle)', 'force'],
   string_avg_friction_coefficient: ['avg. friction coefficient', 'ratio'],
+  friction_reduction: ['friction reduction', 'percent'],
+};
+/** The swept value of each sweep, its kind and its name on the chart. */
+const SWEEP_AXES = {
+  forms: ['force', 'sine amplitude at equal impulse (2.5–20 Hz)'],
+  amplitude: ['force', 'amplitude of every tool'],
+  count: ['count', 'number of tools'],
+  frequency: ['frequency', 'frequency of every tool'],
 };
 const CURVE_COLORS = [PALETTE.with, PALETTE.without, PALETTE.green, PALETTE.pink, '#e69f00', '#56b4e9'];
-const named = (name, kind, sys) => (unitLabel(kind, sys) ? `${name} (${unitLabel(kind, sys)})` : name);
+const named = (name, kind, sys) => withUnits(name, kind, sys);
+
+/** The figures and claims a run serves, in words: "Figs. 4–14", "Figs. 20–21 and Conclusion 3". */
+function whichOf(key) {
+  const served = FIGURES.filter((f) => f.run === key);
+  const figs = served.filter((f) => f.n).map((f) => f.n);
+  const parts = figs.length ? [figs.length > 1 ? `Figs. ${figs[0]}–${figs[figs.length - 1]}` : `Fig. ${figs[0]}`] : [];
+  for (const f of served) if (!f.n) parts.push(labelOf(f));
+  return parts.join(' and ');
+}
 
 export class PaperView {
   /**
@@ -49,26 +67,33 @@ export class PaperView {
   build() {
     const list = this.$('paper-figures');
     for (const fig of FIGURES) {
-      const button = el('button', { type: 'button', class: 'paper-run', text: `Run Fig. ${fig.n}` });
+      const key = keyOf(fig);
+      const label = labelOf(fig);
+      const button = el('button', { type: 'button', class: 'paper-run', text: `Run ${label}` });
       button.addEventListener('click', () => this.runKey(fig.run));
       const open = el('button', {
         type: 'button',
         class: 'linkish paper-open',
-        text: fig.run === 'case' ? 'See it on the Calculator tab' : 'See the sweep on the Studies tab',
+        text:
+          fig.run === 'case'
+            ? 'See it on the Calculator tab'
+            : RUNS[fig.run].limit
+              ? 'See the search on the Studies tab'
+              : 'See the sweep on the Studies tab',
         hidden: true,
       });
       open.addEventListener('click', () => this.app.showTab(fig.run === 'case' ? 'tab-calc' : 'tab-studies'));
-      const canvas = el('canvas', { width: '560', height: '300', role: 'img', 'aria-label': `SlideLab's version of Fig. ${fig.n}` });
+      const canvas = el('canvas', { width: '560', height: '300', role: 'img', 'aria-label': `SlideLab's version of ${label}` });
       const figure = el('figure', { class: 'chart paper-chart', hidden: true }, canvas);
       const verdict = el('p', { class: 'paper-verdict', 'aria-live': 'polite' });
       const reason = el('p', { class: 'paper-reason', hidden: true });
       const li = el(
         'li',
-        { class: 'paper-fig', id: `paper-fig-${fig.n}`, 'data-fig': String(fig.n), 'data-run': fig.run },
+        { class: 'paper-fig', id: `paper-fig-${key}`, 'data-fig': key, 'data-run': fig.run },
         el(
           'div',
           { class: 'paper-text' },
-          el('h3', { text: `Fig. ${fig.n}. ${fig.caption}` }),
+          el('h3', { text: fig.n ? `Fig. ${fig.n}. ${fig.caption}` : `${label}: ${fig.caption}` }),
           el(
             'blockquote',
             { class: 'paper-quote' },
@@ -83,7 +108,7 @@ export class PaperView {
         figure,
       );
       list.append(li);
-      this.entries.set(fig.n, { fig, li, button, open, canvas, figure, verdict, reason, runs: li.querySelector('.paper-runs') });
+      this.entries.set(key, { fig, label, li, button, open, canvas, figure, verdict, reason, runs: li.querySelector('.paper-runs') });
     }
     this.render();
   }
@@ -91,12 +116,12 @@ export class PaperView {
   /** Words, states and buttons of every entry from what has run (charts only when shown). */
   render() {
     const sys = this.system;
-    for (const { fig, li, button, open, verdict, reason, runs } of this.entries.values()) {
+    for (const { fig, label, li, button, open, verdict, reason, runs } of this.entries.values()) {
       const state = this.runState[fig.run];
       runs.replaceChildren(el('strong', { text: 'SlideLab runs ' }), `${RUNS[fig.run].what(sys)}. It compares ${fig.compares}.`);
       li.dataset.state = state;
       button.disabled = !!this.running;
-      button.textContent = state === 'done' ? `Run Fig. ${fig.n} again` : `Run Fig. ${fig.n}`;
+      button.textContent = state === 'done' ? `Run ${label} again` : `Run ${label}`;
       open.hidden = state !== 'done';
       const data = this.data[fig.run];
       delete verdict.dataset.verdict;
@@ -114,7 +139,7 @@ export class PaperView {
           reason.hidden = false;
         }
       } catch (e) {
-        console.error(`Fig. ${fig.n}: judging failed:`, e);
+        console.error(`${label}: judging failed:`, e);
         verdict.textContent = `SlideLab could not judge this figure from the results (${e.message}).`;
       }
     }
@@ -143,10 +168,10 @@ export class PaperView {
     this.runState[key] = 'running';
     document.body.dataset.paperState = 'running';
     this.render();
-    const figs = FIGURES.filter((f) => f.run === key).map((f) => f.n);
-    const which = `Figs. ${figs[0]}–${figs[figs.length - 1]}`;
+    const which = whichOf(key);
     try {
-      this.data[key] = key === 'case' ? await this.runCase(which) : await this.runSweep(key, which);
+      this.data[key] =
+        key === 'case' ? await this.runCase(which) : RUNS[key].limit ? await this.runLimit(key, which) : await this.runSweep(key, which);
       this.runState[key] = 'done';
       this.setStatus(`Done: ${which} drawn and compared with the paper.`);
     } catch (e) {
@@ -177,7 +202,9 @@ export class PaperView {
     } finally {
       this.inRunAll = false;
     }
-    this.setStatus('Every figure has run: Figs. 4–21 drawn and compared with the paper.');
+    this.setStatus(
+      "Every figure and claim has run: Figs. 4–21 and the title's, abstract's and conclusions' claims drawn and compared with the paper.",
+    );
   }
 
   /** Stop the run going (the Calculator's or the sweep's, as Cancel there would), and Run every figure with it. */
@@ -244,6 +271,38 @@ export class PaperView {
     return { points, dims: s.dims };
   }
 
+  /**
+   * The Studies tab's sliding-limit search on the paper's case (with and without its tools, one
+   * worker each), at the Paper tab's settings (RUNS.limit: a coarser resolution); its result.
+   */
+  async runLimit(key, which) {
+    const studies = this.app.studies;
+    const limit = studies.limitStudy;
+    const c = solver.presetCase('paper');
+    await this.app.useCase(c, "the paper's case (Paper tab)");
+    const settings = RUNS[key].limit;
+    limit.configure({ ...settings, limit_criteria: new Set(settings.limit_criteria) });
+    const before = limit.current;
+    this.setStatus(
+      `Searching the paper's case for its sliding limits with and without tools for ${which} (each depth tried is a full run)…`,
+    );
+    studies.onProgress = (fraction, text) => {
+      this.setProgress(fraction);
+      this.setStatus(`${which}: ${text}`);
+    };
+    try {
+      await limit.run();
+    } finally {
+      studies.onProgress = null;
+      this.setProgress(null);
+    }
+    const L = limit.current;
+    if (!L || L === before || JSON.stringify(L.case) !== JSON.stringify(c)) {
+      throw new Error(`the search did not finish: ${this.$('study-status').textContent || 'it could not start'}`);
+    }
+    return { result: L.result, settings: L.settings, case: L.case };
+  }
+
   // -------------------------------------------------------------- drawing
 
   draw() {
@@ -259,7 +318,7 @@ export class PaperView {
         drawPlot(this.plotOf(fig, data), canvas);
         figure.dataset.drawn = 'true';
       } catch (e) {
-        console.error(`Fig. ${fig.n}: drawing failed:`, e);
+        console.error(`${labelOf(fig)}: drawing failed:`, e);
         figure.dataset.drawn = 'failed';
       }
     }
@@ -293,35 +352,47 @@ export class PaperView {
       const t = data.withRun.time_s;
       const f = data.case.oscillators[0]?.frequency_hz;
       plot.xWindow = ch.lastCycles && f ? [t[t.length - 1] - ch.lastCycles / f, t[t.length - 1]] : null;
-      plot.title = `Fig. ${fig.n} in SlideLab: ${plot.title}${ch.lastCycles ? ` (last ${ch.lastCycles} cycles)` : ''}`;
+      plot.title = `${labelOf(fig)} in SlideLab: ${plot.title}${ch.lastCycles ? ` (last ${ch.lastCycles} cycles)` : ''}`;
       return plot;
     }
+    if (ch.kind === 'limit') return this.limitPlot(fig, data, sys);
     const pts = data.points.filter((p) => p.row);
     if (ch.kind === 'forms') return this.formsPlot(fig, pts, sys);
     const isForms = fig.run === 'forms';
-    const xKind = fig.run === 'count' ? 'count' : 'force';
+    const [xKind, xLabel] = SWEEP_AXES[fig.run];
     const xOf = (p) => (isForms ? p.case.oscillators[0].amplitude_n : p.x);
     const sorted = [...pts].sort((a, b) => xOf(a) - xOf(b));
-    const xs = xKind === 'count' ? Float64Array.from(sorted, xOf) : seriesToDisplay('force', sys, Float64Array.from(sorted, xOf));
-    const xName =
-      xKind === 'count'
-        ? 'number of tools'
-        : isForms
-          ? named('sine amplitude at equal impulse (2.5–20 Hz)', 'force', sys)
-          : named('amplitude of every tool', 'force', sys);
+    const xs = Float64Array.from(sorted, (p) => show(xKind, sys, xOf(p)));
+    const xName = named(xLabel, xKind, sys);
     const [, yKind] = SWEEP_OUTPUTS[ch.outputs[0]];
     const yName = ch.outputs.length > 1 ? named('hook load', yKind, sys) : named(SWEEP_OUTPUTS[ch.outputs[0]][0], yKind, sys);
-    const plot = new Plot(`Fig. ${fig.n} in SlideLab: ${ch.title}`, xName, yName);
+    const plot = new Plot(`${labelOf(fig)} in SlideLab: ${ch.title}`, xName, yName);
     plot.setXInteger(xKind === 'count');
     ch.outputs.forEach((key, i) => {
       const [name, kind] = SWEEP_OUTPUTS[key];
-      const ys = seriesToDisplay(
-        kind,
-        sys,
-        Float64Array.from(sorted, (p) => p.row[key]),
-      );
+      const ys = Float64Array.from(sorted, (p) => show(kind, sys, p.row[key]));
       plot.addSeries(ch.outputs.length > 1 ? name : '', xs, ys, CURVE_COLORS[i], false);
     });
+    return plot;
+  }
+
+  /** The title's claim: the string's average friction coefficient at each TD the limit search
+   * tried, with and without the tools, and the two limits marked. */
+  limitPlot(fig, data, sys) {
+    const R = data.result;
+    const plot = new Plot(
+      `${labelOf(fig)} in SlideLab: the depths the sliding-limit search tried`,
+      named('TD tried', 'depth', sys),
+      named('avg. friction coefficient', 'ratio', sys),
+    );
+    const curve = (tried) => {
+      const t = [...tried].sort((a, b) => a.td_m - b.td_m);
+      return [Float64Array.from(t, (e) => show('depth', sys, e.td_m)), Float64Array.from(t, (e) => e.friction_coefficient)];
+    };
+    plot.addSeries('with the tools', ...curve(R.tried), CURVE_COLORS[0], false);
+    plot.addSeries('without', ...curve(R.tried_no_osc), CURVE_COLORS[1], false);
+    if (Number.isFinite(R.limit_md_m)) plot.addMarker(show('depth', sys, R.limit_md_m), 'limit with');
+    if (Number.isFinite(R.limit_md_no_osc_m)) plot.addMarker(show('depth', sys, R.limit_md_no_osc_m), 'limit without');
     return plot;
   }
 
@@ -330,7 +401,7 @@ export class PaperView {
     const period = 1 / Math.min(...pts.map((p) => p.case.oscillators[0].frequency_hz));
     const n = 400;
     const t = Float64Array.from({ length: n + 1 }, (_, i) => (i * period) / n);
-    const plot = new Plot(`Fig. ${fig.n} in SlideLab: forms of equal impulse per cycle`, 'time (s)', named('tool force', 'force', sys));
+    const plot = new Plot(`${labelOf(fig)} in SlideLab: forms of equal impulse per cycle`, 'time (s)', named('tool force', 'force', sys));
     pts.forEach((p, i) => {
       const o = p.case.oscillators[0];
       const f = seriesToDisplay(

@@ -6,7 +6,7 @@
 // paper (docs/model.md, docs/paper-case.md), the reason is given beside the computed figures.
 //
 // Pure data and functions of SI results: no DOM, no solver (paper.js runs and draws).
-import { withUnit } from '../units.js';
+import { withInterval, withUnit } from '../units.js';
 import {
   detrendedRms,
   extremes,
@@ -38,6 +38,18 @@ const listed = (items) => (items.length < 2 ? items.join('') : `${items.slice(0,
  * passes the paper's 78.4 % (docs/model.md: at 16.8 kN). */
 const AMPLITUDES = [10e3, 15e3, 20e3, 25e3, 30e3, 40e3, 50e3];
 
+/** The frequencies of the abstract's claim, at the case's amplitude: the paper's 5 Hz among the
+ * field's 3–26 Hz tools (docs/paper-case.md, Field facts), from half of it to four times it. */
+const FREQUENCIES = [2.5, 5, 10, 15, 20];
+
+/** The sliding-limit search's resolution on the Paper tab: 50 m, against the Studies tab's 10 m,
+ * so that the search tries fewer depths (each a 30 s run of the case). */
+const LIMIT_TOLERANCE_M = 50;
+
+/** Friction reductions within this many points count as the same number: the paper's field
+ * range is 5 points wide (75–80 %), and Fig. 14 judges its 78.4 % with the same margin. */
+const SAME_POINTS = 0.05;
+
 /**
  * The runs behind the figures. `case`: the paper's case and its twin on the Calculator tab (one
  * run serves Figs. 4-14); the others: a parameter sweep on the Studies tab, from the paper's case.
@@ -68,8 +80,27 @@ export const RUNS = {
   },
   count: {
     what: (sys) =>
-      `a sweep of the paper's case on the Studies tab: 1 to 6 tools spread evenly from ${withUnit('depth', sys, 800)} to ${withUnit('depth', sys, 2700)} MD; draws Figs. 20–21`,
+      `a sweep of the paper's case on the Studies tab: 1 to 6 tools spread evenly from ${withUnit('depth', sys, 800)} to ${withUnit('depth', sys, 2700)} MD; draws Figs. 20–21 and judges Conclusion 3`,
     sweep: { id: 'count', list: [1, 2, 3, 4, 5, 6], fromMd: 800, toMd: 2700 },
+  },
+  frequency: {
+    what: (sys) =>
+      `a sweep of the paper's case on the Studies tab: every tool's frequency at ${listed(FREQUENCIES.map((f) => `${f} Hz`))}, the amplitude held at the case's ${withUnit('force', sys, 30e3, 3)} (not the equal impulse of Figs. 15–17); judges the abstract's claim`,
+    sweep: { id: 'frequency', mode: 'list', list: FREQUENCIES },
+  },
+  limit: {
+    what: (sys) =>
+      `the Studies tab's sliding-limit search of the paper's case with and without its tools (each depth tried is a full run of the case, the TD moved), at a resolution of ${withUnit('depth', sys, LIMIT_TOLERANCE_M)} instead of the tab's ${withUnit('depth', sys, 10)} to keep it to a few runs; judges the title's claim`,
+    // Every setting given, so that the verdict does not follow what was last set on the Studies
+    // tab: its defaults (studies/limit.js) but the resolution.
+    limit: {
+      limit_min_hook_load_n: 0,
+      limit_tolerance_m: LIMIT_TOLERANCE_M,
+      limit_max_md_m: 12000,
+      limit_basis: 'mean',
+      limit_min_bit_speed_fraction: 0.9,
+      limit_criteria: ['hook_load', 'sliding_to_bottom', 'lockup'],
+    },
   },
 };
 
@@ -178,8 +209,31 @@ function strokesThatReturn(mu, i0, i1, dead, muS, muD) {
   // The first piece is cut by the window: only whole strokes count.
   const strokes = segments.slice(1);
   let returns = 0;
+  let dips = 0;
   const peaks = [];
+  // "First decreases and then increases": after its first peak, |μ| falls by at least a fifth
+  // of μs − μd and then rises again by as much before the reversal (a fifth: well above the
+  // ripple of a sliding stroke, well below the full swing the stronger test above asks for).
+  const dip = 0.2 * (muS - muD);
   for (const [a, b] of strokes) {
+    let top = 0;
+    let low = Infinity;
+    let fell = false;
+    let rose = false;
+    for (let i = a; i < b && !rose; i++) {
+      const m = Math.abs(mu[i]);
+      if (!fell) {
+        top = Math.max(top, m);
+        if (m <= top - dip) {
+          fell = true;
+          low = m;
+        }
+      } else {
+        low = Math.min(low, m);
+        if (m >= low + dip) rose = true;
+      }
+    }
+    if (rose) dips++;
     let peak = 0;
     for (let i = a; i < b; i++) peak = Math.max(peak, Math.abs(mu[i]));
     peaks.push(peak);
@@ -196,7 +250,7 @@ function strokesThatReturn(mu, i0, i1, dead, muS, muD) {
     if (back) returns++;
   }
   peaks.sort((x, y) => x - y);
-  return { strokes: strokes.length, returns, medianPeak: peaks.length ? peaks[peaks.length >> 1] : NaN };
+  return { strokes: strokes.length, returns, dips, medianPeak: peaks.length ? peaks[peaks.length >> 1] : NaN };
 }
 
 function fig5(ctx, sys) {
@@ -209,16 +263,18 @@ function fig5(ctx, sys) {
   const flips = signChanges(p.friction_coefficient, i0, i1, dead);
   const flipsWithout = signChanges(q.friction_coefficient, i0, i1, dead);
   const [lo, hi] = extremes(p.friction_coefficient, i0, i1);
-  const { strokes, returns, medianPeak } = strokesThatReturn(p.friction_coefficient, i0, i1, dead, f.mu_static, f.mu_dynamic);
+  const { strokes, returns, dips, medianPeak } = strokesThatReturn(p.friction_coefficient, i0, i1, dead, f.mu_static, f.mu_dynamic);
   // The pipe reverses about twice a tool cycle, and within a stroke the coefficient comes down
   // to near μd and back up to near μs before the next reversal.
   const reciprocates = flips / cycles >= 1.5;
   const fallsThenRises = strokes > 0 && returns / strokes >= 0.5;
+  const decreasesThenIncreases = strokes > 0 && dips / strokes >= 0.5;
   return {
-    verdict: verdictOf([reciprocates, fallsThenRises]),
+    verdict: verdictOf([reciprocates, decreasesThenIncreases, fallsThenRises]),
     text:
       `at ${u.q('depth', p.md_m)} MD the friction coefficient changes direction ${flips} times in ${Math.round(cycles)} tool cycles (${u.n(flips / cycles, 2)} per cycle; without the tools ${flipsWithout} times), ranging ${u.n(lo)} to ${u.n(hi)}; ` +
-      `in ${returns} of ${strokes} strokes between reversals it comes down to near μd = ${u.n(f.mu_dynamic)} and back up to near μs = ${u.n(f.mu_static)} before reversing. ` +
+      `in ${dips} of ${strokes} strokes between reversals it first decreases and then increases (by ${u.n(0.2 * (f.mu_static - f.mu_dynamic))} or more each way), ` +
+      `in ${returns} of them all the way down to near μd = ${u.n(f.mu_dynamic)} and back up to near μs = ${u.n(f.mu_static)} before reversing. ` +
       `That it does so along a ${f.transition.kind} curve is the transition law SlideLab is given (docs/paper-case.md), not a result`,
     reason: fallsThenRises
       ? undefined
@@ -456,7 +512,7 @@ function fig14(ctx, sys) {
   const reduced = s.string_avg_friction_coefficient < 0.5 * s.string_avg_friction_coefficient_no_osc;
   // The gap in percentage points (not relative): within 5 points is the same number.
   const gap = s.friction_reduction - PAPER_REDUCTION;
-  const sameNumber = Math.abs(gap) < 0.05;
+  const sameNumber = Math.abs(gap) < SAME_POINTS;
   const especially = lowerAt.length === local.length;
   return {
     verdict: verdictOf([reduced, especially, sameNumber]),
@@ -691,10 +747,31 @@ function fig19(ctx, sys) {
   return {
     verdict: trendVerdict(mu),
     text: `${mu.text}; the friction reduction ${Number.isFinite(at) ? `passes the paper's ${u.pct(PAPER_REDUCTION)} at about ${u.q('force', at, 3)} (between the sweep's points)` : `does not pass the paper's ${u.pct(PAPER_REDUCTION)} in this sweep`}: ${listed(pts.map((p) => `${u.pct(p.row.friction_reduction, 0)} at ${ampName(u)(p)}`))}`,
-    reason: mu.ok
-      ? undefined
-      : 'With the soft-string contact force, the contact in the build follows the axial force, which swings in phase with the velocity, and that rectifies into a net drag at large amplitudes; with the paper’s tension-free contact force (Normal force: paper) it keeps falling (docs/model.md, Findings).',
+    reason: mu.ok ? undefined : fig19Reason(u, pts, mu),
   };
+}
+
+/** Where the coefficient turns back up with the amplitude: the string's friction and contact
+ * force either side of the turn (the coefficient is the one over the other), from the sweep. */
+function fig19Reason(u, pts, mu) {
+  const [a, b] = [pts[mu.at], pts[pts.length - 1]];
+  const friction = (p) => p.row.string_friction_n;
+  const contact = (p) => p.row.string_friction_n / p.row.string_avg_friction_coefficient;
+  const [df, dn] = [relDiff(friction(b), friction(a)), relDiff(contact(b), contact(a))];
+  // μ = F/N rises when F grows against N: say which way each went.
+  const why =
+    df >= 0 && dn <= 0
+      ? 'the friction grows while the contact falls'
+      : df >= 0
+        ? 'the friction grows faster than the contact'
+        : 'the contact falls faster than the friction';
+  const model = a.case.friction.normal_force;
+  return (
+    `From ${ampName(u)(a)} to ${ampName(u)(b)} the string's friction (window mean, ∫F̄ ds) goes from ${u.q('force', friction(a), 3)} to ${u.q('force', friction(b), 3)} (${u.signedPct(df, 0)}) and its contact force (∫N̄ ds) from ${u.q('force', contact(a), 3)} to ${u.q('force', contact(b), 3)} (${u.signedPct(dn, 0)}): the coefficient rises because ${why}. ` +
+    (model === 'soft_string'
+      ? 'The soft-string contact force follows the axial force in the build, which the tools swing harder at larger amplitudes: a likely cause, not settled by this sweep (the same sweep with the contact force model set to the paper’s Eq. 1, weight only, would test it).'
+      : `(contact force model: ${model}.)`)
+  );
 }
 
 function fig20(ctx, sys) {
@@ -724,16 +801,9 @@ function fig21(ctx, sys) {
   const u = units(sys);
   const pts = pointsOf(ctx);
   const mu = trendWords(u, pts, (p) => p.row.string_avg_friction_coefficient, 'down', null, countName, 'the average friction coefficient');
-  // The optimal number (the paper's Conclusion 3): more tools cost pump pressure and fatigue,
-  // so the fewest tools within a point of the best friction reduction of the sweep.
-  const best = Math.max(...pts.map((p) => p.row.friction_reduction));
-  const enough = pts.find((p) => p.row.friction_reduction >= best - 0.01);
-  const optimum = enough
-    ? `; the friction reduction is within a point of its best (${u.pct(best, 1)}) from ${countName(enough)} on (${u.pct(enough.row.friction_reduction, 1)}), the fewest tools, and so the least pump pressure and fatigue, for nearly all the reduction`
-    : '';
   return {
     verdict: trendVerdict(mu),
-    text: `${mu.text}${optimum}`,
+    text: mu.text,
     reason: mu.strict ? undefined : fig21Reason(u, pts, mu),
   };
 }
@@ -763,7 +833,170 @@ function fig21Reason(u, pts, mu) {
   );
 }
 
+// ------------------------------------------------------------------ the title's, abstract's and conclusions' claims
+
+/** The spread (largest less smallest) of the friction reduction over some points. */
+function reductionSpread(pts) {
+  const r = pts.map((p) => p.row.friction_reduction);
+  return Math.max(...r) - Math.min(...r);
+}
+
+/**
+ * The abstract: "the vibration frequency is nearly irrelevant to drag reduction". At the case's
+ * amplitude, the friction reduction at every frequency swept within SAME_POINTS of each other
+ * agrees; within it but for one frequency, partly; otherwise it disagrees.
+ */
+function frequencyClaim(ctx, sys) {
+  const u = units(sys);
+  const pts = pointsOf(ctx);
+  const hz = (p) => `${u.n(p.x)} Hz`;
+  const spread = reductionSpread(pts);
+  // The one frequency farthest from the median reduction: without it, is the rest level?
+  const sorted = pts.map((p) => p.row.friction_reduction).sort((a, b) => a - b);
+  const median = sorted[sorted.length >> 1];
+  const far = pts.reduce((a, p) => (Math.abs(p.row.friction_reduction - median) > Math.abs(a.row.friction_reduction - median) ? p : a));
+  const rest = pts.filter((p) => p !== far);
+  const irrelevant = spread < SAME_POINTS;
+  const mostly = reductionSpread(rest) < SAME_POINTS;
+  const amp = pts[0].case.oscillators[0].amplitude_n;
+  return {
+    verdict: irrelevant ? 'agrees' : mostly ? 'partly' : 'disagrees',
+    text:
+      `with every tool at ${u.q('force', amp, 3)} the friction reduction is ${listed(pts.map((p) => `${u.pct(p.row.friction_reduction, 1)} at ${hz(p)}`))}: ` +
+      `a spread of ${(spread * 100).toFixed(1)} points (${irrelevant ? 'within' : 'more than'} the ${SAME_POINTS * 100} points that count as the same number, the width of the field's 75–80 %)` +
+      (irrelevant ? '' : mostly ? `, ${(reductionSpread(rest) * 100).toFixed(1)} points without ${hz(far)}` : '') +
+      `; the mean-cycle hook-load swing ${series(u, pts, (p) => p.row.hook_load_cycle_swing_n, 'force', hz)}`,
+    reason: irrelevant ? undefined : frequencyReason(u, pts, far, median),
+  };
+}
+
+/** Where the frequency matters: the numbers at the frequency apart, and what a tool's push does
+ * to the pipe there (the wave a point force F launches each way in a long rod moves it at
+ * F/(2·ρ·c·A) whatever the frequency, through a stroke of F/(4π·f·ρ·c·A) that does depend on it;
+ * e.g. Graff, Wave Motion in Elastic Solids, longitudinal waves in rods). */
+function frequencyReason(u, pts, far, median) {
+  const c = far.case;
+  const pipe = c.string[0];
+  // ρ·c·A, with the steel's cross-section A its mass per metre over its density (docs/paper-case.md).
+  const impedance = pipe.linear_mass_kg_per_m * Math.sqrt(pipe.youngs_modulus_pa / pipe.density_kg_m3);
+  const amp = c.oscillators[0].amplitude_n;
+  const stroke = (p) => amp / (4 * Math.PI * p.x * impedance);
+  const xs = c.friction.slip_displacement_m;
+  const lower = far.row.friction_reduction < median;
+  return (
+    `Not established. At ${u.n(far.x)} Hz the friction reduction is ${u.pct(far.row.friction_reduction, 1)}, ${lower ? 'below' : 'above'} the ${u.pct(median, 1)} of the middle of the sweep. ` +
+    `A tool's push launches a wave that moves the pipe at about F/(2ρcA) = ${u.q('velocity', amp / (2 * impedance), 2)} at every frequency, but through a stroke of F/(4πf·ρcA): ${series(u, pts, stroke, 'small_length', (p) => `${u.n(p.x)} Hz`)}, against the friction element's slip displacement x_s = ${u.q('small_length', xs, 2)}; ` +
+    `and the waves of tools ${u.q('depth', spacingOf(far), 3)} apart meet at the hook ${u.n((spacingOf(far) / Math.sqrt(pipe.youngs_modulus_pa / pipe.density_kg_m3)) * far.x, 2)} tool cycles apart at ${u.n(far.x)} Hz. Either may be why; the sweep alone does not settle which.`
+  );
+}
+
+/** The spacing of a case's tools along the string (NaN for one tool). */
+function spacingOf(p) {
+  const md = p.case.oscillators.map((o) => o.md_m).sort((x, y) => x - y);
+  return md.length > 1 ? (md[md.length - 1] - md[0]) / (md.length - 1) : NaN;
+}
+
+/**
+ * Conclusion 3: "there exist the optimal number of oscillators": the friction reduction stops
+ * growing with more tools (the fewest within a point of the sweep's best is fewer than the most
+ * swept), while their cost grows: the paper names fatigue, here the peak stress of the mean
+ * cycle, which must rise from that count to the most tools. Pump pressure (2–4 MPa a tool) adds
+ * up tool by tool by construction and is not judged.
+ */
+function optimumClaim(ctx, sys) {
+  const u = units(sys);
+  const pts = pointsOf(ctx);
+  const last = pts[pts.length - 1];
+  const best = Math.max(...pts.map((p) => p.row.friction_reduction));
+  const enough = pts.find((p) => p.row.friction_reduction >= best - 0.01) ?? last;
+  const saturates = enough.x < last.x;
+  const stress = (p) => p.row.peak_cycle_stress_pa;
+  // A rise of more than 2 %: what halving the grid moves the mean cycle's peak force by
+  // (docs/model.md, verification: mean cycle, Δs 6 → 1.5 m).
+  const costlier = stress(last) > 1.02 * stress(enough);
+  return {
+    verdict: verdictOf([saturates, costlier]),
+    text:
+      `the friction reduction is ${listed(pts.map((p) => `${u.pct(p.row.friction_reduction, 1)} with ${countName(p)}`))}; ` +
+      `it comes within a point of its best (${u.pct(best, 1)}) ${saturates ? `first with ${countName(enough)}` : `only with ${countName(last)}, the most swept`}; ` +
+      `the peak stress of the mean cycle (the fatigue check's) is ${u.q('stress', stress(enough), 3)} with ${countName(enough)} and ${u.q('stress', stress(last), 3)} with ${countName(last)}` +
+      (saturates && costlier ? `: ${countName(enough)} is the optimum of this sweep, the fewest tools for nearly all the reduction` : ''),
+    reason:
+      saturates && costlier
+        ? undefined
+        : [
+            saturates
+              ? ''
+              : `The last tool still adds ${((last.row.friction_reduction - pts[pts.length - 2].row.friction_reduction) * 100).toFixed(1)} points of friction reduction: within 1 to ${last.x} tools no count is enough.`,
+            costlier
+              ? ''
+              : `More tools do not load the pipe harder here: the peak stress of the mean cycle is ${series(u, pts, stress, 'stress', countName)}, since the tools' waves partly cancel along the string as well as add (Fig. 20).`,
+          ]
+            .filter(Boolean)
+            .join(' '),
+  };
+}
+
+/** What a sliding-limit criterion failing means, as the Studies tab says it (window means). */
+const criterionFails = (u, name, settings) =>
+  ({
+    hook_load: `the mean hook load falls below ${u.q('force', settings.min_hook_load_n)}`,
+    sliding_to_bottom: `the bit advances less than ${u.pct(settings.min_bit_speed_fraction, 0)} of the hook's advance`,
+    lockup: 'the mean compression exceeds the helical buckling load in inclined hole (lock-up)',
+    vertical_buckling: 'the mean compression exceeds the helical buckling load in near-vertical hole',
+  })[name] ?? String(name).replace(/_/g, ' ');
+
+/**
+ * The title and Conclusion 2: the tools "increase sliding drilling limits". The limit with the
+ * tools deeper than without by more than the extension's 95 % interval agrees; deeper within
+ * it, partly; not deeper, or neither found, disagrees.
+ */
+function limitClaim(ctx, sys) {
+  const u = units(sys);
+  const R = ctx.result;
+  const found = (x) => x !== null && x !== undefined;
+  const [w, o] = [R.limit_md_m, R.limit_md_no_osc_m];
+  const limitWords = (x, hw, g) =>
+    found(x)
+      ? `${withInterval('depth', sys, x, hw)} MD (95 % interval)${g ? `: deeper, ${criterionFails(u, g, ctx.settings)}` : ', the deepest TD searched'}`
+      : 'no depth: it does not slide even at the shallowest TD searched';
+  const ext = R.extension_m;
+  const hw = R.extension_uncertainty_m;
+  const bothDeepest = found(w) && found(o) && !R.governing && !R.governing_no_osc;
+  const verdict =
+    found(w) && !found(o)
+      ? 'agrees'
+      : !found(w) || !found(ext) || bothDeepest
+        ? 'disagrees'
+        : ext > hw
+          ? 'agrees'
+          : ext > 0
+            ? 'partly'
+            : 'disagrees';
+  const extWords = found(ext)
+    ? `: the tools extend it by ${withInterval('depth', sys, ext, hw)} (${u.pct(ext / o, 0)} of the limit without them)`
+    : '';
+  return {
+    verdict,
+    text:
+      `with its tools the paper's case slides to ${limitWords(w, R.limit_uncertainty_m, R.governing)}; without them to ${limitWords(o, R.limit_uncertainty_no_osc_m, R.governing_no_osc)}${extWords}. ` +
+      `The search tried ${R.tried.length} + ${R.tried_no_osc.length} depths at a resolution of ${u.q('depth', ctx.settings.tolerance_m)}`,
+    reason:
+      verdict === 'agrees'
+        ? undefined
+        : bothDeepest
+          ? `Not established: with and without the tools the case slides to the deepest TD searched (${u.q('depth', ctx.settings.max_md_m)}); a deeper search would tell.`
+          : found(ext) && ext > 0
+            ? `The extension, ${u.q('depth', ext, 3)}, is inside its own 95 % interval (± ${u.q('depth', hw, 2)}): the runs' scatter near the limit is as large as what the tools buy.`
+            : `Without the tools the limit is where ${R.governing_no_osc ? criterionFails(u, R.governing_no_osc, ctx.settings) : 'no criterion fails'}, with them where ${R.governing ? criterionFails(u, R.governing, ctx.settings) : 'no criterion fails'}: the tools do not take that depth deeper.`,
+  };
+}
+
 // ------------------------------------------------------------------ the list
+
+/** An entry's key in the page (its figure number, or the claim's name) and its name in words. */
+export const keyOf = (fig) => (fig.n ? String(fig.n) : fig.key);
+export const labelOf = (fig) => (fig.n ? `Fig. ${fig.n}` : fig.label);
 
 /**
  * chart: what SlideLab draws. {kind: 'run', id, probeMd?, snapshotTime?, twin}: a chart of the
@@ -787,9 +1020,10 @@ export const FIGURES = [
     caption: 'Friction coefficient change of drillstring at 600 m hole depth in sliding drilling operations.',
     section: '4.1 Vibration behavior',
     quote:
-      'When the drillstring moves in the positive direction, it always transitions from the static friction coefficient to the dynamic friction coefficient in the form of a parabola, and then returns to the static friction coefficient with the same law, and finally changes the direction of movement and reciprocates with the same law.',
+      'When the drillstring moves in the positive direction, it always transitions from the static friction coefficient to the dynamic friction coefficient in the form of a parabola, and then returns to the static friction coefficient with the same law, and finally changes the direction of movement and reciprocates with the same law. In other words, the friction coefficient first decreases and then increases',
     run: 'case',
-    compares: 'the friction coefficient at the 600 m probe, with the tools: how often it changes direction and between which values',
+    compares:
+      'the friction coefficient at the 600 m probe, with the tools: how often it changes direction, whether it first decreases and then increases between reversals, and between which values',
     chart: { kind: 'run', id: 'probefriction', probeMd: 600, twin: false, lastCycles: 3 },
     judge: fig5,
   },
@@ -972,5 +1206,43 @@ export const FIGURES = [
     compares: "the string's average friction coefficient against the number of tools",
     chart: { kind: 'sweep', title: 'friction coefficient against the number of tools', outputs: ['string_avg_friction_coefficient'] },
     judge: fig21,
+  },
+  {
+    key: 'abstract',
+    label: 'Abstract',
+    caption: 'Frequency and drag reduction.',
+    section: 'Abstract',
+    quote:
+      'Increasing vibration amplitude of the drag reduction oscillator can decrease axial friction, but the vibration frequency is nearly irrelevant to drag reduction.',
+    run: 'frequency',
+    compares: 'the friction reduction against the frequency of every tool at a fixed amplitude, its spread against 5 points',
+    chart: { kind: 'sweep', title: 'friction reduction against frequency', outputs: ['friction_reduction'] },
+    judge: frequencyClaim,
+  },
+  {
+    key: 'conclusion-3',
+    label: 'Conclusion 3',
+    caption: 'An optimal number of oscillators.',
+    section: '5 Conclusions',
+    quote:
+      'With increases in the number of drag reduction oscillators and amplitude of vibration force, the average friction coefficient and the axial friction are both decreased. Meanwhile, the risk of drillstring fatigue and the loss of hydraulic energy are also increased a lot, which is detrimental to safe drilling operation. Therefore, there exist the optimal number of oscillators',
+    run: 'count',
+    compares:
+      'the friction reduction against the number of tools (whether it stops growing before the most tools swept) and the peak stress of the mean cycle there',
+    chart: { kind: 'sweep', title: 'friction reduction against the number of tools', outputs: ['friction_reduction'] },
+    judge: optimumClaim,
+  },
+  {
+    key: 'title',
+    label: 'Title and Conclusion 2',
+    caption: 'The tools increase the sliding drilling limit.',
+    section: '5 Conclusions',
+    quote:
+      'Mechanical behavior of drillstring with drag reduction oscillators and its effects on sliding drilling limits. … downhole oscillators can decrease the axial friction force and increase sliding drilling limits.',
+    run: 'limit',
+    compares:
+      "the sliding limits of the paper's case with and without its tools (the Studies tab's search: hook load, the bit following the hook, lock-up), and the extension against its 95 % interval",
+    chart: { kind: 'limit' },
+    judge: limitClaim,
   },
 ];

@@ -40,6 +40,12 @@ export class LimitStudy {
     return this.tab.system;
   }
 
+  /** Set some of the search's settings (the Paper tab's), shown in the setup as if typed. */
+  configure(values) {
+    Object.assign(this.values, values);
+    this.renderSetup();
+  }
+
   renderSetup() {
     const v = this.values;
     this.tab.$('limit-setup').replaceChildren(
