@@ -72,6 +72,82 @@ fn minimum_curvature_matches_the_textbook_worked_example() {
     assert!((b.azimuth_rad.to_degrees() - 45.0).abs() < 1e-6);
 }
 
+/// The vertical section the page draws the well in: the departure along the last station's
+/// azimuth and the TVD, against circular arcs by hand. A build and hold at azimuth 30° (KOP
+/// 500 m, 3°/30 m to 90°, radius R = 1/κ): in the build departure R(1 − cos θ), TVD
+/// KOP + R·sin θ; in the lateral R + (MD − end of build) at TVD KOP + R. An S-well at azimuth
+/// 45° that builds to 30° and drops back to vertical over two equal arcs (300 m each, R = 300 m
+/// over π/6): the last tangent is vertical, so the departure is the horizontal distance,
+/// 2R(1 − cos 30°), with TVD KOP + 2R·sin 30°; below, straight down.
+#[test]
+fn the_vertical_section_follows_circular_arcs_by_hand() {
+    let build_and_hold = Well {
+        td_md_m: 3000.0,
+        trajectory: Trajectory::BuildAndHold {
+            kop_md_m: 500.0,
+            build_rate_deg_per_m: 0.1,
+            final_inclination_deg: 90.0,
+            azimuth_deg: 30.0,
+        },
+    };
+    let path = WellPath::from_well(&build_and_hold);
+    let r = 1.0 / 0.1f64.to_radians();
+    for md in [500.0, 650.0, 950.0, 1400.0, 2200.0, 3000.0] {
+        let theta = ((md - 500.0) * 0.1f64.to_radians()).min(PI / 2.0);
+        let (dep, tvd) = if md <= 1400.0 {
+            (r * (1.0 - theta.cos()), 500.0 + r * theta.sin())
+        } else {
+            (r + (md - 1400.0), 500.0 + r)
+        };
+        let (d, z) = path.vertical_section(md);
+        assert!(
+            (d - dep).abs() < 1e-6 && (z - tvd).abs() < 1e-6,
+            "{md} m: ({d}, {z}) against ({dep}, {tvd})"
+        );
+        // The same point's position: north and east split the departure by the azimuth.
+        let p = path.at(md).position_m;
+        assert!(
+            (p[0] - dep * 30f64.to_radians().cos()).abs() < 1e-6,
+            "north at {md} m: {}",
+            p[0]
+        );
+        assert!(
+            (p[1] - dep * 30f64.to_radians().sin()).abs() < 1e-6,
+            "east at {md} m: {}",
+            p[1]
+        );
+    }
+    let s_well = Well {
+        td_md_m: 1500.0,
+        trajectory: Trajectory::Survey {
+            stations: vec![
+                station(0.0, 0.0, 45.0),
+                station(500.0, 0.0, 45.0),
+                station(800.0, 30.0, 45.0),
+                station(1100.0, 0.0, 45.0),
+            ],
+        },
+    };
+    let path = WellPath::from_well(&s_well);
+    let r = 300.0 / (PI / 6.0);
+    let horizontal = 2.0 * r * (1.0 - (PI / 6.0).cos());
+    for md in [1100.0, 1300.0, 1500.0] {
+        let (d, z) = path.vertical_section(md);
+        let tvd = 500.0 + 2.0 * r * 0.5 + (md - 1100.0);
+        assert!(
+            (d - horizontal).abs() < 1e-6 && (z - tvd).abs() < 1e-6,
+            "{md} m: ({d}, {z}) against ({horizontal}, {tvd})"
+        );
+    }
+    // Half-way down the build the S-well is at 15°, R(1 − cos 15°) out.
+    let (d, z) = path.vertical_section(650.0);
+    let theta = PI / 12.0;
+    assert!(
+        (d - r * (1.0 - theta.cos())).abs() < 1e-6 && (z - (500.0 + r * theta.sin())).abs() < 1e-6,
+        "({d}, {z})"
+    );
+}
+
 /// On the same arc the build and walk parts of the curvature (which the contact force's
 /// Johancsik root takes) are the derivatives of the inclination and azimuth: checked against
 /// centred finite differences of θ(s) and φ(s), and against the total curvature through

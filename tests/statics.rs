@@ -27,6 +27,19 @@ fn vertical_frictionless_hook_load_is_buoyed_weight_minus_wob() {
         st.hook_load_n,
         buoyed_weight - 50e3
     );
+    // Along the string the axial force is the buoyed weight below less the WOB,
+    // T(s) = q_e·(L − s) − WOB: at each interior node the mean of its two segments (each node
+    // carries its tributary half-segments' weight) is that to round-off.
+    let n = model.n_nodes();
+    for i in 1..n - 1 {
+        let by_hand = q_e * (2000.0 - model.md_m[i]) - 50e3;
+        assert!(
+            (st.node_force_n[i] - by_hand).abs() < 1e-9 * buoyed_weight,
+            "node {i} at {} m: {} vs {by_hand}",
+            model.md_m[i],
+            st.node_force_n[i]
+        );
+    }
     // The dynamic run starts from that state: its first recorded hook load is the same.
     let run = slidelab::study::run_case(&case).unwrap();
     assert!(rel(run.hook_load_n[0], buoyed_weight - 50e3) < 1e-9);
@@ -169,4 +182,92 @@ fn the_static_state_carries_the_return_flow_drag() {
     case.fluid.flow_rate_m3_per_s = 0.0;
     let still = slidelab::study::run_case(&case).unwrap();
     assert!(still.digest.static_hook_load_n > d.static_hook_load_n + 1e3);
+}
+
+/// Every node of the static state is in the discrete equilibrium the module states (Eq. 8 on
+/// the grid): T_above = T_below + W_i − F_i, with F_i = dir·μ_i·N_i taken at the mean of the
+/// two segment forces, to round-off. In a sharp build (0.5°/m) under μ = 0.4 the contact force
+/// follows the axial force strongly enough that a fixed point stopped after one pass leaves
+/// F_i off by μ·κ·ℓ/2 of itself, about 3e-3 here: eight orders above the tolerance. (The
+/// contact force itself is checked by hand in `tension_in_a_build_lifts_the_string_off_the_low_side`.)
+#[test]
+fn every_node_of_the_static_state_balances_to_round_off() {
+    let wob_n = 10e3;
+    let case = simple_case(
+        800.0,
+        vec![(0.0, 0.0), (200.0, 0.0), (380.0, 90.0)],
+        0.4,
+        2.0,
+    );
+    let model = StringModel::new(&case);
+    let n = model.n_nodes();
+    for (motion, direction) in [(Motion::Up, -1.0), (Motion::Down, 1.0)] {
+        let st = solve(&model, wob_n, &model.mu_static, motion);
+        assert_eq!(st.locked_up_at_md_m, None);
+        for i in 0..n {
+            let below = if i == n - 1 {
+                -wob_n
+            } else {
+                st.segment_force_n[i]
+            };
+            let above = if i == 0 {
+                st.hook_load_n
+            } else {
+                st.segment_force_n[i - 1]
+            };
+            let f = direction * model.mu_static[i] * model.normal_force_n(i, 0.5 * (above + below));
+            let scale = 1.0 + above.abs() + below.abs();
+            assert!(
+                (st.friction_n[i] - f).abs() <= 1e-11 * scale,
+                "{motion:?}, node {i}: friction {} against μN = {f}",
+                st.friction_n[i]
+            );
+            let balance = above - (below + model.steady_axial_force_n(i) - f);
+            assert!(
+                balance.abs() <= 1e-11 * scale,
+                "{motion:?}, node {i}: out of balance by {balance} N"
+            );
+        }
+    }
+}
+
+/// The static runaway of a helix in horizontal hole against its closed form. Pushed from the
+/// bit with a helix's wall contact N_h = r·F²/(4EI) per metre (Mitchell, "Simple frictional
+/// analysis of helical buckling of tubing", SPE Drilling Engineering, 1986) on top of the
+/// weight q_e, the compression obeys dF/ds = μ(q_e + c·F²), c = r/(4EI), a Riccati equation:
+/// F = √(q_e/c)·tan(μ√(q_e·c)·s + atan(F₀√(c/q_e))), which runs away at
+/// s* = (π/2 − atan(F₀√(c/q_e)))/(μ√(q_e·c)) from the bit. EI, r and q_e by hand from the paper's
+/// pipe and hole; F₀ = 400 kN, above the Chen–Cheatham helical load 2√2·√(EI·q_e/r) ≈ 278 kN,
+/// so the helix starts at the bit. The solver must report the lock-up there, to 1 % of s*
+/// (the grid's 1 m and the 1e9 N it takes as run away, 0.6 m short of the pole, are well inside).
+#[test]
+fn a_helix_pushed_in_horizontal_hole_locks_up_where_the_riccati_solution_runs_away() {
+    let (td, mu, f0) = (3000.0, 0.3, 400e3);
+    let mut case = simple_case(td, vec![(0.0, 90.0), (td, 90.0)], mu, 1.0);
+    case.friction.buckling_contact = true;
+    let model = StringModel::new(&case);
+    let s = &case.string[0];
+    let (od, id) = (s.outer_diameter_m, s.inner_diameter_m);
+    let ei = s.youngs_modulus_pa * PI / 64.0 * (od.powi(4) - id.powi(4));
+    let r = (case.hole[0].diameter_m - od) / 2.0;
+    let q_e = (s.linear_mass_kg_per_m + case.fluid.density_kg_m3 * PI / 4.0 * (id * id - od * od))
+        * GRAVITY_M_S2;
+    let helical = 2.0 * 2f64.sqrt() * (ei * q_e / r).sqrt();
+    assert!(
+        f0 > 1.3 * helical,
+        "the helix must start at the bit: {helical} N"
+    );
+    let c = r / (4.0 * ei);
+    let s_star = (PI / 2.0 - (f0 * (c / q_e).sqrt()).atan()) / (mu * (q_e * c).sqrt());
+    let st = solve(&model, f0, &model.mu_static, Motion::Down);
+    let at = st.locked_up_at_md_m.expect("the helix runs away");
+    eprintln!(
+        "helix lock-up {:.1} m from the bit, closed form {s_star:.1} m",
+        td - at
+    );
+    assert!(
+        rel(td - at, s_star) < 0.01,
+        "{} m from the bit against {s_star} m",
+        td - at
+    );
 }
