@@ -291,8 +291,13 @@ test("the waveforms drawn for Fig. 15 push the solver's impulse per cycle", () =
 
 test("a sweep figure's verdict follows the computed trend, with the reason only where SlideLab parts from the paper", () => {
   const fig = (n) => FIGURES.find((f) => f.n === n);
+  // The string's friction held at 6 kN: its contact force is the friction over the coefficient.
   const sweep = (mu) => ({
-    points: mu.map((m, i) => ({ x: (i + 1) * 10e3, row: { string_avg_friction_coefficient: m }, case: {} })),
+    points: mu.map((m, i) => ({
+      x: (i + 1) * 10e3,
+      row: { string_avg_friction_coefficient: m, string_friction_n: 6e3 },
+      case: { friction: { normal_force: 'soft_string' } },
+    })),
   });
   const falls = fig(19).judge(sweep([0.16, 0.05, 0.02, 0.012]), 'si');
   assert.equal(falls.verdict, 'agrees');
@@ -301,13 +306,106 @@ test("a sweep figure's verdict follows the computed trend, with the reason only 
   const back = fig(19).judge(sweep([0.162, 0.0219, 0.0131, 0.0115, 0.0122]), 'oilfield');
   assert.equal(back.verdict, 'partly');
   assert.match(back.text, /to 0\.0115 at 8\.99 klbf, then rises again/);
-  assert.match(back.reason, /soft-string contact force/);
-  // Every figure from 4 to 21 is listed once, each with the paper's words and a way to judge it.
-  assert.deepEqual(
-    FIGURES.map((f) => f.n),
-    Array.from({ length: 18 }, (_, i) => i + 4),
+  // The reason is the sweep's own numbers: from the lowest point on the contact force falls
+  // (6 kN, 1.349 klbf, over 0.0115 and then over 0.0122: 117 and 111 klbf) while the friction stays.
+  assert.match(
+    back.reason,
+    /contact force \(∫N̄ ds\) from 117 klbf to 111 klbf \(−6 %\): the coefficient rises because the friction stays while the contact falls/,
   );
-  for (const f of FIGURES) assert.ok(f.quote && f.section && RUNS[f.run] && typeof f.judge === 'function', `Fig. ${f.n}`);
+  assert.match(back.reason, /soft-string contact force/);
+  // Every figure from 4 to 21 is listed once, then the three claims, each with the paper's
+  // words and a way to judge it.
+  assert.deepEqual(
+    FIGURES.map((f) => f.n ?? f.key),
+    [...Array.from({ length: 18 }, (_, i) => i + 4), 'abstract', 'conclusion-3', 'title'],
+  );
+  for (const f of FIGURES) assert.ok(f.quote && f.section && RUNS[f.run] && typeof f.judge === 'function', `${f.n ?? f.key}`);
+});
+
+/** The case of a synthetic sweep point: the paper's pipe, two tools 630 m apart. */
+const pointCase = (extra = {}) => ({
+  oscillators: [
+    { md_m: 800, amplitude_n: 30e3, frequency_hz: 5 },
+    { md_m: 1430, amplitude_n: 30e3, frequency_hz: 5 },
+  ],
+  string: [{ linear_mass_kg_per_m: 28.03, youngs_modulus_pa: 206e9, density_kg_m3: 7850 }],
+  friction: { slip_displacement_m: 1e-4, normal_force: 'soft_string' },
+  ...extra,
+});
+const claim = (key) => FIGURES.find((f) => f.key === key);
+
+test('the abstract’s frequency claim agrees only while the friction reduction stays within 5 points', () => {
+  const at = (reductions) => ({
+    points: reductions.map((r, i) => ({
+      x: [2.5, 5, 10, 20][i],
+      row: { friction_reduction: r, hook_load_cycle_swing_n: 3e4 },
+      case: pointCase(),
+    })),
+  });
+  const level = claim('abstract').judge(at([0.94, 0.95, 0.967, 0.955]), 'si');
+  assert.equal(level.verdict, 'agrees');
+  assert.match(level.text, /a spread of 2\.7 points \(within the 5 points/);
+  assert.equal(level.reason, undefined);
+  // One frequency apart: partly, and the reason names it with the tool's stroke there.
+  const one = claim('abstract').judge(at([0.6, 0.95, 0.967, 0.955]), 'si');
+  assert.equal(one.verdict, 'partly');
+  assert.match(one.reason, /^Not established\. At 2\.5 Hz the friction reduction is 60\.0 %, below/);
+  // F/(4π·f·m·c): 30 kN over 4π·2.5 Hz·28.03 kg/m·5123 m/s = 6.65 mm.
+  assert.match(one.reason, /stroke of F\/\(4πf·ρcA\): 6\.65 mm, 3\.325 mm, 1\.663 mm and 0\.8313 mm at 2\.5 Hz/);
+  const spread = claim('abstract').judge(at([0.3, 0.5, 0.7, 0.9]), 'si');
+  assert.equal(spread.verdict, 'disagrees');
+});
+
+test('Conclusion 3 finds an optimum only where the reduction stops growing and the stress still rises', () => {
+  const counts = (reductions, stresses) => ({
+    points: reductions.map((r, i) => ({ x: i + 1, row: { friction_reduction: r, peak_cycle_stress_pa: stresses[i] }, case: pointCase() })),
+  });
+  const knee = claim('conclusion-3').judge(counts([0.5, 0.8, 0.94, 0.95, 0.95], [5e6, 6e6, 7e6, 8e6, 9e6]), 'si');
+  assert.equal(knee.verdict, 'agrees');
+  assert.match(knee.text, /first with 3 tools.*3 tools is the optimum of this sweep/);
+  // Still growing by more than a point with the last tool: no optimum within the sweep.
+  const growing = claim('conclusion-3').judge(counts([0.2, 0.4, 0.6, 0.8, 0.95], [5e6, 6e6, 7e6, 8e6, 9e6]), 'si');
+  assert.equal(growing.verdict, 'partly');
+  assert.match(growing.reason, /The last tool still adds 15\.0 points/);
+  // Level, but no dearer in stress: the paper's cost is not there either.
+  const neither = claim('conclusion-3').judge(counts([0.2, 0.4, 0.6, 0.8, 0.95], [9e6, 8e6, 7e6, 6e6, 5e6]), 'si');
+  assert.equal(neither.verdict, 'disagrees');
+});
+
+test('the title’s claim agrees only where the limit with the tools is deeper by more than its interval', () => {
+  const search = (over) => ({
+    result: {
+      limit_md_m: 6500,
+      limit_uncertainty_m: 20,
+      limit_md_no_osc_m: 4100,
+      limit_uncertainty_no_osc_m: 60,
+      extension_m: 2400,
+      extension_uncertainty_m: 63,
+      governing: 'hook_load',
+      governing_no_osc: 'hook_load',
+      tried: [{ td_m: 6000, friction_coefficient: 0.1 }],
+      tried_no_osc: [{ td_m: 4000, friction_coefficient: 0.2 }],
+      ...over,
+    },
+    settings: { tolerance_m: 50, max_md_m: 12000, min_hook_load_n: 0, min_bit_speed_fraction: 0.9 },
+  });
+  const deeper = claim('title').judge(search({}), 'si');
+  assert.equal(deeper.verdict, 'agrees');
+  assert.match(
+    deeper.text,
+    /slides to 6,500 m ± 20 m MD .*without them to 4,100 m ± 60 m MD.*extend it by 2,400 m ± 70 m \(59 % of the limit without them\)/,
+  );
+  const within = claim('title').judge(search({ limit_md_m: 4130, extension_m: 30, extension_uncertainty_m: 63 }), 'si');
+  assert.equal(within.verdict, 'partly');
+  assert.match(within.reason, /inside its own 95 % interval/);
+  const shallower = claim('title').judge(search({ limit_md_m: 3900, extension_m: -200 }), 'si');
+  assert.equal(shallower.verdict, 'disagrees');
+  const deepest = claim('title').judge(
+    search({ governing: null, governing_no_osc: null, limit_md_m: 12000, limit_md_no_osc_m: 12000, extension_m: 0 }),
+    'si',
+  );
+  assert.equal(deepest.verdict, 'disagrees');
+  assert.match(deepest.reason, /^Not established: with and without the tools the case slides to the deepest TD searched/);
 });
 
 test('what the solver reads otherwise than shown: the last hole section and the top string section to TD', async () => {

@@ -758,13 +758,16 @@ function fig19Reason(u, pts, mu) {
   const friction = (p) => p.row.string_friction_n;
   const contact = (p) => p.row.string_friction_n / p.row.string_avg_friction_coefficient;
   const [df, dn] = [relDiff(friction(b), friction(a)), relDiff(contact(b), contact(a))];
-  // μ = F/N rises when F grows against N: say which way each went.
-  const why =
-    df >= 0 && dn <= 0
-      ? 'the friction grows while the contact falls'
-      : df >= 0
-        ? 'the friction grows faster than the contact'
-        : 'the contact falls faster than the friction';
+  // μ = F/N rises when F grows against N: say which way each went (within half a per cent
+  // counts as staying).
+  const still = Math.abs(df) <= 0.005;
+  const why = still
+    ? 'the friction stays while the contact falls'
+    : df > 0
+      ? dn <= 0
+        ? 'the friction grows while the contact falls'
+        : 'the friction grows faster than the contact'
+      : 'the contact falls faster than the friction';
   const model = a.case.friction.normal_force;
   return (
     `From ${ampName(u)(a)} to ${ampName(u)(b)} the string's friction (window mean, ∫F̄ ds) goes from ${u.q('force', friction(a), 3)} to ${u.q('force', friction(b), 3)} (${u.signedPct(df, 0)}) and its contact force (∫N̄ ds) from ${u.q('force', contact(a), 3)} to ${u.q('force', contact(b), 3)} (${u.signedPct(dn, 0)}): the coefficient rises because ${why}. ` +
@@ -884,7 +887,7 @@ function frequencyReason(u, pts, far, median) {
   const xs = c.friction.slip_displacement_m;
   const lower = far.row.friction_reduction < median;
   return (
-    `Not established. At ${u.n(far.x)} Hz the friction reduction is ${u.pct(far.row.friction_reduction, 1)}, ${lower ? 'below' : 'above'} the ${u.pct(median, 1)} of the middle of the sweep. ` +
+    `Not established. At ${u.n(far.x)} Hz the friction reduction is ${u.pct(far.row.friction_reduction, 1)}, ${lower ? 'below' : 'above'} the sweep's median, ${u.pct(median, 1)}. ` +
     `A tool's push launches a wave that moves the pipe at about F/(2ρcA) = ${u.q('velocity', amp / (2 * impedance), 2)} at every frequency, but through a stroke of F/(4πf·ρcA): ${series(u, pts, stroke, 'small_length', (p) => `${u.n(p.x)} Hz`)}, against the friction element's slip displacement x_s = ${u.q('small_length', xs, 2)}; ` +
     `and the waves of tools ${u.q('depth', spacingOf(far), 3)} apart meet at the hook ${u.n((spacingOf(far) / Math.sqrt(pipe.youngs_modulus_pa / pipe.density_kg_m3)) * far.x, 2)} tool cycles apart at ${u.n(far.x)} Hz. Either may be why; the sweep alone does not settle which.`
   );
@@ -911,15 +914,17 @@ function optimumClaim(ctx, sys) {
   const enough = pts.find((p) => p.row.friction_reduction >= best - 0.01) ?? last;
   const saturates = enough.x < last.x;
   const stress = (p) => p.row.peak_cycle_stress_pa;
-  // A rise of more than 2 %: what halving the grid moves the mean cycle's peak force by
-  // (docs/model.md, verification: mean cycle, Δs 6 → 1.5 m).
-  const costlier = stress(last) > 1.02 * stress(enough);
+  // The cost past the optimum, or over the whole sweep where there is none: a rise of more than
+  // 2 %, what halving the grid moves the mean cycle's peak force by (docs/model.md,
+  // verification: mean cycle, Δs 6 → 1.5 m).
+  const from = saturates ? enough : pts[0];
+  const costlier = stress(last) > 1.02 * stress(from);
   return {
     verdict: verdictOf([saturates, costlier]),
     text:
       `the friction reduction is ${listed(pts.map((p) => `${u.pct(p.row.friction_reduction, 1)} with ${countName(p)}`))}; ` +
       `it comes within a point of its best (${u.pct(best, 1)}) ${saturates ? `first with ${countName(enough)}` : `only with ${countName(last)}, the most swept`}; ` +
-      `the peak stress of the mean cycle (the fatigue check's) is ${u.q('stress', stress(enough), 3)} with ${countName(enough)} and ${u.q('stress', stress(last), 3)} with ${countName(last)}` +
+      `the peak stress of the mean cycle (the fatigue check's) is ${u.q('stress', stress(from), 3)} with ${countName(from)} and ${u.q('stress', stress(last), 3)} with ${countName(last)}` +
       (saturates && costlier ? `: ${countName(enough)} is the optimum of this sweep, the fewest tools for nearly all the reduction` : ''),
     reason:
       saturates && costlier
