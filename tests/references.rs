@@ -73,12 +73,15 @@ fn minimum_curvature_matches_the_textbook_worked_example() {
 }
 
 /// The vertical section the page draws the well in: the departure along the last station's
-/// azimuth and the TVD, against circular arcs by hand. A build and hold at azimuth 30° (KOP
-/// 500 m, 3°/30 m to 90°, radius R = 1/κ): in the build departure R(1 − cos θ), TVD
-/// KOP + R·sin θ; in the lateral R + (MD − end of build) at TVD KOP + R. An S-well at azimuth
-/// 45° that builds to 30° and drops back to vertical over two equal arcs (300 m each, R = 300 m
-/// over π/6): the last tangent is vertical, so the departure is the horizontal distance,
-/// 2R(1 − cos 30°), with TVD KOP + 2R·sin 30°; below, straight down.
+/// azimuth and the TVD, against circular arcs and straight lines by hand. A build and hold at
+/// azimuth 30° (KOP 500 m, 3°/30 m to 90°, radius R = 1/κ): straight down to the KOP; in the
+/// build departure R(1 − cos θ), TVD KOP + R·sin θ; in the lateral R + (MD − end of build) at
+/// TVD KOP + R. An S-well at azimuth 45° that builds to 30° over 300 m (R = 300 m over π/6),
+/// holds 30° for 100 m and drops back to vertical over 300 m: the last tangent is vertical, so
+/// the departure is the horizontal distance, 2R(1 − cos 30°) + 100·sin 30°, with TVD
+/// KOP + 2R·sin 30° + 100·cos 30°; below, straight down. The straight parts between two stations
+/// of one direction (the vertical above the KOP, the hold) take the interpolation for a zero
+/// dogleg, the arcs the spherical one.
 #[test]
 fn the_vertical_section_follows_circular_arcs_by_hand() {
     let build_and_hold = Well {
@@ -92,9 +95,11 @@ fn the_vertical_section_follows_circular_arcs_by_hand() {
     };
     let path = WellPath::from_well(&build_and_hold);
     let r = 1.0 / 0.1f64.to_radians();
-    for md in [500.0, 650.0, 950.0, 1400.0, 2200.0, 3000.0] {
+    for md in [120.0, 250.0, 500.0, 650.0, 950.0, 1400.0, 2200.0, 3000.0] {
         let theta = ((md - 500.0) * 0.1f64.to_radians()).min(PI / 2.0);
-        let (dep, tvd) = if md <= 1400.0 {
+        let (dep, tvd) = if md <= 500.0 {
+            (0.0, md)
+        } else if md <= 1400.0 {
             (r * (1.0 - theta.cos()), 500.0 + r * theta.sin())
         } else {
             (r + (md - 1400.0), 500.0 + r)
@@ -124,16 +129,30 @@ fn the_vertical_section_follows_circular_arcs_by_hand() {
                 station(0.0, 0.0, 45.0),
                 station(500.0, 0.0, 45.0),
                 station(800.0, 30.0, 45.0),
-                station(1100.0, 0.0, 45.0),
+                station(900.0, 30.0, 45.0),
+                station(1200.0, 0.0, 45.0),
             ],
         },
     };
     let path = WellPath::from_well(&s_well);
     let r = 300.0 / (PI / 6.0);
-    let horizontal = 2.0 * r * (1.0 - (PI / 6.0).cos());
-    for md in [1100.0, 1300.0, 1500.0] {
+    let (sin30, cos30) = ((PI / 6.0).sin(), (PI / 6.0).cos());
+    // Along the hold: the end of the build plus the straight line at 30°.
+    for md in [800.0, 840.0, 875.0, 900.0] {
         let (d, z) = path.vertical_section(md);
-        let tvd = 500.0 + 2.0 * r * 0.5 + (md - 1100.0);
+        let (dep, tvd) = (
+            r * (1.0 - cos30) + (md - 800.0) * sin30,
+            500.0 + r * sin30 + (md - 800.0) * cos30,
+        );
+        assert!(
+            (d - dep).abs() < 1e-6 && (z - tvd).abs() < 1e-6,
+            "hold, {md} m: ({d}, {z}) against ({dep}, {tvd})"
+        );
+    }
+    let horizontal = 2.0 * r * (1.0 - cos30) + 100.0 * sin30;
+    for md in [1200.0, 1300.0, 1500.0] {
+        let (d, z) = path.vertical_section(md);
+        let tvd = 500.0 + 2.0 * r * sin30 + 100.0 * cos30 + (md - 1200.0);
         assert!(
             (d - horizontal).abs() < 1e-6 && (z - tvd).abs() < 1e-6,
             "{md} m: ({d}, {z}) against ({horizontal}, {tvd})"
