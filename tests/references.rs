@@ -158,6 +158,22 @@ fn the_vertical_section_follows_circular_arcs_by_hand() {
             "{md} m: ({d}, {z}) against ({horizontal}, {tvd})"
         );
     }
+    // A horizontal hold due north between two stations: the tangent is (1, 0, cos 90°), its
+    // north component exactly 1 all along, and the path runs north by the MD.
+    let north = Well {
+        td_md_m: 2000.0,
+        trajectory: Trajectory::Survey {
+            stations: vec![station(0.0, 90.0, 0.0), station(1000.0, 90.0, 0.0)],
+        },
+    };
+    let path_north = WellPath::from_well(&north);
+    for md in [250.0, 400.0, 1000.0, 1500.0] {
+        let p = path_north.at(md).position_m;
+        assert!(
+            (p[0] - md).abs() < 1e-9 && p[1].abs() < 1e-9 && p[2].abs() < 1e-9,
+            "{md} m: {p:?}"
+        );
+    }
     // Half-way down the build the S-well is at 15°, R(1 − cos 15°) out.
     let (d, z) = path.vertical_section(650.0);
     let theta = PI / 12.0;
