@@ -174,6 +174,26 @@ fn the_vertical_section_follows_circular_arcs_by_hand() {
             "{md} m: {p:?}"
         );
     }
+    // A survey that starts below the surface is tied in by a vertical line from MD 0: at its
+    // first station the path is straight below the rig, and its build of 30° over 300 m ends
+    // R(1 − cos 30°) north, R·sin 30° deeper.
+    let deep = Well {
+        td_md_m: 1600.0,
+        trajectory: Trajectory::Survey {
+            stations: vec![station(1000.0, 0.0, 0.0), station(1300.0, 30.0, 0.0)],
+        },
+    };
+    let path_deep = WellPath::from_well(&deep);
+    let p = path_deep.at(1000.0).position_m;
+    assert!(
+        p[0].abs() < 1e-9 && p[1].abs() < 1e-9 && (p[2] - 1000.0).abs() < 1e-9,
+        "{p:?}"
+    );
+    let p = path_deep.at(1300.0).position_m;
+    assert!(
+        (p[0] - r * (1.0 - cos30)).abs() < 1e-6 && (p[2] - (1000.0 + r * sin30)).abs() < 1e-6,
+        "{p:?}"
+    );
     // Half-way down the build the S-well is at 15°, R(1 − cos 15°) out.
     let (d, z) = path.vertical_section(650.0);
     let theta = PI / 12.0;
