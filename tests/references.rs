@@ -158,21 +158,26 @@ fn the_vertical_section_follows_circular_arcs_by_hand() {
             "{md} m: ({d}, {z}) against ({horizontal}, {tvd})"
         );
     }
-    // A horizontal hold due north between two stations: the tangent is (1, 0, cos 90°), its
-    // north component exactly 1 all along, and the path runs north by the MD.
-    let north = Well {
-        td_md_m: 2000.0,
-        trajectory: Trajectory::Survey {
-            stations: vec![station(0.0, 90.0, 0.0), station(1000.0, 90.0, 0.0)],
-        },
-    };
-    let path_north = WellPath::from_well(&north);
-    for md in [250.0, 400.0, 1000.0, 1500.0] {
-        let p = path_north.at(md).position_m;
-        assert!(
-            (p[0] - md).abs() < 1e-9 && p[1].abs() < 1e-9 && p[2].abs() < 1e-9,
-            "{md} m: {p:?}"
-        );
+    // Horizontal holds due north and due east between two stations: the tangent's north (or
+    // east) component is exactly 1 all along, and the path runs that way by the MD.
+    for (azimuth_deg, k) in [(0.0, 0), (90.0, 1)] {
+        let hold = Well {
+            td_md_m: 2000.0,
+            trajectory: Trajectory::Survey {
+                stations: vec![
+                    station(0.0, 90.0, azimuth_deg),
+                    station(1000.0, 90.0, azimuth_deg),
+                ],
+            },
+        };
+        let path_hold = WellPath::from_well(&hold);
+        for md in [250.0, 400.0, 1000.0, 1500.0] {
+            let p = path_hold.at(md).position_m;
+            assert!(
+                (p[k] - md).abs() < 1e-9 && p[1 - k].abs() < 1e-9 && p[2].abs() < 1e-9,
+                "azimuth {azimuth_deg}°, {md} m: {p:?}"
+            );
+        }
     }
     // A survey that starts below the surface is tied in by a vertical line from MD 0: at its
     // first station the path is straight below the rig, and its build of 30° over 300 m ends
