@@ -121,9 +121,8 @@ fn static_hook_load_by_hand(c: &Case, n_nodes: usize) -> (f64, f64) {
     let build = |s: f64| if (kop_md_m..eob).contains(&s) { b } else { 0.0 };
     let p = &c.string[0];
     let (d_o, d_w) = (p.outer_diameter_m, c.hole[0].diameter_m);
-    let q_e = (p.linear_mass_kg_per_m
-        + c.fluid.density_kg_m3 * PI / 4.0 * (p.inner_diameter_m.powi(2) - d_o * d_o))
-        * 9.80665;
+    // The buoyancy factor's weight, m·g·(1 − ρ_mud/ρ_steel).
+    let q_e = p.linear_mass_kg_per_m * 9.80665 * (1.0 - c.fluid.density_kg_m3 / p.density_kg_m3);
     let q_air = p.linear_mass_kg_per_m * 9.80665;
     let drag = PI * d_o * 2.0 * c.fluid.viscosity_pa_s * c.fluid.eccentricity_coefficient
         / (d_o * libm::log(d_w / d_o))

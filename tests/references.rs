@@ -253,10 +253,9 @@ fn the_build_and_walk_of_a_3d_arc_are_the_derivatives_of_its_angles() {
     let model = StringModel::new(&case);
     let i = model.node_at(3550.0);
     let s = &case.string[0];
-    let q_e = (s.linear_mass_kg_per_m
-        + case.fluid.density_kg_m3 * PI / 4.0
-            * (s.inner_diameter_m.powi(2) - s.outer_diameter_m.powi(2)))
-        * GRAVITY_M_S2;
+    // The buoyancy factor's weight, m·g·(1 − ρ_mud/ρ_steel).
+    let q_e =
+        s.linear_mass_kg_per_m * GRAVITY_M_S2 * (1.0 - case.fluid.density_kg_m3 / s.density_kg_m3);
     let md = model.md_m[i];
     let (lo, hi) = (path.at(md - h), path.at(md + h));
     let theta = path.at(md).inclination_rad;
@@ -318,11 +317,9 @@ fn spring_and_mass(speed_m_s: f64, slip_m: f64, v_c: f64) -> Case {
 /// below the spring), the contact force N on the mass's element (half of each segment's
 /// buoyed weight) and the hook node's; checked against the model's grid.
 fn lumped(c: &Case) -> (f64, f64, f64, f64, f64) {
+    // The buoyancy factor's weight, m·g·(1 − ρ_mud/ρ_steel) (one mud inside and out).
     let q_e = |s: &StringSection| {
-        (s.linear_mass_kg_per_m
-            + c.fluid.density_kg_m3 * PI / 4.0
-                * (s.inner_diameter_m.powi(2) - s.outer_diameter_m.powi(2)))
-            * GRAVITY_M_S2
+        s.linear_mass_kg_per_m * GRAVITY_M_S2 * (1.0 - c.fluid.density_kg_m3 / s.density_kg_m3)
     };
     let (body, s) = (&c.string[0], &c.string[1]);
     let area = |s: &StringSection| s.linear_mass_kg_per_m / s.density_kg_m3;

@@ -3,6 +3,10 @@
 use super::*;
 use serde::Serialize;
 
+/// The range of a string section's mass per metre, kg/m.
+const MIN_LINEAR_MASS_KG_PER_M: f64 = 0.1;
+const MAX_LINEAR_MASS_KG_PER_M: f64 = 2000.0;
+
 /// A problem with one input: `field` is a dotted path such as `oscillators[2].md_m`. A numeric
 /// check also gives the value it saw, the limit it broke and their SI unit, so that a page can
 /// restate the problem in its own units instead of rewriting the message's text.
@@ -392,14 +396,24 @@ pub fn validate_fields(case: &Case) -> Vec<FieldError> {
                 ),
             );
         }
-        c.positive(
+        // From the lightest coiled tubing to beyond the heaviest collars: a mass far outside it
+        // is a typing slip, and one near zero leaves a string with no weight or stiffness.
+        c.range(
             &format!("{f}.linear_mass_kg_per_m"),
             s.linear_mass_kg_per_m,
+            MIN_LINEAR_MASS_KG_PER_M,
+            MAX_LINEAR_MASS_KG_PER_M,
             "kg/m",
         );
         if let Some(body) = s.plain_end_mass_kg_per_m {
             let field = format!("{f}.plain_end_mass_kg_per_m");
-            c.positive(&field, body, "kg/m");
+            c.range(
+                &field,
+                body,
+                MIN_LINEAR_MASS_KG_PER_M,
+                MAX_LINEAR_MASS_KG_PER_M,
+                "kg/m",
+            );
             if body > s.linear_mass_kg_per_m {
                 c.err(
                     field,
