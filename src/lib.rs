@@ -8,6 +8,8 @@
 
 // Unit tests compare with tolerances and may use the platform's sin and exp (clippy.toml).
 #![cfg_attr(test, allow(clippy::disallowed_methods))]
+// An `unsafe fn`'s body states each unsafe operation's invariant in a block of its own.
+#![deny(unsafe_op_in_unsafe_fn)]
 
 pub mod case;
 pub mod dynamics;

@@ -1,16 +1,21 @@
 //! Friction coefficient against sliding speed, μ(v), between μ_s at rest and μ_d when sliding.
 
-use super::kernel::Lanes;
+use super::simd::Lanes;
 use crate::case::FrictionTransition;
 
 /// A static-to-dynamic transition law. The solver is generic over it so that the time loop
-/// carries no branch on the law.
+/// carries no branch on the law. Every caller gives it μ_d and μ_s − μ_d (as
+/// `kernel::NodeCoefficients` holds them), one node or a vector of them at a time: one code,
+/// so the same bits.
 pub trait TransitionLaw: Copy {
-    fn mu(self, mu_static: f64, mu_dynamic: f64, speed_m_s: f64) -> f64;
-
-    /// `mu` in every lane of a vector of nodes, from μ_d and μ_s − μ_d: the same operations,
-    /// so the same bits.
+    /// μ at `speed_m_s` in every lane of a vector of nodes.
     fn mu_lanes<V: Lanes>(self, mu_dynamic: V, mu_span: V, speed_m_s: V) -> V;
+
+    /// μ of one node.
+    #[inline(always)]
+    fn mu(self, mu_dynamic: f64, mu_span: f64, speed_m_s: f64) -> f64 {
+        self.mu_lanes::<f64>(mu_dynamic, mu_span, speed_m_s)
+    }
 }
 
 /// μ = μ_d + (μ_s − μ_d)(1 − |v|/v_c)² for |v| < v_c, μ_d above (docs/paper-case.md).
@@ -20,13 +25,6 @@ pub struct Parabolic {
 }
 
 impl TransitionLaw for Parabolic {
-    #[inline(always)]
-    fn mu(self, mu_static: f64, mu_dynamic: f64, speed_m_s: f64) -> f64 {
-        let x = speed_m_s * self.inv_critical_velocity;
-        let r = if x < 1.0 { 1.0 - x } else { 0.0 };
-        mu_dynamic + (mu_static - mu_dynamic) * r * r
-    }
-
     #[inline(always)]
     fn mu_lanes<V: Lanes>(self, mu_dynamic: V, mu_span: V, speed_m_s: V) -> V {
         let x = speed_m_s.mul(V::splat(self.inv_critical_velocity));
@@ -44,11 +42,6 @@ pub struct Exponential {
 }
 
 impl TransitionLaw for Exponential {
-    #[inline(always)]
-    fn mu(self, mu_static: f64, mu_dynamic: f64, speed_m_s: f64) -> f64 {
-        mu_dynamic + (mu_static - mu_dynamic) * libm::exp(-speed_m_s * self.inv_critical_velocity)
-    }
-
     #[inline(always)]
     fn mu_lanes<V: Lanes>(self, mu_dynamic: V, mu_span: V, speed_m_s: V) -> V {
         // exp has no vector form that rounds as the scalar one does: lane by lane.
@@ -68,13 +61,13 @@ pub fn mu_at(transition: &FrictionTransition, mu_static: f64, mu_dynamic: f64, s
         } => Parabolic {
             inv_critical_velocity: 1.0 / critical_velocity_m_s,
         }
-        .mu(mu_static, mu_dynamic, speed),
+        .mu(mu_dynamic, mu_static - mu_dynamic, speed),
         FrictionTransition::Exponential {
             critical_velocity_m_s,
         } => Exponential {
             inv_critical_velocity: 1.0 / critical_velocity_m_s,
         }
-        .mu(mu_static, mu_dynamic, speed),
+        .mu(mu_dynamic, mu_static - mu_dynamic, speed),
     }
 }
 
@@ -87,10 +80,10 @@ mod tests {
         let law = Parabolic {
             inv_critical_velocity: 1.0 / 0.05,
         };
-        assert_eq!(law.mu(0.25, 0.2, 0.0), 0.25);
-        assert!((law.mu(0.25, 0.2, 0.025) - (0.2 + 0.05 * 0.25)).abs() < 1e-15);
-        assert_eq!(law.mu(0.25, 0.2, 0.05), 0.2);
-        assert_eq!(law.mu(0.25, 0.2, 3.0), 0.2);
+        assert_eq!(law.mu(0.2, 0.25 - 0.2, 0.0), 0.25);
+        assert!((law.mu(0.2, 0.25 - 0.2, 0.025) - (0.2 + 0.05 * 0.25)).abs() < 1e-15);
+        assert_eq!(law.mu(0.2, 0.25 - 0.2, 0.05), 0.2);
+        assert_eq!(law.mu(0.2, 0.25 - 0.2, 3.0), 0.2);
     }
 
     #[test]
@@ -98,8 +91,8 @@ mod tests {
         let law = Exponential {
             inv_critical_velocity: 1.0 / 0.05,
         };
-        assert_eq!(law.mu(0.25, 0.2, 0.0), 0.25);
+        assert_eq!(law.mu(0.2, 0.25 - 0.2, 0.0), 0.25);
         let expected = 0.2 + 0.05 * (-1f64).exp();
-        assert!((law.mu(0.25, 0.2, 0.05) - expected).abs() < 1e-15);
+        assert!((law.mu(0.2, 0.25 - 0.2, 0.05) - expected).abs() < 1e-15);
     }
 }

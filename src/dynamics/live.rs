@@ -395,7 +395,7 @@ impl LiveRun {
             let sim = &mut self.sim;
             let m = &sim.model;
             let dt = sim.dt_s;
-            // What the hook load needs from before the step (as `kernel::hook_node` has it).
+            // What the hook load needs from before the step (as `Simulation::hook_node` has it).
             let k = &m.segment_stiffness_n_per_m;
             let top_segment_n = k[0] * (sim.displacement_m[1] - sim.displacement_m[0]);
             let v0 = sim.velocity_m_s[0];
@@ -411,7 +411,7 @@ impl LiveRun {
             }
             let wob = sim.wob.force_n(t);
             sim.step_once::<L, false>(law);
-            // The hook load of the step, in the order of `kernel::hook_node`'s own sum so that
+            // The hook load of the step, in the order of `Simulation::hook_node`'s own sum so that
             // it is the same number to the bit.
             let m = &sim.model;
             let f0 = sim.friction_n[0];

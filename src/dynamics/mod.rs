@@ -7,9 +7,13 @@
 //! keeps it unconditionally stable.
 //!
 //! Files: `setup.rs` (the initial state, the time step and the checks before a run), this file
-//! (a run's life: set up, advance in chunks, settle, finish), `kernel.rs` (the time step itself,
-//! the per-node loop), `friction.rs` (the transition laws), `recorder.rs` (what a run keeps),
-//! `audit.rs` (the energy account).
+//! (a run's life: set up, advance in chunks, settle, finish), `kernel/` (the time step itself:
+//! stepping, coefficients, the sweep), `simd/` (vectors of f64 lanes, the vector path, and the
+//! solver's only `unsafe`), `friction.rs` (the transition laws), `recorder.rs` (what a run
+//! keeps), `audit.rs` (the energy account).
+
+// Raw pointers and intrinsics live in `simd` alone, behind a safe interface.
+#![deny(unsafe_code)]
 
 mod audit;
 pub mod batch_means;
@@ -18,6 +22,8 @@ mod kernel;
 pub mod live;
 mod recorder;
 mod setup;
+#[allow(unsafe_code)]
+mod simd;
 pub mod space_time;
 
 pub use audit::EnergyAudit;
@@ -37,8 +43,8 @@ use crate::statics::StaticState;
 use crate::string::{NodeArray, StringModel};
 use friction::{Exponential, Parabolic, TransitionLaw};
 use kernel::NodeCoefficients;
-pub use kernel::VectorPath;
 use recorder::{Recorder, RecorderSetup};
+pub use simd::VectorPath;
 
 /// One oscillator as the solver drives it.
 #[derive(Clone, Debug)]
