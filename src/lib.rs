@@ -4,7 +4,8 @@
 //! oscillators and numerics; [`well`] and [`string`] turn it into a grid; [`statics`] gives the
 //! soft-string initial state; [`dynamics`] integrates the wave equation with Iwan friction;
 //! [`study`] runs what users ask (with/without comparison, sweeps, limits); [`plot`] draws charts
-//! on any plotters backend. Only `wasm.rs` knows about the browser.
+//! on any plotters backend. Only the `wasm` module (the folder `src/wasm/`, compiled for
+//! WebAssembly alone) knows about the browser.
 
 // Unit tests compare with tolerances and may use the platform's sin and exp (clippy.toml).
 #![cfg_attr(test, allow(clippy::disallowed_methods))]

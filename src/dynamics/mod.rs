@@ -380,7 +380,7 @@ impl Simulation {
             hook_advance_m,
         );
         let m = &self.model;
-        let lockup_angle = crate::statics::buckling::LOCKUP_MIN_INCLINATION_DEG.to_radians();
+        let lockup_angle = crate::string::buckling::LOCKUP_MIN_INCLINATION_DEG.to_radians();
         let inclined = |i: usize| m.inclination_rad[i] > lockup_angle;
         let margin = |axial: &[f64], pick: &dyn Fn(usize) -> bool| {
             recorder::buckling_margin(&m.helical_n, axial, &m.md_m, pick)

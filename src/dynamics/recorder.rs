@@ -133,7 +133,7 @@ pub struct RunDigest {
     #[serde(default)]
     pub bit_speed_se_m_s: f64,
     /// The smallest margin of the compression to the helical buckling load, in hole inclined
-    /// more than `statics::buckling::LOCKUP_MIN_INCLINATION_DEG` (lock-up) and in the
+    /// more than `string::buckling::LOCKUP_MIN_INCLINATION_DEG` (lock-up) and in the
     /// near-vertical hole above (vertical buckling), on the window means and on the most
     /// compressed instant. None where the string has no such hole.
     pub lockup: Option<BucklingMargin>,

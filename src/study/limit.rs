@@ -7,7 +7,7 @@
 //! - `sliding_to_bottom`: the bit advances at least `min_bit_speed_fraction` of the hook's
 //!   advance over the window, so the WOB can be kept;
 //! - `lockup`: compression stays below the helical buckling load in hole inclined more than
-//!   `statics::buckling::LOCKUP_MIN_INCLINATION_DEG` (build, lateral, drop, turn);
+//!   `string::buckling::LOCKUP_MIN_INCLINATION_DEG` (build, lateral, drop, turn);
 //! - `vertical_buckling`: the same in the near-vertical hole above; advice, not governing
 //!   unless selected.
 //!
