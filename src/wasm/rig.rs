@@ -25,7 +25,10 @@ fn settings_or_default<T: serde::de::DeserializeOwned + Default>(
 /// The broomstick's statics and the runs it needs: `{bit_md_m, curves, dynamics: [{bit_md_m,
 /// case}]}`; each dynamics case is the case drilled to that depth, for `broomstickPoint` in a
 /// worker. Throws "invalid" naming the case's or the settings' problems.
-#[wasm_bindgen(js_name = planBroomstick, unchecked_return_type = "BroomstickPlan")]
+#[wasm_bindgen(
+    js_name = planBroomstick,
+    unchecked_return_type = "{ bit_md_m: number[]; curves: BroomstickCurve[]; dynamics_md_m: number[] }"
+)]
 pub fn plan_broomstick(
     #[wasm_bindgen(unchecked_param_type = "Case")] case_value: JsValue,
     #[wasm_bindgen(unchecked_param_type = "BroomstickSettings | null | undefined")]

@@ -57,6 +57,19 @@ export const twinCase = wrapFunction('twinCase', glue.twinCase);
 export const validateCase = wrapFunction('validateCase', glue.validateCase);
 export const wellProfile = wrapFunction('wellProfile', glue.wellProfile);
 
+// Rig data: the broomstick in parts, measured hook loads, friction calibration, the limit's odds.
+export const applyCalibration = wrapFunction('applyCalibration', glue.applyCalibration);
+export const assembleBroomstick = wrapFunction('assembleBroomstick', glue.assembleBroomstick);
+export const broomstickCsv = wrapFunction('broomstickCsv', glue.broomstickCsv);
+export const broomstickPoint = wrapFunction('broomstickPoint', glue.broomstickPoint);
+export const calibrateFriction = wrapFunction('calibrateFriction', glue.calibrateFriction);
+export const calibrationCsv = wrapFunction('calibrationCsv', glue.calibrationCsv);
+export const combineOdds = wrapFunction('combineOdds', glue.combineOdds);
+export const oddsCsv = wrapFunction('oddsCsv', glue.oddsCsv);
+export const parseMeasured = wrapFunction('parseMeasured', glue.parseMeasured);
+export const planBroomstick = wrapFunction('planBroomstick', glue.planBroomstick);
+export const planOdds = wrapFunction('planOdds', glue.planOdds);
+
 // ---------------------------------------------------------------- one-call studies
 
 /** Time steps per slice of a run between looks at the signal and progress reports. */
