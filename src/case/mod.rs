@@ -11,6 +11,8 @@ pub use presets::{
     example_tools, paper_case, preset, preset_names, turning_survey_case, ExampleTool,
 };
 pub use survey::{parse_survey_csv, MAX_SURVEY_BYTES, MAX_SURVEY_ROWS};
+/// CSV helpers the other file readers share.
+pub(crate) use survey::{separator as csv_separator, truncate as quoted_cell};
 pub use validate::{validate_fields, FieldError, MAX_OSCILLATORS};
 
 use schemars::JsonSchema;

@@ -31,7 +31,8 @@ fn column_of(name: &str) -> Option<Column> {
     }
 }
 
-fn separator(line: &str) -> char {
+/// The separator of a CSV line: tab, else semicolon, else comma.
+pub(crate) fn separator(line: &str) -> char {
     if line.contains('\t') {
         '\t'
     } else if line.contains(';') {
@@ -162,7 +163,8 @@ pub fn parse_survey_csv(text: &str) -> Result<Vec<SurveyStation>, Vec<FieldError
     }
 }
 
-fn truncate(s: &str) -> String {
+/// A cell quoted in a message, cut to 40 characters.
+pub(crate) fn truncate(s: &str) -> String {
     let mut t: String = s.chars().take(40).collect();
     if t.len() < s.len() {
         t.push('…');

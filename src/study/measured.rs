@@ -8,6 +8,7 @@
 //! the good lines are kept.
 
 use super::trip::TripOperation;
+use crate::case::{csv_separator as separator, quoted_cell as truncate};
 use serde::{Deserialize, Serialize};
 
 pub const MAX_MEASURED_BYTES: usize = 2 * 1024 * 1024;
@@ -204,24 +205,6 @@ pub fn operation_of(cell: &str) -> Option<TripOperation> {
         "sliding" | "slide" | "slid" | "onbottom" | "drilling" => TripOperation::Sliding,
         _ => return None,
     })
-}
-
-fn separator(line: &str) -> char {
-    if line.contains('\t') {
-        '\t'
-    } else if line.contains(';') {
-        ';'
-    } else {
-        ','
-    }
-}
-
-fn truncate(s: &str) -> String {
-    let mut t: String = s.chars().take(40).collect();
-    if t.len() < s.len() {
-        t.push('…');
-    }
-    t
 }
 
 /// Read a file of measured hook loads: the good lines as points, every bad one as a problem.
